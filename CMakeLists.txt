@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.20)
+project(sandflow VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=native -DNDEBUG")
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(OpenMP REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(fmt REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+find_package(GTest REQUIRED)
+find_package(tomlplusplus REQUIRED)
+
+set(SANDFLOW_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# One library per folder of src/ would fragment the link; the folders are the architecture,
+# the library is one. New files are picked up on the next build (CONFIGURE_DEPENDS).
+file(GLOB_RECURSE SANDFLOW_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(sandflow_lib STATIC ${SANDFLOW_SOURCES})
+target_include_directories(sandflow_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(sandflow_lib SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_compile_options(sandflow_lib PRIVATE ${SANDFLOW_WARNINGS})
+target_compile_definitions(sandflow_lib PUBLIC TOML_HEADER_ONLY=0
+  SANDFLOW_VERSION="${PROJECT_VERSION}")
+target_link_libraries(sandflow_lib PUBLIC OpenMP::OpenMP_CXX PkgConfig::FFTW3 ${HDF5_C_LIBRARIES}
+  fmt::fmt tomlplusplus::tomlplusplus)
+
+file(GLOB SANDFLOW_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/app/*.cpp)
+add_executable(sandflow ${SANDFLOW_APP_SOURCES})
+target_compile_options(sandflow PRIVATE ${SANDFLOW_WARNINGS})
+target_link_libraries(sandflow PRIVATE sandflow_lib)
+set_target_properties(sandflow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+enable_testing()
+include(GoogleTest)
+
+# Fast tests (CI): every tests/**/*.cpp into one binary, each TEST a ctest case.
+file(GLOB_RECURSE SANDFLOW_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*.cpp)
+add_executable(sandflow_tests ${SANDFLOW_TEST_SOURCES})
+target_link_libraries(sandflow_tests PRIVATE sandflow_lib GTest::gtest_main)
+target_compile_definitions(sandflow_tests PRIVATE
+  SANDFLOW_EXE="$<TARGET_FILE:sandflow>" SANDFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(sandflow_tests sandflow)
+gtest_discover_tests(sandflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# Long validation runs: label "validation", not run in CI (docs/validation.md).
+file(GLOB_RECURSE SANDFLOW_VALIDATION_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/validation/*.cpp)
+if(SANDFLOW_VALIDATION_SOURCES)
+  add_executable(sandflow_validation ${SANDFLOW_VALIDATION_SOURCES})
+  target_link_libraries(sandflow_validation PRIVATE sandflow_lib GTest::gtest_main)
+  target_compile_definitions(sandflow_validation PRIVATE
+    SANDFLOW_EXE="$<TARGET_FILE:sandflow>" SANDFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(sandflow_validation DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS validation TIMEOUT 7200)
+endif()

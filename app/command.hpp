@@ -1,0 +1,20 @@
+#pragma once
+// Subcommands register themselves: each app/cmd_*.cpp defines one (or a group) with a static
+// RegisterCommand, so adding a command touches no other file.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <vector>
+
+namespace sandflow::app {
+
+/// Adds a subcommand to `root`. Its callback may throw InputError (exit 2) or RunError (exit 1);
+/// it sets `exit_code` for any other outcome.
+using Registrar = void (*)(CLI::App& root, int& exit_code);
+
+std::vector<Registrar>& command_registry();
+
+struct RegisterCommand {
+  explicit RegisterCommand(Registrar r) { command_registry().push_back(r); }
+};
+
+}  // namespace sandflow::app

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs the Debian packages sandflow needs (build, tests, plots), then configures and builds.
+# Used by scripts/test.sh and scripts/demo.sh; safe to run again.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=${SANDFLOW_BUILD:-$here/build}
+
+packages=(build-essential cmake pkg-config libtomlplusplus-dev libcli11-dev libfmt-dev
+  libhdf5-dev libfftw3-dev libgtest-dev python3-matplotlib python3-numpy python3-h5py)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  echo "[setup] installing: ${missing[*]}"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release > "$build.cmake.log" 2>&1 ||
+  { cat "$build.cmake.log"; exit 1; }
+cmake --build "$build" -j "$(nproc)"

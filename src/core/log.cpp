@@ -1,0 +1,38 @@
+#include "core/log.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+
+namespace sandflow::log {
+
+namespace {
+std::mutex mutex;
+std::ofstream file;
+bool quiet = false;
+}  // namespace
+
+void open_file(const std::filesystem::path& path) {
+  std::lock_guard lock(mutex);
+  if (file.is_open()) file.close();
+  file.open(path, std::ios::app);
+}
+
+void close_file() {
+  std::lock_guard lock(mutex);
+  if (file.is_open()) file.close();
+}
+
+void set_quiet(bool q) { quiet = q; }
+
+void line(const std::string& text) {
+  std::lock_guard lock(mutex);
+  if (!quiet) {
+    std::fputs(text.c_str(), stdout);
+    std::fputc('\n', stdout);
+    std::fflush(stdout);
+  }
+  if (file.is_open()) file << text << '\n' << std::flush;
+}
+
+}  // namespace sandflow::log

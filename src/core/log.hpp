@@ -1,0 +1,26 @@
+#pragma once
+// The run log: every line goes to stdout and, once a run directory exists, to its log file.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <string>
+
+namespace sandflow::log {
+
+/// Also append every following line to `path` (the run directory's log).
+void open_file(const std::filesystem::path& path);
+void close_file();
+/// Silence stdout (tests, benchmarks); the log file, if open, still gets every line.
+void set_quiet(bool quiet);
+void line(const std::string& text);
+
+template <class... Args>
+void info(fmt::format_string<Args...> f, Args&&... args) {
+  line(fmt::format(f, std::forward<Args>(args)...));
+}
+template <class... Args>
+void warn(fmt::format_string<Args...> f, Args&&... args) {
+  line("warning: " + fmt::format(f, std::forward<Args>(args)...));
+}
+
+}  // namespace sandflow::log
