@@ -1,0 +1,34 @@
+#pragma once
+// What the driver needs of a simulation (granular, fluid, coupled): advance one step, report
+// diagnostics, write snapshots, save and load its complete state. Virtual at this level only:
+// one call per time step, never inside a per-grain or per-cell loop.
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "io/checkpoint.hpp"
+
+namespace sandflow {
+
+class Simulation {
+ public:
+  virtual ~Simulation() = default;
+  virtual double time() const = 0;
+  virtual long step_count() const = 0;
+  /// The step the driver advances by (the outer step: fluid step in coupled runs).
+  virtual double dt() const = 0;
+  virtual void advance() = 0;
+  /// A case's own stop criterion (e.g. every grain at rest); the driver also stops at t_end.
+  virtual bool finished() const { return false; }
+  /// Global diagnostics for the CSV time series: (column, value), same columns every call.
+  virtual std::vector<std::pair<std::string, double>> diagnostics() = 0;
+  /// Writes snapshot number `index` into `dir` (HDF5 + XDMF).
+  virtual void write_snapshot(const std::filesystem::path& dir, int index) = 0;
+  virtual void save(io::CheckpointWriter& w) const = 0;
+  virtual void load(const io::CheckpointReader& r) = 0;
+  /// A short status for progress lines ("KE 1.2e-7 J, 3400 contacts").
+  virtual std::string status() { return ""; }
+};
+
+}  // namespace sandflow
