@@ -13,6 +13,9 @@ using Registrar = void (*)(CLI::App& root, int& exit_code);
 
 std::vector<Registrar>& command_registry();
 
+/// The `bench` parent command; benchmarks add themselves as its subcommands.
+CLI::App& bench_command(CLI::App& root);
+
 struct RegisterCommand {
   explicit RegisterCommand(Registrar r) { command_registry().push_back(r); }
 };
