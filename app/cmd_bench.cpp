@@ -4,7 +4,8 @@
 namespace sandflow::app {
 
 CLI::App& bench_command(CLI::App& root) {
-  if (auto* b = root.get_subcommand_no_throw("bench")) return *b;
+  for (auto* sub : root.get_subcommands({}))
+    if (sub->get_name() == "bench") return *sub;
   auto* b = root.add_subcommand(
       "bench", "Throughput benchmarks; each prints one JSON line per run (see bench/README.md)");
   b->require_subcommand(1);
