@@ -14,6 +14,14 @@ namespace sandflow {
 class Simulation {
  public:
   virtual ~Simulation() = default;
+  /// Builds the initial state (bed preparation, settling, initial flow). Called for fresh runs
+  /// only, after the whole config was validated; a restart loads the state instead. Constructing
+  /// a Simulation must only read and check the config, so that `check` and errors are instant.
+  virtual void prepare() {}
+  /// Derived quantities for `sandflow check` and the run log: (name, value with unit).
+  virtual std::vector<std::pair<std::string, std::string>> derived() const { return {}; }
+  /// Warnings about the set-up (printed by `check` and logged by `run`).
+  virtual std::vector<std::string> warnings() const { return {}; }
   virtual double time() const = 0;
   virtual long step_count() const = 0;
   /// The step the driver advances by (the outer step: fluid step in coupled runs).
