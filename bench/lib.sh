@@ -1,0 +1,61 @@
+# Helpers shared by the side-by-side benchmark scripts (sourced, not run).
+#
+#   need_packages PKG...        apt-get install the Debian packages that are missing
+#   $(mpi_prefix NP) CMD...     CMD on NP MPI ranks (NP=1: CMD alone, no launcher)
+#   timed PREFIX CMD...         run CMD, output to PREFIX.log; sets WALL_S (wall seconds),
+#                               OWN_CPU_S (user+system of CMD and its children) and
+#                               OTHER_CPU_S (CPU seconds the rest of the machine used meanwhile)
+#   record CSV FIELDS...        append one comma-separated row
+#   machine_note                one line on the machine and its load
+BENCH_DIR="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+REPO_DIR="$(cd "$BENCH_DIR/.." && pwd)"
+# Open MPI refuses to run as root unless told; containers often run as root.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+
+need_packages() {
+  local missing=() p
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "[setup] installing missing Debian packages: ${missing[*]}"
+  local sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  $sudo apt-get update -q && DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q "${missing[@]}" \
+    || { echo "[setup] apt-get install ${missing[*]} failed" >&2; exit 1; }
+}
+
+mpi_prefix() {
+  [ "$1" -eq 1 ] || echo "mpirun --allow-run-as-root -np $1 --bind-to core"
+}
+
+# Busy CPU ticks of the whole machine (user+nice+system+irq+softirq over all cores).
+busy_ticks() { awk '/^cpu /{print $2 + $3 + $4 + $7 + $8}' /proc/stat; }
+
+timed() {
+  local prefix=$1; shift
+  local t0 t1 rc user sys
+  t0=$(busy_ticks)
+  /usr/bin/time -f '%e %U %S' -o "$prefix.time" "$@" > "$prefix.log" 2>&1
+  rc=$?
+  t1=$(busy_ticks)
+  read -r WALL_S user sys < <(tail -1 "$prefix.time")
+  OWN_CPU_S=$(echo "$user + $sys" | bc -l)
+  OTHER_CPU_S=$(echo "o = ($t1 - $t0) / $(getconf CLK_TCK) - $OWN_CPU_S; if (o < 0) o = 0; o" | bc -l)
+  OTHER_CPU_S=$(printf '%.2f' "$OTHER_CPU_S")
+  if [ $rc -ne 0 ]; then
+    echo "  FAILED (exit $rc): $* -- see $prefix.log" >&2
+    tail -5 "$prefix.log" >&2
+  fi
+  return $rc
+}
+
+record() {
+  local csv=$1; shift
+  local IFS=,
+  echo "$*" >> "$csv"
+}
+
+machine_note() {
+  echo "# $(date -u +%Y-%m-%dT%H:%M:%SZ) $(uname -n), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+}
