@@ -12,8 +12,13 @@
 #   3. a table, one JSON line per engine/bed/cores, and the ratio sandflow / peer at equal
 #      core count, all from this invocation.
 #
+# Before timing, a head-on impact of two grains checks that both peers give the same
+# restitution coefficient (they turn e_n into the same damping).
+#
 # Knobs (environment): REPS (3), NSTEP (2000), SIZES ("20480 81920"), CORES ("1 2"),
-#   ENGINES ("lammps liggghts sandflow"), SANDFLOW (build/sandflow), FORCE (0)
+#   ENGINES ("lammps liggghts sandflow"), SANDFLOW (build/sandflow), FORCE (0),
+#   QUIET_WAIT_S (0; > 0: before each run wait up to that long for the machine to be quiet,
+#   QUIET_CORES (0.3) cores busy at most)
 # Output: bench/results/dem_<date>.csv and dem_<date>/ (every engine's log)
 set -u -o pipefail
 source "$(dirname "$0")/lib.sh"
@@ -75,10 +80,11 @@ run_one() {  # engine grains cores rep
   local pre=$RUNS/${engine}_${n}_c${np}_r${rep} loop steps atoms rate
   case $engine in
     lammps|liggghts)
-      local exe=lmp input=$BENCH_DIR/dem/run.lmp
-      [ "$engine" = liggghts ] && exe=liggghts input=$BENCH_DIR/dem/run.liggghts
-      OMP_NUM_THREADS=1 timed "$pre" $(mpi_prefix "$np") $exe -nocite -in "$input" \
-        -var GRAINS "$GRAINS" -var BED "$bed" -var NSTEP "$NSTEP" -log none || return 1
+      local exe=lmp ext=lmp
+      [ "$engine" = liggghts ] && exe=liggghts ext=liggghts
+      OMP_NUM_THREADS=1 timed "$pre" $(mpi_prefix "$np") $exe -nocite -in "$BENCH_DIR/dem/run.$ext" \
+        -var GRAINS "$GRAINS" -var CONTACT "$BENCH_DIR/dem/contact.$ext" -var BED "$bed" \
+        -var NSTEP "$NSTEP" -log none || return 1
       read -r loop steps atoms <<< "$(loop_time_of "$pre.log")"
       if [ "$atoms" != "$n" ] || [ "$steps" != "$NSTEP" ]; then
         echo "  $engine ran $steps steps with $atoms grains, expected $NSTEP with $n" >&2
@@ -99,6 +105,12 @@ run_one() {  # engine grains cores rep
 
 for n in $SIZES; do make_bed "$n"; done
 cd "$RUNS" || exit 1
+# Both peers must turn e_n into the same damping: a head-on impact of two grains.
+echo "[check] restitution of a head-on impact at dt_run (e_n = 0.3 in grains.in):" \
+  "$(lmp -nocite -in "$BENCH_DIR/dem/restitution.lmp" -var GRAINS "$GRAINS" \
+       -var CONTACT "$BENCH_DIR/dem/contact.lmp" -log none | grep RESTITUTION)," \
+  "$(liggghts -nocite -in "$BENCH_DIR/dem/restitution.liggghts" -var GRAINS "$GRAINS" \
+       -var CONTACT "$BENCH_DIR/dem/contact.liggghts" -log none | grep RESTITUTION)"
 { machine_note; lmp -h | grep -m1 'Large-scale'; liggghts -h | grep -m1 Version; } | tee "$RUNS/machine.txt"
 echo "bench,engine,case,size,cores,rep,steps,loop_s,wall_s,other_cpu_s" > "$CSV"
 echo "[dem] REPS=$REPS NSTEP=$NSTEP SIZES=($SIZES) CORES=($CORES) ENGINES=($ENGINES) -> $CSV"

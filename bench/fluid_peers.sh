@@ -24,7 +24,9 @@
 # Knobs (environment): REPS (3), NSTEP (50), MESH (120x140x40), DT (0.2/3, in the tutorial's
 #   units: channel half-height 1, bulk velocity 0.1335), CORES ("1 2"),
 #   ENGINES ("openfoam sandflow"), FUNCTION_OBJECTS (0: -noFunctionObjects, the solver alone;
-#   1: keep the tutorial's fieldAverage), SANDFLOW (build/sandflow), FORCE (0)
+#   1: keep the tutorial's fieldAverage), SANDFLOW (build/sandflow), FORCE (0),
+#   QUIET_WAIT_S (0; > 0: before each run wait up to that long for the machine to be quiet,
+#   QUIET_CORES (0.3) cores busy at most)
 # Output: bench/results/fluid_<date>.csv and fluid_<date>/ (every run's log)
 set -u -o pipefail
 source "$(dirname "$0")/lib.sh"

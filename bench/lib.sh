@@ -5,6 +5,8 @@
 #   timed PREFIX CMD...         run CMD, output to PREFIX.log; sets WALL_S (wall seconds),
 #                               OWN_CPU_S (user+system of CMD and its children) and
 #                               OTHER_CPU_S (CPU seconds the rest of the machine used meanwhile)
+#   wait_quiet                  with QUIET_WAIT_S > 0: wait (at most that long) until the rest
+#                               of the machine uses less than QUIET_CORES (0.3) cores
 #   record CSV FIELDS...        append one comma-separated row
 #   machine_note                one line on the machine and its load
 BENCH_DIR="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -32,9 +34,22 @@ mpi_prefix() {
 # Busy CPU ticks of the whole machine (user+nice+system+irq+softirq over all cores).
 busy_ticks() { awk '/^cpu /{print $2 + $3 + $4 + $7 + $8}' /proc/stat; }
 
+wait_quiet() {
+  local waited=0 t0 t1 busy
+  [ "${QUIET_WAIT_S:-0}" -gt 0 ] || return 0
+  while [ "$waited" -lt "$QUIET_WAIT_S" ]; do
+    t0=$(busy_ticks); sleep 2; t1=$(busy_ticks)
+    busy=$(echo "($t1 - $t0) / $(getconf CLK_TCK) / 2" | bc -l)
+    [ "$(echo "$busy < ${QUIET_CORES:-0.3}" | bc -l)" = 1 ] && return 0
+    sleep 3; waited=$((waited + 5))
+  done
+  echo "  [quiet] the machine stayed busy for ${QUIET_WAIT_S} s; running anyway" >&2
+}
+
 timed() {
   local prefix=$1; shift
   local t0 t1 rc user sys
+  wait_quiet
   t0=$(busy_ticks)
   /usr/bin/time -f '%e %U %S' -o "$prefix.time" "$@" > "$prefix.log" 2>&1
   rc=$?
