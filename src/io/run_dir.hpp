@@ -1,0 +1,51 @@
+#pragma once
+// The run directory: every file a run writes, in one place (docs/output.md).
+//   RUN/config.toml        resolved configuration (every key, defaults included)
+//   RUN/log.txt            the run log
+//   RUN/diagnostics.csv    time series of global diagnostics (TimeSeries)
+//   RUN/snapshots/         particle and field snapshots (HDF5 + XDMF)
+//   RUN/checkpoints/       checkpoint_NNNNNNNNN.bin, numbered by step
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/checkpoint.hpp"
+
+namespace sandflow::io {
+
+class RunDir {
+ public:
+  /// A new run. An existing, non-empty `root` is an InputError unless `overwrite`; then the
+  /// entries of the layout above are removed (other files in `root` are left alone).
+  static RunDir create(const std::filesystem::path& root, bool overwrite);
+  /// An existing run, to restart it: an InputError when `root` is not a directory. Missing
+  /// sub-folders are created.
+  static RunDir open(const std::filesystem::path& root);
+
+  const std::filesystem::path& root() const { return root_; }
+  std::filesystem::path config_file() const { return root_ / "config.toml"; }
+  std::filesystem::path log_file() const { return root_ / "log.txt"; }
+  std::filesystem::path diagnostics_file() const { return root_ / "diagnostics.csv"; }
+  std::filesystem::path snapshot_dir() const { return root_ / "snapshots"; }
+  std::filesystem::path checkpoint_dir() const { return root_ / "checkpoints"; }
+  /// checkpoints/checkpoint_NNNNNNNNN.bin for `step` (>= 0).
+  std::filesystem::path checkpoint_file(long step) const;
+
+  /// Writes config.toml atomically.
+  void write_config(const std::string& resolved_toml) const;
+  /// (step, file) of every checkpoint file present, oldest first.
+  std::vector<std::pair<long, std::filesystem::path>> checkpoints() const;
+  /// The newest checkpoint that loads completely, opened; older ones are tried when a newer
+  /// one fails (each failure is logged as a warning). Empty when none loads.
+  std::optional<CheckpointReader> newest_checkpoint() const;
+  /// Removes all but the `keep` (>= 1) newest checkpoint files.
+  void prune_checkpoints(std::size_t keep) const;
+
+ private:
+  explicit RunDir(std::filesystem::path root);
+  void make_layout() const;
+  std::filesystem::path root_;
+};
+
+}  // namespace sandflow::io
