@@ -1,10 +1,13 @@
 #include "io/particle_snapshot.hpp"
 
+#include <fmt/format.h>
+
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "io/hdf5_file.hpp"
 
 namespace sandflow::io {
@@ -31,7 +34,10 @@ void ParticleSnapshotWriter::write(int index, double time, const dem::Particles&
   const std::string h5 = xdmf::numbered_name(series_.name(), index, ".h5");
   std::filesystem::create_directories(series_.dir());
 
-  // Vertex cells 0..N-1: an explicit connectivity is read the same way by every XDMF reader.
+  // Vertex cells 0..N-1. Without an explicit connectivity the Xdmf3 reader makes the points
+  // but no cells (checked with ParaView 5.11), and cell-based filters then see nothing.
+  if (n > static_cast<std::size_t>(INT32_MAX))
+    throw RunError(fmt::format("particle snapshot: {} grains exceed the int32 connectivity", n));
   std::vector<std::int32_t> connectivity(n);
   for (std::size_t i = 0; i < n; ++i) connectivity[i] = static_cast<std::int32_t>(i);
 

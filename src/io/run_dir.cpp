@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 
@@ -29,6 +31,16 @@ long checkpoint_step(const std::string& file) {
       !std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c); }))
     return -1;
   return std::stol(digits);
+}
+
+// ".NAME.tmp.PID": the temporary name under which AtomicPath writes NAME. When a run starts,
+// any such file belongs to a process that died before renaming it.
+bool is_stale_temporary(const std::string& file) {
+  const auto tmp = file.rfind(".tmp.");
+  if (file.size() < 2 || file[0] != '.' || tmp == std::string::npos || tmp == 0) return false;
+  const std::string pid = file.substr(tmp + 5);
+  return !pid.empty() && pid != std::to_string(::getpid()) &&
+         std::all_of(pid.begin(), pid.end(), [](unsigned char c) { return std::isdigit(c); });
 }
 }  // namespace
 
@@ -74,6 +86,13 @@ RunDir RunDir::open(const fs::path& root) {
     throw InputError(fmt::format("run directory {} does not exist", root.string()));
   RunDir r(root);
   r.make_layout();
+  for (const auto& d : {r.root_, r.snapshot_dir(), r.checkpoint_dir()})
+    for (const auto& f : fs::directory_iterator(d)) {
+      const std::string name = f.path().filename().string();
+      if (!f.is_regular_file() || !is_stale_temporary(name)) continue;
+      fs::remove(f.path(), ec);
+      log::info("removed {} (left by an interrupted write)", f.path().string());
+    }
   return r;
 }
 

@@ -20,7 +20,8 @@ class RunDir {
   /// entries of the layout above are removed (other files in `root` are left alone).
   static RunDir create(const std::filesystem::path& root, bool overwrite);
   /// An existing run, to restart it: an InputError when `root` is not a directory. Missing
-  /// sub-folders are created.
+  /// sub-folders are created, and temporaries left by a run that died while writing
+  /// (".NAME.tmp.PID", see core/atomic_file.hpp) are removed.
   static RunDir open(const std::filesystem::path& root);
 
   const std::filesystem::path& root() const { return root_; }

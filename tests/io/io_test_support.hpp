@@ -129,11 +129,19 @@ inline bool python_has(const std::string& module) {
   return std::system(cmd.c_str()) == 0;
 }
 
-/// Runs a Python script; true when it exits with status 0 (its output goes to the test log).
-inline bool run_python(const std::filesystem::path& dir, const std::string& script) {
+/// True when `program` is on the PATH.
+inline bool have_program(const std::string& program) {
+  const std::string cmd = "command -v " + program + " >/dev/null 2>&1";
+  return std::system(cmd.c_str()) == 0;
+}
+
+/// Runs a Python script with `interpreter`; true when it exits with status 0 (its output goes
+/// to the test log).
+inline bool run_python(const std::filesystem::path& dir, const std::string& script,
+                       const std::string& interpreter = "/usr/bin/python3") {
   const auto file = dir / "check.py";
   std::ofstream(file) << script;
-  const std::string cmd = "/usr/bin/python3 " + file.string() + " 2>&1";
+  const std::string cmd = interpreter + " " + file.string() + " 2>&1";
   return std::system(cmd.c_str()) == 0;
 }
 

@@ -101,3 +101,22 @@ TEST(RunDir, PruneKeepsNewest) {
   EXPECT_EQ(all[1].first, 5000);
   EXPECT_THROW(run.prune_checkpoints(0), RunError);
 }
+
+TEST(RunDir, OpenForRestartRemovesStaleTemporaries) {
+  ScratchDir dir;
+  const auto root = dir.path() / "run";
+  const auto run = io::RunDir::create(root, false);
+  write_checkpoint(run, 10);
+  // A run killed while writing leaves its temporaries (".NAME.tmp.PID") behind.
+  const auto stale_ckpt = run.checkpoint_dir() / ".checkpoint_000000020.bin.tmp.999999";
+  const auto stale_h5 = run.snapshot_dir() / ".particles_000003.h5.tmp.12345";
+  std::ofstream(stale_ckpt) << "partial";
+  std::ofstream(stale_h5) << "partial";
+  std::ofstream(run.snapshot_dir() / ".hidden_notes") << "kept";
+  const auto again = io::RunDir::open(root);
+  EXPECT_FALSE(fs::exists(stale_ckpt));
+  EXPECT_FALSE(fs::exists(stale_h5));
+  EXPECT_TRUE(fs::exists(run.snapshot_dir() / ".hidden_notes"));
+  EXPECT_TRUE(fs::exists(run.checkpoint_file(10)));
+  ASSERT_TRUE(again.newest_checkpoint().has_value());
+}
