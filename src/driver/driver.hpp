@@ -1,0 +1,38 @@
+#pragma once
+// The driver: runs a Simulation to its end on the Schedule, writing diagnostics, snapshots and
+// checkpoints, printing progress, and leaving a checkpoint behind whatever way the run ends
+// (its end, a stop criterion, a signal, or an error: then the last good checkpoint stays).
+#include "driver/schedule.hpp"
+#include "driver/simulation.hpp"
+#include "io/run_dir.hpp"
+#include "io/time_series.hpp"
+
+namespace sandflow {
+
+enum class RunOutcome { reached_end, finished, max_steps, interrupted };
+
+class Driver {
+ public:
+  Driver(Simulation& sim, Schedule schedule, io::RunDir& dir);
+  /// Runs from the simulation's current state. A resumed run appends to the existing output.
+  RunOutcome run(bool resumed);
+  /// The driver's own state from a checkpoint (snapshot numbering).
+  void load(const io::CheckpointReader& r);
+
+ private:
+  void write_checkpoint();
+  void write_snapshot();
+  void record_diagnostics();
+  Simulation& sim_;
+  Schedule sched_;
+  io::RunDir& dir_;
+  io::TimeSeries series_;
+  int snapshot_index_ = 0;
+};
+
+/// Installs SIGINT/SIGTERM handlers that ask the running driver to checkpoint and stop.
+void install_stop_handlers();
+
+const char* describe(RunOutcome o);
+
+}  // namespace sandflow
