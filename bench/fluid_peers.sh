@@ -21,8 +21,8 @@
 # mesh and fields) and the first step are left out and the rate counts NSTEP-1 steps. The
 # wall time of the same steps (log lines stamped as they appear) is printed beside it.
 #
-# Knobs (environment): REPS (3), NSTEP (50), MESH (120x140x40), DT (0.2/3, in the tutorial's
-#   units: channel half-height 1, bulk velocity 0.1335), CORES ("1 2"),
+# Knobs (environment): REPS (3), NSTEP (50), MESH (120x140x40), DT (0.03745, in the tutorial's
+#   units: channel half-height 1, bulk velocity 0.1335; see below), CORES ("1 2"),
 #   ENGINES ("openfoam sandflow"), FUNCTION_OBJECTS (0: -noFunctionObjects, the solver alone;
 #   1: keep the tutorial's fieldAverage), SANDFLOW (build/sandflow), FORCE (0),
 #   QUIET_WAIT_S (0; > 0: before each run wait up to that long for the machine to be quiet,
@@ -33,7 +33,11 @@ source "$(dirname "$0")/lib.sh"
 REPS=${REPS:-3}
 NSTEP=${NSTEP:-50}
 MESH=${MESH:-120x140x40}
-DT=${DT:-$(echo "0.2 / 3" | bc -l)}
+# The same time step as sandflow bench fluid: its step (5e-4 s at U_b = 0.39 m/s in a channel
+# 0.156 m long) advances the flow by the same fraction of a pass through the domain as DT does
+# here (U_b = 0.1335 in a channel 4 long): DT U_b / L_x equal, hence the same streamwise
+# Courant number on the same NX.
+DT=${DT:-$(echo "5e-4 * 0.39 / 0.156 * 4 / 0.1335" | bc -l)}
 CORES=${CORES:-"1 2"}
 ENGINES=${ENGINES:-"openfoam sandflow"}
 FUNCTION_OBJECTS=${FUNCTION_OBJECTS:-0}
@@ -153,9 +157,10 @@ run_one() {  # engine cores rep
         return 1
       fi
       steps=$((n - 1))
-      printf '  %-8s cores=%d rep=%d  %d steps: cpu %7.2f s (%.4g cell-steps/s), wall %7.2f s (%.4g), p iterations/step %s, Co max %s  (other load %s cpu-s)\n' \
+      printf '  %-8s cores=%d rep=%d  %d steps: cpu %7.2f s (%.4g cell-steps/s), wall %7.2f s (%.4g),' \
         "$engine" "$np" "$rep" "$steps" "$loop" "$(echo "$cells * $steps / $loop" | bc -l)" \
-        "$wall_loop" "$(echo "$cells * $steps / $wall_loop" | bc -l)" "$pit" "$co" "$OTHER_CPU_S" ;;
+        "$wall_loop" "$(echo "$cells * $steps / $wall_loop" | bc -l)"
+      printf ' p iterations/step %s, Co max %s  (other load %s cpu-s)\n' "$pit" "$co" "$OTHER_CPU_S" ;;
     sandflow)
       [ $SANDFLOW_OK = 1 ] || return 0
       OMP_NUM_THREADS=$np timed "$pre" "$SANDFLOW" bench fluid --mesh "$MESH" --steps "$NSTEP" \

@@ -72,5 +72,8 @@ record() {
 }
 
 machine_note() {
-  echo "# $(date -u +%Y-%m-%dT%H:%M:%SZ) $(uname -n), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+  local cpu
+  cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')
+  echo "# $(date -u +%Y-%m-%dT%H:%M:%SZ) $(uname -n), $cpu, $(nproc) cores," \
+    "load average $(cut -d' ' -f1-3 /proc/loadavg)"
 }
