@@ -1,0 +1,53 @@
+#pragma once
+// Direct solver for (c0 + cx Dxx + cy Dyy + cz Dzz) x = f on cell centres, Dxx etc. the
+// second-order discrete operators of the staggered grid: periodic in x and z, zero normal flux at
+// the y walls (or periodic in y). FFTs in x and z diagonalise the operator; what remains is one
+// tridiagonal system in y per wavenumber pair, factorised once (the approach of CaNS). Exact to
+// round-off. The pressure Poisson equation is c0 = 0, c = 1; an implicit diffusion step
+// (I - dt D Laplacian) is c0 = 1, c = -dt D (direction-wise D allowed), which is what the
+// particle-to-fluid averaging needs. A variable-coefficient operator can use solve() as its
+// preconditioner.
+//
+// FFTW plans are made once with FFTW_ESTIMATE: the plan, and hence the round-off, is then the
+// same in every process, which keeps restarts bit for bit (FFTW_MEASURE may choose differently).
+#include <complex>
+#include <vector>
+
+#include "field/field.hpp"
+#include "grid/grid.hpp"
+
+namespace sandflow::fluid {
+
+struct HelmholtzCoeffs {
+  real c0 = 0, cx = 1, cy = 1, cz = 1;
+};
+
+class SpectralSolver {
+ public:
+  SpectralSolver(const grid::Grid& g, HelmholtzCoeffs c);
+  ~SpectralSolver();
+  SpectralSolver(const SpectralSolver&) = delete;
+  SpectralSolver& operator=(const SpectralSolver&) = delete;
+
+  /// Interior of `f`: right-hand side in, solution out (ghosts untouched). For c0 = 0 the
+  /// singular mean mode is fixed by x = 0 in the first cell row of the mean profile; the
+  /// right-hand side must then have zero volume integral (it does for a divergence).
+  void solve(field::Field& f);
+  /// out = operator applied to x (x's ghosts filled: zero-gradient or periodic in y).
+  void apply(const field::Field& x, field::Field& out) const;
+
+ private:
+  const grid::Grid& g_;
+  HelmholtzCoeffs c_;
+  int nh_;                // nx/2 + 1 complex modes in x
+  real* buf_ = nullptr;   // real values, walls: [j][k][i]; periodic: [k][j][i]
+  std::complex<real>* spec_ = nullptr;
+  void* plan_f_ = nullptr;
+  void* plan_b_ = nullptr;
+  // Walls: Thomas factors per (j, mode): inverse pivots and modified upper diagonal.
+  std::vector<real> a_, inv_, cp_;
+  // Periodic: inverse eigenvalues per mode.
+  std::vector<real> inv_eig_;
+};
+
+}  // namespace sandflow::fluid

@@ -1,0 +1,105 @@
+// The FFT + tridiagonal direct solver: exact inverse of the discrete operator (round-off), and
+// second-order convergence to a smooth manufactured solution on a stretched grid.
+#include "fluid/spectral_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "fluid/boundary.hpp"
+
+using namespace sandflow;
+using field::Field;
+using field::Loc;
+
+namespace {
+
+real mean(const Field& f, const grid::Grid& g) {
+  real s = 0, vol = 0;
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        s += f(i, j, k) * g.dyf(j);
+        vol += g.dyf(j);
+      }
+  return s / vol;
+}
+
+// Random x -> apply operator -> solve -> compare with x (up to a constant for Poisson).
+real roundtrip_error(const grid::Grid& g, fluid::HelmholtzCoeffs c) {
+  fluid::Walls walls{g.periodic_y ? fluid::Wall::periodic : fluid::Wall::no_slip,
+                     g.periodic_y ? fluid::Wall::periodic : fluid::Wall::no_slip};
+  Field x(g.nx, g.ny, g.nz, Loc::cell), b(g.nx, g.ny, g.nz, Loc::cell);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<real> U(-1, 1);
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) x(i, j, k) = U(rng);
+  fluid::fill_scalar_halo(x, walls, false);
+  fluid::SpectralSolver s(g, c);
+  s.apply(x, b);
+  s.solve(b);
+  const real shift = (c.c0 == 0) ? mean(b, g) - mean(x, g) : 0.0;
+  real err = 0;
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) err = std::max(err, std::abs(b(i, j, k) - shift - x(i, j, k)));
+  return err;
+}
+
+}  // namespace
+
+// A direct solver inverts its operator to round-off: with O(1) data and condition numbers of
+// order (L/h)^2 ~ 1e4 the error stays below 1e-10 (observed ~1e-13).
+TEST(SpectralSolver, InvertsPoissonOperatorToRoundOff) {
+  grid::Grid g(24, 20, 12, 2.0, 1.0, 1.5, grid::Stretch::tanh_bottom, 2.0);
+  EXPECT_LT(roundtrip_error(g, {0, 1, 1, 1}), 1e-10);
+}
+
+TEST(SpectralSolver, InvertsHelmholtzOperatorToRoundOff) {
+  grid::Grid g(16, 18, 10, 1.0, 1.0, 1.0, grid::Stretch::tanh_both, 1.5);
+  EXPECT_LT(roundtrip_error(g, {1.0, -0.01, -0.002, -0.01}), 1e-12);
+}
+
+TEST(SpectralSolver, InvertsPeriodicBoxOperatorToRoundOff) {
+  grid::Grid g(16, 12, 8, 1.0, 1.0, 1.0, grid::Stretch::uniform, 0.0, true);
+  EXPECT_LT(roundtrip_error(g, {0, 1, 1, 1}), 1e-10);
+  EXPECT_LT(roundtrip_error(g, {1, -0.01, -0.01, -0.01}), 1e-12);
+}
+
+// Manufactured solution p = cos(2 pi x/lx) cos(2 pi z/lz) cos(pi y/ly) + cos(2 pi y/ly) (zero
+// wall-normal gradient at both walls, a non-zero mean profile) on a tanh-stretched grid. The
+// discrete solution converges at second order: observed order in [1.9, 2.1] over two
+// refinements (max-norm errors after removing the free constant).
+TEST(SpectralSolver, PoissonSecondOrderOnStretchedGrid) {
+  const real lx = 2, ly = 1, lz = 1;
+  const real ax = 2 * pi / lx, ay = pi / ly, az = 2 * pi / lz;
+  std::vector<real> errs;
+  for (int n : {16, 32, 64}) {
+    grid::Grid g(n, n, n / 2, lx, ly, lz, grid::Stretch::tanh_bottom, 1.5);
+    Field f(g.nx, g.ny, g.nz, Loc::cell), ex(g.nx, g.ny, g.nz, Loc::cell);
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          const real x = g.xc(i), y = g.yc(j), z = g.zc(k);
+          const real c3 = std::cos(ax * x) * std::cos(ay * y) * std::cos(az * z);
+          ex(i, j, k) = c3 + std::cos(2 * ay * y);
+          f(i, j, k) = -(ax * ax + ay * ay + az * az) * c3 - 4 * ay * ay * std::cos(2 * ay * y);
+        }
+    fluid::SpectralSolver s(g, {0, 1, 1, 1});
+    s.solve(f);
+    const real shift = mean(f, g) - mean(ex, g);
+    real err = 0;
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i)
+          err = std::max(err, std::abs(f(i, j, k) - shift - ex(i, j, k)));
+    errs.push_back(err);
+  }
+  for (std::size_t r = 1; r < errs.size(); ++r) {
+    const real order = std::log2(errs[r - 1] / errs[r]);
+    EXPECT_GE(order, 1.9) << "errors " << errs[r - 1] << " -> " << errs[r];
+    EXPECT_LE(order, 2.1) << "errors " << errs[r - 1] << " -> " << errs[r];
+  }
+}
