@@ -21,7 +21,7 @@ class Field {
         v_(static_cast<std::size_t>(nx + 2) * (ny + 2) * (nz + 2), 0.0) {}
 
   real& operator()(int i, int j, int k) { return v_[index(i, j, k)]; }
-  real operator()(int i, int j, int k) const { return v_[index(i, j, k)]; }
+  const real& operator()(int i, int j, int k) const { return v_[index(i, j, k)]; }
   std::size_t index(int i, int j, int k) const {
     return static_cast<std::size_t>((i + 1) + sy_ * (j + 1) + sz_ * (k + 1));
   }

@@ -58,11 +58,11 @@ Grid::Grid(int nx_, int ny_, int nz_, real lx_, real ly_, real lz_, Stretch law,
   dyci_.resize(dyc_.size());
   for (std::size_t j = 0; j < dyf_.size(); ++j) dyfi_[j] = 1 / dyf_[j];
   for (std::size_t j = 0; j < dyc_.size(); ++j) dyci_[j] = 1 / dyc_[j];
+  delta_.resize(ny);
+  for (int j = 0; j < ny; ++j) delta_[j] = std::cbrt(dx * dyf(j) * dz);
 }
 
 real Grid::dy_min() const { return *std::min_element(dyf_.begin() + 1, dyf_.end() - 1); }
-
-real Grid::delta(int j) const { return std::cbrt(dx * dyf(j) * dz); }
 
 std::vector<real> Grid::x_faces() const {
   std::vector<real> v(nx + 1);

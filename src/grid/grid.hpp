@@ -45,13 +45,13 @@ class Grid {
   real dy_min() const;
   long cells() const { return static_cast<long>(nx) * ny * nz; }
   /// Filter width (cell volume)^(1/3) of row j.
-  real delta(int j) const;
+  real delta(int j) const { return delta_[j]; }
   std::vector<real> x_faces() const;
   std::vector<real> y_faces() const { return yf_; }
   std::vector<real> z_faces() const;
 
  private:
-  std::vector<real> yf_, yc_, dyf_, dyfi_, dyc_, dyci_;
+  std::vector<real> yf_, yc_, dyf_, dyfi_, dyc_, dyci_, delta_;
 };
 
 }  // namespace sandflow::grid

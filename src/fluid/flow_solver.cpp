@@ -1,0 +1,278 @@
+#include "fluid/flow_solver.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/error.hpp"
+#include "fluid/momentum.hpp"
+
+namespace sandflow::fluid {
+
+using field::Field;
+using field::Loc;
+
+FlowSolver::FlowSolver(const grid::Grid& g, FlowParams prm)
+    : u(g.nx, g.ny, g.nz, Loc::face_x), v(g.nx, g.ny, g.nz, Loc::face_y),
+      w(g.nx, g.ny, g.nz, Loc::face_z), p(g.nx, g.ny, g.nz, Loc::cell),
+      k(g.nx, g.ny, g.nz, Loc::cell), nut(g.nx, g.ny, g.nz, Loc::cell),
+      fx(g.nx, g.ny, g.nz, Loc::face_x), fy(g.nx, g.ny, g.nz, Loc::face_y),
+      fz(g.nx, g.ny, g.nz, Loc::face_z), div_src(g.nx, g.ny, g.nz, Loc::cell), g_(g), p_(prm),
+      us_(g.nx, g.ny, g.nz, Loc::face_x), vs_(g.nx, g.ny, g.nz, Loc::face_y),
+      ws_(g.nx, g.ny, g.nz, Loc::face_z), eu_(g.nx, g.ny, g.nz, Loc::face_x),
+      ev_(g.nx, g.ny, g.nz, Loc::face_y), ew_(g.nx, g.ny, g.nz, Loc::face_z),
+      ek_(g.nx, g.ny, g.nz, Loc::cell), kstar_(g.nx, g.ny, g.nz, Loc::cell),
+      s2_(g.nx, g.ny, g.nz, Loc::cell), phi_(g.nx, g.ny, g.nz, Loc::cell),
+      poisson_(g, {0, 1, 1, 1}), dt_(prm.dt) {
+  if (g.periodic_y != p_.walls.periodic())
+    throw InputError("a periodic y direction needs periodic walls and a periodic grid");
+  if (p_.forcing == Forcing::pressure_gradient) f_drive_ = p_.f_fixed;
+  scratch_.reserve(static_cast<std::size_t>(g.ny) * g.nx);
+}
+
+real FlowSolver::row_mean(const Field& f, int j) const {
+  real s = 0;
+  for (int kk = 0; kk < g_.nz; ++kk)
+    for (int i = 0; i < g_.nx; ++i) s += f(i, j, kk);
+  return s / (static_cast<real>(g_.nx) * g_.nz);
+}
+
+real FlowSolver::bulk_velocity() const {
+  // Row sums in parallel, then summed in a fixed order: the same bits for any thread count.
+  std::vector<real> rows(g_.ny);
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j < g_.ny; ++j) rows[j] = row_mean(u, j) * g_.dyf(j);
+  real s = 0;
+  for (real r : rows) s += r;
+  return s / g_.ly;
+}
+
+real FlowSolver::max_divergence() const {
+  real m = 0;
+#pragma omp parallel for schedule(static) reduction(max : m)
+  for (int kk = 0; kk < g_.nz; ++kk)
+    for (int j = 0; j < g_.ny; ++j)
+      for (int i = 0; i < g_.nx; ++i) {
+        const real d = (u(i, j, kk) - u(i - 1, j, kk)) * g_.dxi +
+                       (v(i, j, kk) - v(i, j - 1, kk)) * g_.dyfi(j) +
+                       (w(i, j, kk) - w(i, j, kk - 1)) * g_.dzi;
+        m = std::max(m, std::abs(d));
+      }
+  return m;
+}
+
+real FlowSolver::max_velocity() const {
+  real m = 0;
+#pragma omp parallel for schedule(static) reduction(max : m)
+  for (int kk = 0; kk < g_.nz; ++kk)
+    for (int j = 0; j < g_.ny; ++j)
+      for (int i = 0; i < g_.nx; ++i)
+        m = std::max({m, std::abs(u(i, j, kk)), std::abs(v(i, j, kk)), std::abs(w(i, j, kk))});
+  return m;
+}
+
+real FlowSolver::cfl_number(real dt) const {
+  real m = 0;
+  bool bad = false;
+#pragma omp parallel for schedule(static) reduction(max : m) reduction(|| : bad)
+  for (int kk = 0; kk < g_.nz; ++kk)
+    for (int j = 0; j < g_.ny; ++j) {
+      const real dyi = g_.dyfi(j);
+      for (int i = 0; i < g_.nx; ++i) {
+        const real c = std::abs(u(i, j, kk)) * g_.dxi + std::abs(v(i, j, kk)) * dyi +
+                       std::abs(w(i, j, kk)) * g_.dzi;
+        bad = bad || !std::isfinite(c);
+        m = std::max(m, c);
+      }
+    }
+  return bad ? std::numeric_limits<real>::quiet_NaN() : m * dt;
+}
+
+real FlowSolver::diffusion_number(real dt) const {
+  real m = 0;
+#pragma omp parallel for schedule(static) reduction(max : m)
+  for (int kk = 0; kk < g_.nz; ++kk)
+    for (int j = 0; j < g_.ny; ++j)
+      for (int i = 0; i < g_.nx; ++i) m = std::max(m, nut(i, j, kk));
+  real inv2 = g_.dxi * g_.dxi + g_.dzi * g_.dzi;
+  if (g_.periodic_y) inv2 += 1 / (g_.dy_min() * g_.dy_min());
+  return dt * (p_.nu + 2 * m) * inv2;
+}
+
+real FlowSolver::wall_shear_bottom() const {
+  if (p_.walls.bottom != Wall::no_slip) return 0;
+  return p_.nu * 2 * row_mean(u, 0) * g_.dyfi(0);  // wall on the face, u(0) half a cell away
+}
+
+real FlowSolver::wall_shear_top() const {
+  if (p_.walls.top != Wall::no_slip) return 0;
+  return p_.nu * 2 * row_mean(u, g_.ny - 1) * g_.dyfi(g_.ny - 1);
+}
+
+void FlowSolver::update_viscosity() {
+  switch (p_.sgs.model) {
+    case SgsModel::none: return;  // nut stays zero
+    case SgsModel::k_equation: k_equation_viscosity(g_, p_.sgs, k, nut); break;
+    case SgsModel::smagorinsky:
+      smagorinsky_viscosity(g_, p_.sgs, p_.nu, p_.walls, std::sqrt(std::abs(wall_shear_bottom())),
+                            std::sqrt(std::abs(wall_shear_top())), s2_, nut);
+      break;
+  }
+  fill_scalar_halo(nut, p_.walls, true);
+}
+
+void FlowSolver::choose_dt() {
+  if (p_.adapt_dt) {
+    const real c1 = cfl_number(1.0), d1 = diffusion_number(1.0);
+    if (!std::isfinite(c1))
+      throw RunError(fmt::format("fluid: non-finite velocity at step {} (t = {:.6g} s)", steps_, time_));
+    real dt = p_.dt;
+    if (c1 > 0) dt = std::min(dt, p_.cfl / c1);
+    dt = std::min(dt, 0.8 * diffusion_number_max / d1);
+    dt_ = dt;
+  }
+  const real c = cfl_number(dt_), d = diffusion_number(dt_);
+  if (!std::isfinite(c))
+    throw RunError(fmt::format("fluid: non-finite velocity at step {} (t = {:.6g} s)", steps_, time_));
+  if (c > p_.cfl_max)
+    throw RunError(fmt::format("fluid: CFL number {:.3g} exceeds cfl_max = {:.3g} at step {} "
+                               "(t = {:.6g} s, dt = {:.3g} s)", c, p_.cfl_max, steps_, time_, dt_));
+  if (d > diffusion_number_max)
+    throw RunError(fmt::format("fluid: diffusion number {:.3g} exceeds {:.3g} at step {} "
+                               "(dt = {:.3g} s)", d, diffusion_number_max, steps_, dt_));
+}
+
+void FlowSolver::project_initial() {
+  fill_velocity_halo(u, v, w, p_.walls);
+  const int nx = g_.nx, ny = g_.ny, nz = g_.nz;
+#pragma omp parallel for schedule(static)
+  for (int kk = 0; kk < nz; ++kk)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        phi_(i, j, kk) = (u(i, j, kk) - u(i - 1, j, kk)) * g_.dxi +
+                         (v(i, j, kk) - v(i, j - 1, kk)) * g_.dyfi(j) +
+                         (w(i, j, kk) - w(i, j, kk - 1)) * g_.dzi;
+  poisson_.solve(phi_);
+  fill_scalar_halo(phi_, p_.walls, false);
+  const int nyv = g_.periodic_y ? ny : ny - 1;
+#pragma omp parallel for schedule(static)
+  for (int kk = 0; kk < nz; ++kk)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        u(i, j, kk) -= (phi_(i + 1, j, kk) - phi_(i, j, kk)) * g_.dxi;
+        w(i, j, kk) -= (phi_(i, j, kk + 1) - phi_(i, j, kk)) * g_.dzi;
+        if (j < nyv) v(i, j, kk) -= (phi_(i, j + 1, kk) - phi_(i, j, kk)) * g_.dyci(j);
+      }
+  fill_velocity_halo(u, v, w, p_.walls);
+}
+
+void FlowSolver::step() {
+  const int nx = g_.nx, ny = g_.ny, nz = g_.nz;
+  // 1. time step
+  choose_dt();
+  const real dt = dt_;
+  const real r = history_ ? dt / dt_old_ : 0.0;
+  const real a1 = 1 + 0.5 * r, a0 = 0.5 * r;  // AB2 (Euler on the first step)
+  // 2. subgrid model
+  if (p_.sgs.model != SgsModel::none) strain_rate_squared(g_, u, v, w, s2_);
+  update_viscosity();
+  if (p_.sgs.model == SgsModel::k_equation) {
+    k_equation_step(g_, p_.sgs, p_.nu, p_.walls, u, v, w, s2_, nut, dt, a1, a0, k, ek_, kstar_,
+                    scratch_);
+    fill_scalar_halo(k, p_.walls, true);
+  }
+  // 3. momentum predictor
+  const bool implicit_y = !g_.periodic_y;
+  const real f_in = p_.forcing == Forcing::pressure_gradient ? p_.f_fixed : f_drive_;
+  momentum_predictor(g_, p_.nu, u, v, w, p, nut, fx, fy, fz, eu_, ev_, ew_, us_, vs_, ws_,
+                     {dt, a1, a0, implicit_y, f_in});
+  if (implicit_y) implicit_diffusion_y(g_, p_.nu, nut, p_.walls, 0.5 * dt, us_, vs_, ws_, scratch_);
+  fill_velocity_halo(us_, vs_, ws_, p_.walls);
+  // 4. projection
+  const real dti = 1 / dt;
+#pragma omp parallel for schedule(static)
+  for (int kk = 0; kk < nz; ++kk)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        phi_(i, j, kk) = ((us_(i, j, kk) - us_(i - 1, j, kk)) * g_.dxi +
+                          (vs_(i, j, kk) - vs_(i, j - 1, kk)) * g_.dyfi(j) +
+                          (ws_(i, j, kk) - ws_(i, j, kk - 1)) * g_.dzi + div_src(i, j, kk)) * dti;
+  poisson_.solve(phi_);
+  fill_scalar_halo(phi_, p_.walls, false);
+  const int nyv = g_.periodic_y ? ny : ny - 1;
+#pragma omp parallel for schedule(static)
+  for (int kk = 0; kk < nz; ++kk)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        u(i, j, kk) = us_(i, j, kk) - dt * (phi_(i + 1, j, kk) - phi_(i, j, kk)) * g_.dxi;
+        w(i, j, kk) = ws_(i, j, kk) - dt * (phi_(i, j, kk + 1) - phi_(i, j, kk)) * g_.dzi;
+        if (j < nyv)
+          v(i, j, kk) = vs_(i, j, kk) - dt * (phi_(i, j + 1, kk) - phi_(i, j, kk)) * g_.dyci(j);
+        p(i, j, kk) += phi_(i, j, kk);
+      }
+  // 5. constant discharge
+  f_drive_ = f_in;
+  if (p_.forcing == Forcing::bulk_velocity) {
+    const real du = p_.u_bulk - bulk_velocity();
+#pragma omp parallel for schedule(static)
+    for (int kk = 0; kk < nz; ++kk)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) u(i, j, kk) += du;
+    f_drive_ = f_in + du * dti;
+  }
+  fill_velocity_halo(u, v, w, p_.walls);
+  fill_scalar_halo(p, p_.walls, false);
+  dt_old_ = dt;
+  history_ = true;
+  time_ += dt;
+  ++steps_;
+  if (!std::isfinite(bulk_velocity()) || !std::isfinite(f_drive_))
+    throw RunError(fmt::format("fluid: non-finite velocity after step {} (t = {:.6g} s)", steps_, time_));
+}
+
+void FlowSolver::save(io::CheckpointWriter& wr, const std::string& pre) const {
+  wr.put(pre + "u", u.values());
+  wr.put(pre + "v", v.values());
+  wr.put(pre + "w", w.values());
+  wr.put(pre + "p", p.values());
+  wr.put(pre + "k", k.values());
+  wr.put(pre + "eu", eu_.values());
+  wr.put(pre + "ev", ev_.values());
+  wr.put(pre + "ew", ew_.values());
+  wr.put(pre + "ek", ek_.values());
+  wr.put(pre + "time", time_);
+  wr.put(pre + "steps", steps_);
+  wr.put(pre + "dt", dt_);
+  wr.put(pre + "dt_old", dt_old_);
+  wr.put(pre + "f_drive", f_drive_);
+  wr.put(pre + "history", static_cast<int>(history_));
+}
+
+void FlowSolver::load(const io::CheckpointReader& rd, const std::string& pre) {
+  auto get = [&](const std::string& name, Field& f) {
+    auto vals = rd.get_vector<real>(pre + name);
+    if (vals.size() != f.values().size())
+      throw InputError(fmt::format("checkpoint {}: field '{}' has {} values, this grid needs {}",
+                                   rd.path().string(), name, vals.size(), f.values().size()));
+    f.values() = std::move(vals);
+  };
+  get("u", u);
+  get("v", v);
+  get("w", w);
+  get("p", p);
+  get("k", k);
+  get("eu", eu_);
+  get("ev", ev_);
+  get("ew", ew_);
+  get("ek", ek_);
+  time_ = rd.get<real>(pre + "time");
+  steps_ = rd.get<long>(pre + "steps");
+  dt_ = rd.get<real>(pre + "dt");
+  dt_old_ = rd.get<real>(pre + "dt_old");
+  f_drive_ = rd.get<real>(pre + "f_drive");
+  history_ = rd.get<int>(pre + "history") != 0;
+}
+
+}  // namespace sandflow::fluid

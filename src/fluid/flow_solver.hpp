@@ -1,0 +1,101 @@
+#pragma once
+// The incompressible (volume-filtered) Navier-Stokes stepper on the staggered channel grid, one
+// fractional step per call (the order of CaNS):
+//   1. time step from CFL and diffusion numbers (adapted, or checked: RunError when blown)
+//   2. subgrid viscosity nu_t (and the k-equation step)
+//   3. momentum predictor: AB2 explicit terms, Crank-Nicolson wall-normal diffusion
+//   4. projection: D G phi = (div U* + div(eps_s U_s)) / dt by the FFT-tridiagonal solver,
+//      U = U* - dt G phi, p += phi (incremental pressure correction)
+//   5. constant discharge: a uniform streamwise correction returns U_b to its target; the
+//      driving acceleration of the step (= -dP/dx / rho) is kept for diagnostics.
+// Coupling inputs (zero here; the grain coupling fills them): body force per unit mass on the
+// faces (fx, fy, fz) and the divergence source div(eps_s U_s) at cell centres. The fluid volume
+// fraction is 1 throughout: a variable eps_f needs the variable-coefficient projection, for which
+// the spectral solver is the intended preconditioner.
+#include <limits>
+
+#include "field/field.hpp"
+#include "fluid/boundary.hpp"
+#include "fluid/implicit_y.hpp"
+#include "fluid/sgs.hpp"
+#include "fluid/spectral_solver.hpp"
+#include "grid/grid.hpp"
+#include "io/checkpoint.hpp"
+
+namespace sandflow::fluid {
+
+enum class Forcing { bulk_velocity, pressure_gradient };
+
+struct FlowParams {
+  real nu = 1e-6;  // kinematic viscosity [m^2/s]
+  Walls walls;
+  SgsParams sgs;
+  Forcing forcing = Forcing::bulk_velocity;
+  real u_bulk = 0;   // target bulk velocity [m/s] (bulk_velocity forcing)
+  real f_fixed = 0;  // fixed driving acceleration -dP/dx / rho [m/s^2] (pressure_gradient)
+  real dt = 1e-3;    // fixed step, or the largest step when adapting [s]
+  bool adapt_dt = false;
+  real cfl = 0.5;      // target CFL number when adapting
+  real cfl_max = 1.0;  // a larger CFL number (or diffusion number) is a blown run
+};
+
+/// Explicit wall-parallel diffusion stays stable (AB2) below this diffusion number
+/// dt (nu + 2 nu_t) (1/dx^2 + 1/dz^2) (+ 1/dy^2 in periodic boxes).
+inline constexpr real diffusion_number_max = 0.25;
+
+class FlowSolver {
+ public:
+  FlowSolver(const grid::Grid& g, FlowParams p);
+
+  const grid::Grid& grid() const { return g_; }
+  const FlowParams& params() const { return p_; }
+
+  // State: velocity on the faces, kinematic pressure p/rho, subgrid k and viscosity at centres.
+  field::Field u, v, w, p, k, nut;
+  // Coupling inputs.
+  field::Field fx, fy, fz, div_src;
+
+  /// Makes (u, v, w) discretely divergence-free (initial conditions); fills the ghosts.
+  void project_initial();
+  /// One fractional step (see above). Throws RunError on a non-finite field or blown CFL.
+  void step();
+
+  real time() const { return time_; }
+  long steps() const { return steps_; }
+  /// The step the next call of step() takes (fixed dt, or the adapted one once stepping).
+  real dt() const { return dt_; }
+  /// Sets the next step (fixed-step runs; the outer loop of a coupled run).
+  void set_dt(real dt) { dt_ = dt; }
+  /// Driving acceleration -dP/dx / rho applied in the last step [m/s^2].
+  real driving() const { return f_drive_; }
+  real bulk_velocity() const;
+  /// Largest |div U| over the cells [1/s].
+  real max_divergence() const;
+  real max_velocity() const;
+  /// Convective CFL number and diffusion number of a step dt with the present fields.
+  real cfl_number(real dt) const;
+  real diffusion_number(real dt) const;
+  /// Plane-averaged wall shear stress / rho at the bottom and top walls [m^2/s^2] (0 where the
+  /// wall is not no-slip).
+  real wall_shear_bottom() const;
+  real wall_shear_top() const;
+
+  void save(io::CheckpointWriter& w, const std::string& prefix) const;
+  void load(const io::CheckpointReader& r, const std::string& prefix);
+
+ private:
+  void update_viscosity();
+  void choose_dt();
+  real row_mean(const field::Field& f, int j) const;
+
+  const grid::Grid& g_;
+  FlowParams p_;
+  field::Field us_, vs_, ws_, eu_, ev_, ew_, ek_, kstar_, s2_, phi_;
+  SpectralSolver poisson_;
+  ColumnScratch scratch_;
+  real time_ = 0, dt_, dt_old_ = 0, f_drive_ = 0;
+  long steps_ = 0;
+  bool history_ = false;  // AB2 history present (false before the first step)
+};
+
+}  // namespace sandflow::fluid

@@ -1,0 +1,62 @@
+#pragma once
+// Subgrid-scale closures: an eddy viscosity nu_t at cell centres, nu_t = 0 for "none" (DNS,
+// laminar). The model is chosen once from the config; each kernel is a flat loop specialised
+// for its model (no per-cell dispatch).
+//  - k_equation (Yoshizawa 1985; the paper's model, OpenFOAM kEqn constants): transport of the
+//    subgrid kinetic energy k,  dk/dt + div(U k) = div((nu + nu_t) grad k) + P - eps, with
+//    P = 2 nu_t S:S, eps = C_e k^1.5 / Delta, nu_t = C_k sqrt(k) Delta, Delta = (dx dy dz)^(1/3).
+//  - smagorinsky: nu_t = (C_s D Delta)^2 sqrt(2 S:S), D = 1 - exp(-y+/A+) (van Driest damping,
+//    y+ from the plane-averaged wall shear of the nearest no-slip wall).
+#include <cmath>
+
+#include "field/field.hpp"
+#include "fluid/boundary.hpp"
+#include "fluid/implicit_y.hpp"
+#include "grid/grid.hpp"
+
+namespace sandflow::fluid {
+
+enum class SgsModel { none, smagorinsky, k_equation };
+
+struct SgsParams {
+  SgsModel model = SgsModel::k_equation;
+  real ck = 0.094, ce = 1.048;  // one-equation model (OpenFOAM kEqn defaults)
+  real cs = 0.1, a_plus = 26;   // Smagorinsky constant, van Driest damping length
+};
+
+inline real k_equation_nut(real k, real delta, real ck) { return ck * std::sqrt(k) * delta; }
+inline real sgs_production(real nut, real s2) { return 2 * nut * s2; }
+inline real k_equation_dissipation(real k, real delta, real ce) {
+  return ce * k * std::sqrt(k) / delta;
+}
+inline real van_driest(real yplus, real a_plus) { return 1 - std::exp(-yplus / a_plus); }
+inline real smagorinsky_nut(real s2, real delta, real cs, real damping) {
+  const real l = cs * damping * delta;
+  return l * l * std::sqrt(2 * s2);
+}
+
+/// s2 = S_ij S_ij at cell centres (off-diagonal parts: squares averaged from the four edges).
+/// Velocity ghosts must be filled.
+void strain_rate_squared(const grid::Grid& g, const field::Field& u, const field::Field& v,
+                         const field::Field& w, field::Field& s2);
+
+/// nu_t from k (k_equation).
+void k_equation_viscosity(const grid::Grid& g, const SgsParams& p, const field::Field& k,
+                          field::Field& nut);
+
+/// nu_t from the strain rate with van Driest damping; u_tau of each wall from its mean shear.
+void smagorinsky_viscosity(const grid::Grid& g, const SgsParams& p, real nu, const Walls& walls,
+                           real utau_bottom, real utau_top, const field::Field& s2,
+                           field::Field& nut);
+
+/// One step of the k equation: convection and x/z diffusion AB2 (history in ek), production
+/// explicit, dissipation linearised (C_e sqrt(k^n)/Delta k^{n+1}) and wall-normal diffusion
+/// backward-Euler implicit; k is clipped at zero afterwards (central convection can undershoot).
+/// k holds k^n on entry (ghosts filled) and k^{n+1} on exit; kstar is scratch.
+void k_equation_step(const grid::Grid& g, const SgsParams& p, real nu, const Walls& walls,
+                     const field::Field& u, const field::Field& v, const field::Field& w,
+                     const field::Field& s2, const field::Field& nut, real dt, real a1, real a0,
+                     field::Field& k, field::Field& ek, field::Field& kstar,
+                     ColumnScratch& scratch);
+
+}  // namespace sandflow::fluid

@@ -1,0 +1,167 @@
+// Laminar verification of the momentum equation, projection and forcing: closed-channel
+// Poiseuille and open-channel (free-slip top) half-Poiseuille flow on stretched grids, the
+// constant-discharge controller, and the Taylor-Green vortex in a periodic box.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "fluid/flow_solver.hpp"
+
+using namespace sandflow;
+using fluid::FlowParams;
+using fluid::FlowSolver;
+using fluid::Wall;
+
+namespace {
+
+// Drives a unidirectional laminar flow to its discrete steady state. Crank-Nicolson damps a
+// mode of decay rate lambda best when dt ~ 2/lambda, so the step sweeps geometrically from the
+// stiffest wall-normal mode to the slowest one, three times over; the test then checks that
+// the state is steady (a last step changes it by < 1e-10 relative).
+void drive_to_steady_state(FlowSolver& s, real lambda_min, real lambda_max,
+                           const std::function<void()>& after_step = [] {}) {
+  for (int sweep = 0; sweep < 4; ++sweep)
+    for (real dt = 0.5 / lambda_max; dt < 8 / lambda_min; dt *= 1.15) {
+      s.set_dt(dt);
+      s.step();
+      after_step();
+    }
+  std::vector<real> before = s.u.values();
+  s.set_dt(2 / lambda_min);
+  s.step();
+  real change = 0, scale = 0;
+  for (std::size_t n = 0; n < before.size(); ++n) {
+    change = std::max(change, std::abs(s.u.values()[n] - before[n]));
+    scale = std::max(scale, std::abs(before[n]));
+  }
+  ASSERT_LT(change, 1e-10 * scale) << "not steady";
+}
+
+FlowParams laminar(Wall top, fluid::Forcing forcing) {
+  FlowParams p;
+  p.nu = 1e-3;
+  p.walls = {Wall::no_slip, top};
+  p.sgs.model = fluid::SgsModel::none;
+  p.forcing = forcing;
+  p.cfl_max = 1e9;  // the sweep uses huge steps on purpose; nothing moves across the grid
+  return p;
+}
+
+// Max-norm error of the steady profile against u_exact(y), relative to max |u_exact|.
+real steady_profile_error(int ny, Wall top, grid::Stretch law, real beta,
+                          const std::function<real(real)>& exact, real f) {
+  const real h = 1.0;
+  grid::Grid g(2, ny, 2, 1e3, h, 1e3, law, beta);
+  auto prm = laminar(top, fluid::Forcing::pressure_gradient);
+  prm.f_fixed = f;
+  FlowSolver s(g, prm);
+  const real lmin = prm.nu * pi * pi / (4 * h * h), lmax = 4 * prm.nu / std::pow(g.dy_min(), 2);
+  drive_to_steady_state(s, lmin, lmax);
+  real err = 0, scale = 0;
+  for (int j = 0; j < ny; ++j) {
+    err = std::max(err, std::abs(s.u(0, j, 0) - exact(g.yc(j))));
+    scale = std::max(scale, std::abs(exact(g.yc(j))));
+  }
+  return err / scale;
+}
+
+void expect_second_order(const std::vector<real>& e) {
+  for (std::size_t r = 1; r < e.size(); ++r) {
+    const real order = std::log2(e[r - 1] / e[r]);
+    EXPECT_GE(order, 1.9) << e[r - 1] << " -> " << e[r];
+    EXPECT_LE(order, 2.1) << e[r - 1] << " -> " << e[r];
+  }
+}
+
+}  // namespace
+
+// u = f/(2 nu) y (H - y) between two no-slip walls, grid refined at both walls.
+TEST(Laminar, PoiseuilleSecondOrderOnStretchedGrid) {
+  const real f = 2e-3, nu = 1e-3, h = 1;
+  auto exact = [&](real y) { return f / (2 * nu) * y * (h - y); };
+  std::vector<real> e;
+  for (int ny : {16, 32, 64})
+    e.push_back(steady_profile_error(ny, Wall::no_slip, grid::Stretch::tanh_both, 2.0, exact, f));
+  // Observed 1.6e-2, 4.2e-3, 1.05e-3: the coarse central cells of the two-sided stretching.
+  EXPECT_LT(e.back(), 1.5e-3);
+  expect_second_order(e);
+}
+
+// u = f/nu (H y - y^2/2): no-slip bottom, free-slip top, grid refined towards the bottom.
+TEST(Laminar, OpenChannelHalfPoiseuilleSecondOrderOnStretchedGrid) {
+  const real f = 2e-3, nu = 1e-3, h = 1;
+  auto exact = [&](real y) { return f / nu * (h * y - 0.5 * y * y); };
+  std::vector<real> e;
+  for (int ny : {16, 32, 64})
+    e.push_back(steady_profile_error(ny, Wall::free_slip, grid::Stretch::tanh_bottom, 2.0, exact, f));
+  EXPECT_LT(e.back(), 1e-3);  // observed 4.2e-3, 1.05e-3, 2.6e-4
+  expect_second_order(e);
+}
+
+// Constant discharge: U_b equals its target after every step (the correction is exact up to
+// round-off, bound 1e-12 relative), and the driving acceleration converges to the laminar
+// value 3 nu U_b / H^2 of the open channel (within 0.5 %: the discretisation error of the
+// profile on 32 stretched cells is ~0.1 %).
+TEST(Laminar, BulkVelocityControllerHoldsDischarge) {
+  const real ub = 0.2, h = 1;
+  grid::Grid g(2, 32, 2, 1e3, h, 1e3, grid::Stretch::tanh_bottom, 2.0);
+  auto prm = laminar(Wall::free_slip, fluid::Forcing::bulk_velocity);
+  prm.u_bulk = ub;
+  FlowSolver s(g, prm);
+  real worst = 0;
+  const real lmin = prm.nu * pi * pi / (4 * h * h), lmax = 4 * prm.nu / std::pow(g.dy_min(), 2);
+  drive_to_steady_state(s, lmin, lmax,
+                        [&] { worst = std::max(worst, std::abs(s.bulk_velocity() - ub) / ub); });
+  EXPECT_LT(worst, 1e-12);
+  const real f_exact = 3 * prm.nu * ub / (h * h);
+  EXPECT_NEAR(s.driving(), f_exact, 5e-3 * f_exact);
+  // Friction velocity from the wall shear equals the one from the driving force (u_tau^2 = f H)
+  // in the steady state, to the same 0.5 %.
+  EXPECT_NEAR(s.wall_shear_bottom(), s.driving() * h, 5e-3 * f_exact * h);
+}
+
+namespace {
+// Taylor-Green vortex u = sin x cos y, v = -cos x sin y in a periodic box of side 2 pi; the
+// kinetic energy decays as exp(-4 nu t). Returns |ln(KE(T)/KE(0)) + 4 nu T|.
+real taylor_green_error(int n) {
+  const real L = 2 * pi;
+  grid::Grid g(n, n, 1, L, L, L, grid::Stretch::uniform, 0.0, true);
+  FlowParams prm;
+  prm.nu = 0.01;
+  prm.walls = {Wall::periodic, Wall::periodic};
+  prm.sgs.model = fluid::SgsModel::none;
+  prm.forcing = fluid::Forcing::pressure_gradient;
+  prm.f_fixed = 0;
+  FlowSolver s(g, prm);
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        s.u(i, j, k) = std::sin(g.xf(i + 1)) * std::cos(g.yc(j));
+        s.v(i, j, k) = -std::cos(g.xc(i)) * std::sin(g.yf(j + 1));
+      }
+  s.project_initial();
+  auto ke = [&] {
+    real e = 0;
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) e += s.u(i, j, k) * s.u(i, j, k) + s.v(i, j, k) * s.v(i, j, k);
+    return e;
+  };
+  const real ke0 = ke(), T = 10;
+  const int steps = 20 * n;  // dt = T / steps: the time error stays far below the space error
+  s.set_dt(T / steps);
+  for (int m = 0; m < steps; ++m) s.step();
+  return std::abs(std::log(ke() / ke0) + 4 * prm.nu * s.time());
+}
+}  // namespace
+
+// The decay rate error is the spatial error of the discrete Laplacian and convection,
+// O(h^2): observed order in [1.8, 2.2] from 16 to 32 cells, and below 2 % of the decay at 32.
+TEST(Laminar, TaylorGreenDecaySecondOrderInSpace) {
+  const real e16 = taylor_green_error(16), e32 = taylor_green_error(32);
+  const real order = std::log2(e16 / e32);
+  EXPECT_GE(order, 1.8) << e16 << " -> " << e32;
+  EXPECT_LE(order, 2.2) << e16 << " -> " << e32;
+  EXPECT_LT(e32, 0.02 * 4 * 0.01 * 10);
+}
