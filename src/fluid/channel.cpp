@@ -1,0 +1,136 @@
+#include "fluid/channel.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "fluid/initial_condition.hpp"
+#include "io/field_snapshot.hpp"
+
+namespace sandflow::fluid {
+
+ChannelFlow::ChannelFlow(ChannelSpec spec) : spec_(std::move(spec)), grid_(spec_.grid.make()) {}
+
+void ChannelFlow::build() {
+  if (flow_) return;
+  flow_ = std::make_unique<FlowSolver>(grid_, spec_.flow);
+  stats_.emplace(grid_.ny);
+}
+
+void ChannelFlow::prepare() {
+  build();
+  set_initial_condition(*flow_, spec_.initial);
+}
+
+real ChannelFlow::half_height() const {
+  return spec_.flow.walls.top == Wall::no_slip ? 0.5 * grid_.ly : grid_.ly;
+}
+
+real ChannelFlow::utau_wall() const { return std::sqrt(std::abs(flow_->wall_shear_bottom())); }
+
+real ChannelFlow::utau_force() const {
+  return std::sqrt(std::abs(flow_->driving() * half_height()));
+}
+
+std::vector<std::pair<std::string, std::string>> ChannelFlow::derived() const {
+  const auto& f = spec_.flow;
+  const real h = half_height(), U = spec_.initial.velocity;
+  std::vector<std::pair<std::string, std::string>> d;
+  d.emplace_back("cells", fmt::format("{} x {} x {} = {}", grid_.nx, grid_.ny, grid_.nz, grid_.cells()));
+  d.emplace_back("dy_min, dy_max",
+                 fmt::format("{:.4g} m, {:.4g} m", grid_.dy_min(), grid_.dyf(grid_.ny / 2)));
+  if (!f.walls.periodic() && U > 0) {
+    const real re_b = 2 * U * h / f.nu;  // on the height of the equivalent closed channel
+    // Dean's correlation C_f = 0.073 Re_b^-0.25 estimates the friction velocity.
+    const real utau = U * std::sqrt(0.5 * 0.073 * std::pow(re_b, -0.25));
+    d.emplace_back("Re_b = 2 U_b h / nu", fmt::format("{:.0f}", re_b));
+    d.emplace_back("Re_tau (Dean estimate)", fmt::format("{:.0f}", utau * h / f.nu));
+    d.emplace_back("first cell centre y+ (Dean estimate)",
+                   fmt::format("{:.2f}", 0.5 * grid_.dyf(0) * utau / f.nu));
+    d.emplace_back("dx+, dz+ (Dean estimate)",
+                   fmt::format("{:.1f}, {:.1f}", grid_.dx * utau / f.nu, grid_.dz * utau / f.nu));
+    d.emplace_back("flow-through time lx / U_b", fmt::format("{:.4g} s", grid_.lx / U));
+    d.emplace_back("CFL of dt at U_b (x only)", fmt::format("{:.3g}", f.dt * U / grid_.dx));
+  }
+  return d;
+}
+
+std::vector<std::string> ChannelFlow::warnings() const {
+  std::vector<std::string> w;
+  const auto& f = spec_.flow;
+  const real U = spec_.initial.velocity;
+  if (!f.adapt_dt && U > 0 && 1.5 * f.dt * U / grid_.dx > f.cfl_max)
+    w.push_back(fmt::format("[fluid] dt = {:.3g} s gives a CFL number near {:.2f} at 1.5 U_b, "
+                            "above cfl_max = {:.2f}: the run will stop",
+                            f.dt, 1.5 * f.dt * U / grid_.dx, f.cfl_max));
+  if (f.sgs.model == SgsModel::none && !f.walls.periodic() && U * half_height() / f.nu > 3000)
+    w.push_back("[fluid] sgs = \"none\" at a turbulent Reynolds number: this is a DNS and the grid "
+                "must resolve the Kolmogorov scale");
+  return w;
+}
+
+void ChannelFlow::advance() {
+  flow_->step();
+  if (flow_->time() >= spec_.statistics.start && flow_->steps() % spec_.statistics.interval == 0)
+    stats_->sample(*flow_);
+}
+
+std::vector<std::pair<std::string, double>> ChannelFlow::diagnostics() {
+  return {{"dt", flow_->dt()},
+          {"u_bulk", flow_->bulk_velocity()},
+          {"dpdx", -spec_.rho * flow_->driving()},
+          {"u_tau_wall", utau_wall()},
+          {"u_tau_force", utau_force()},
+          {"cfl", flow_->cfl_number(flow_->dt())},
+          {"max_div", flow_->max_divergence()},
+          {"stat_samples", static_cast<double>(stats_->samples())}};
+}
+
+std::string ChannelFlow::status() {
+  return fmt::format("U_b {:.4g} m/s, u_tau {:.3g} m/s, CFL {:.2f}", flow_->bulk_velocity(),
+                     utau_wall(), flow_->cfl_number(flow_->dt()));
+}
+
+void ChannelFlow::write_snapshot(const std::filesystem::path& dir, int index) {
+  const FlowSolver& s = *flow_;
+  const int nx = grid_.nx, ny = grid_.ny, nz = grid_.nz;
+  const std::size_t n = static_cast<std::size_t>(nx) * ny * nz;
+  std::vector<real> vel(3 * n), pres(n), nut(n), k(n);
+#pragma omp parallel for schedule(static)
+  for (int kk = 0; kk < nz; ++kk)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t q = (static_cast<std::size_t>(kk) * ny + j) * nx + i;
+        vel[3 * q] = 0.5 * (s.u(i, j, kk) + s.u(i - 1, j, kk));
+        vel[3 * q + 1] = 0.5 * (s.v(i, j, kk) + s.v(i, j - 1, kk));
+        vel[3 * q + 2] = 0.5 * (s.w(i, j, kk) + s.w(i, j, kk - 1));
+        pres[q] = spec_.rho * s.p(i, j, kk);
+        nut[q] = s.nut(i, j, kk);
+        k[q] = s.k(i, j, kk);
+      }
+  io::write_field_snapshot(dir, "fluid", index, s.time(), grid_.x_faces(), grid_.y_faces(),
+                           grid_.z_faces(), nx, ny, nz,
+                           {{"velocity", 3, vel.data(), "m/s"},
+                            {"pressure", 1, pres.data(), "Pa"},
+                            {"nu_t", 1, nut.data(), "m^2/s"},
+                            {"k_sgs", 1, k.data(), "m^2/s^2"}});
+  if (stats_->samples() > 0) stats_->write_csv(dir / "fluid_profiles.csv", grid_, spec_.flow.nu);
+}
+
+void ChannelFlow::save(io::CheckpointWriter& w) const {
+  flow_->save(w, "fluid.");
+  stats_->save(w, "fluid.stats.");
+}
+
+void ChannelFlow::load(const io::CheckpointReader& r) {
+  build();
+  flow_->load(r, "fluid.");
+  stats_->load(r, "fluid.stats.");
+}
+
+std::unique_ptr<Simulation> make_channel(Config& cfg) {
+  return std::make_unique<ChannelFlow>(read_channel_spec(cfg));
+}
+
+}  // namespace sandflow::fluid

@@ -1,0 +1,157 @@
+// The channel case end to end on small grids: divergence after every projection, restart bit
+// for bit, reproducible initial conditions, config errors, blown-run detection.
+#include "fluid/channel.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/error.hpp"
+
+using namespace sandflow;
+
+namespace {
+
+const char* small_channel = R"(
+[grid]
+nx = 16
+ny = 20
+nz = 8
+lx = 0.156
+ly = 0.0165
+lz = 0.04
+stretching = "tanh_bottom"
+beta = 2.0
+[fluid]
+nu = 1.5e-6
+sgs = "k_equation"
+u_bulk = 0.39
+dt = 2e-4
+adapt_dt = true
+cfl = 0.4
+[initial]
+seed = 11
+amplitude = 0.2
+[statistics]
+start = 0
+interval = 2
+)";
+
+std::unique_ptr<fluid::ChannelFlow> make(const std::string& text,
+                                         const std::vector<std::string>& overrides = {}) {
+  Config cfg = Config::from_string(text, "test.toml", overrides);
+  auto spec = fluid::read_channel_spec(cfg);
+  cfg.finish();
+  return std::make_unique<fluid::ChannelFlow>(spec);
+}
+
+std::string input_error(const std::string& text, const std::vector<std::string>& ov) {
+  try {
+    Config cfg = Config::from_string(text, "test.toml", ov);
+    fluid::read_channel_spec(cfg);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// After each projection the discrete divergence is round-off: |div U| <= 1e-12 max|U| / dy_min
+// (double precision, ~10^3 operations per cell), for the three SGS models and both tops.
+TEST(Channel, DivergenceAtRoundOffAfterEveryProjection) {
+  for (const char* sgs : {"k_equation", "smagorinsky", "none"})
+    for (const char* top : {"free_slip", "no_slip"}) {
+      auto c = make(small_channel, {std::string("fluid.sgs=\"") + sgs + "\"",
+                                    std::string("fluid.top=\"") + top + "\""});
+      c->prepare();
+      const auto& f = c->flow();
+      const real bound = 1e-12 * f.max_velocity() / f.grid().dy_min();
+      EXPECT_LT(f.max_divergence(), bound) << "initial condition";
+      for (int n = 0; n < 8; ++n) {
+        c->advance();
+        EXPECT_LT(f.max_divergence(), bound) << sgs << " " << top << " step " << n;
+      }
+    }
+}
+
+// N + N steps through a checkpoint equal 2N steps bit for bit (velocity, pressure, subgrid k,
+// AB2 history, adapted dt, statistics).
+TEST(Channel, RestartBitForBit) {
+  const int N = 6;
+  auto a = make(small_channel);
+  a->prepare();
+  for (int n = 0; n < 2 * N; ++n) a->advance();
+
+  auto b = make(small_channel);
+  b->prepare();
+  for (int n = 0; n < N; ++n) b->advance();
+  const auto path = std::filesystem::temp_directory_path() / "sandflow_fluid_restart.chk";
+  {
+    io::CheckpointWriter w;
+    b->save(w);
+    w.write(path);
+  }
+  auto c = make(small_channel);
+  c->load(io::CheckpointReader(path));
+  std::filesystem::remove(path);
+  for (int n = 0; n < N; ++n) c->advance();
+
+  EXPECT_EQ(a->flow().u.values(), c->flow().u.values());
+  EXPECT_EQ(a->flow().v.values(), c->flow().v.values());
+  EXPECT_EQ(a->flow().w.values(), c->flow().w.values());
+  EXPECT_EQ(a->flow().p.values(), c->flow().p.values());
+  EXPECT_EQ(a->flow().k.values(), c->flow().k.values());
+  EXPECT_EQ(a->time(), c->time());
+  EXPECT_EQ(a->dt(), c->dt());
+  EXPECT_EQ(a->step_count(), c->step_count());
+  EXPECT_EQ(a->statistics().samples(), c->statistics().samples());
+  for (int j = 0; j < 20; ++j)
+    EXPECT_EQ(a->statistics().mean(fluid::ChannelStatistics::UV, j),
+              c->statistics().mean(fluid::ChannelStatistics::UV, j));
+  EXPECT_EQ(a->diagnostics(), c->diagnostics());
+}
+
+// The seed fixes the initial field; another seed changes it; the bulk velocity of the initial
+// field (after projection) is the target to 1e-12 relative.
+TEST(Channel, InitialConditionSeeded) {
+  auto a = make(small_channel), b = make(small_channel), c = make(small_channel, {"initial.seed=12"});
+  a->prepare();
+  b->prepare();
+  c->prepare();
+  EXPECT_EQ(a->flow().u.values(), b->flow().u.values());
+  EXPECT_NE(a->flow().u.values(), c->flow().u.values());
+  EXPECT_NEAR(a->flow().bulk_velocity(), 0.39, 1e-12 * 0.39);
+}
+
+TEST(Channel, ConfigErrorsNameTheKey) {
+  EXPECT_NE(input_error(small_channel, {"fluid.dpdx=-1.0"}).find("dpdx"), std::string::npos);
+  EXPECT_NE(input_error(small_channel, {"fluid.sgs=\"wale\""}).find("sgs"), std::string::npos);
+  EXPECT_NE(input_error(small_channel, {"grid.ny=1"}).find("ny"), std::string::npos);
+  EXPECT_NE(input_error(small_channel, {"fluid.top=\"periodic\""}).find("stretching"),
+            std::string::npos);
+  EXPECT_NE(input_error(small_channel, {"fluid.cfl=0.9", "fluid.cfl_max=0.5"}).find("cfl"),
+            std::string::npos);
+  EXPECT_NE(input_error("[grid]\nny = 4\n", {}).find("nx"), std::string::npos);
+  // An unknown key in a fluid section is rejected by finish() with the key's name.
+  Config cfg = Config::from_string(small_channel, "t.toml", {"fluid.viscosity=1e-6"});
+  fluid::read_channel_spec(cfg);
+  try {
+    cfg.finish();
+    ADD_FAILURE() << "unknown key accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("viscosity"), std::string::npos);
+  }
+}
+
+// A fixed step far above the CFL limit stops the run with a RunError naming the CFL number.
+TEST(Channel, BlownCflThrowsRunError) {
+  auto c = make(small_channel, {"fluid.adapt_dt=false", "fluid.dt=0.01"});
+  c->prepare();
+  try {
+    c->advance();
+    ADD_FAILURE() << "no error";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("CFL"), std::string::npos) << e.what();
+  }
+}
