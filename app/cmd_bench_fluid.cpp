@@ -1,0 +1,85 @@
+// `sandflow bench fluid`: throughput of the channel LES step (cell-steps per second) on the
+// paper's domain and mesh by default (156 x 16.5 x 40 mm, 120 x 140 x 40 cells stretched
+// towards the bottom, one-equation SGS model, constant discharge U_b = 0.39 m/s, dt = 5e-4 s).
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <regex>
+#include <string>
+
+#include "command.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "fluid/channel.hpp"
+
+namespace sandflow::app {
+
+namespace {
+
+struct BenchFluidOptions {
+  std::string mesh = "120x140x40";
+  long steps = 20;
+  int threads = 0;  // 0: OpenMP's default
+};
+
+void run_bench_fluid(const BenchFluidOptions& o) {
+  std::smatch m;
+  static const std::regex re(R"((\d+)x(\d+)x(\d+))");
+  if (!std::regex_match(o.mesh, m, re))
+    throw InputError("--mesh must look like NXxNYxNZ (e.g. 120x140x40), got '" + o.mesh + "'");
+  if (o.steps < 1) throw InputError("--steps must be >= 1");
+  if (o.threads < 0) throw InputError("--threads must be >= 1");
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+  fluid::ChannelSpec spec;
+  spec.grid.nx = std::stoi(m[1]);
+  spec.grid.ny = std::stoi(m[2]);
+  spec.grid.nz = std::stoi(m[3]);
+  if (spec.grid.nx < 1 || spec.grid.ny < 2 || spec.grid.nz < 1)
+    throw InputError("--mesh needs NX >= 1, NY >= 2, NZ >= 1");
+  spec.grid.lx = 0.156;
+  spec.grid.ly = 0.0165;
+  spec.grid.lz = 0.040;
+  spec.grid.law = grid::Stretch::tanh_bottom;
+  spec.grid.beta = 2.0;
+  spec.flow.nu = 1.5e-6;
+  spec.flow.walls = {fluid::Wall::no_slip, fluid::Wall::free_slip};
+  spec.flow.sgs.model = fluid::SgsModel::k_equation;
+  spec.flow.forcing = fluid::Forcing::bulk_velocity;
+  spec.flow.u_bulk = 0.39;
+  spec.flow.dt = 5e-4;
+  spec.flow.cfl_max = 2.0;
+  spec.initial.velocity = 0.39;
+  spec.initial.amplitude = 0.1;
+  fluid::ChannelFlow sim(spec);
+  sim.prepare();
+  for (int n = 0; n < 2; ++n) sim.advance();  // first steps: Euler start, pages touched
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long n = 0; n < o.steps; ++n) sim.advance();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const long cells = static_cast<long>(spec.grid.nx) * spec.grid.ny * spec.grid.nz;
+  std::printf("{\"bench\":\"fluid\",\"cells\":%ld,\"threads\":%d,\"steps\":%ld,"
+              "\"cell_steps_per_s\":%.6g}\n",
+              cells, omp_get_max_threads(), o.steps, static_cast<double>(cells) * static_cast<double>(o.steps) / secs);
+}
+
+void add(CLI::App& root, int& exit_code) {
+  auto opts = std::make_shared<BenchFluidOptions>();
+  auto* c = bench_command(root).add_subcommand(
+      "fluid", "Channel LES step throughput on the paper's mesh (one JSON line)");
+  c->add_option("--mesh", opts->mesh, "cells NXxNYxNZ")->default_val(opts->mesh);
+  c->add_option("--steps", opts->steps, "timed steps")->default_val(opts->steps);
+  c->add_option("--threads", opts->threads, "OpenMP threads (default: OpenMP's choice)");
+  c->callback([opts, &exit_code] {
+    run_bench_fluid(*opts);
+    exit_code = 0;
+  });
+}
+
+RegisterCommand reg(add);
+
+}  // namespace
+
+}  // namespace sandflow::app
