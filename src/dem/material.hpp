@@ -1,0 +1,89 @@
+#pragma once
+// Grain materials and the linear spring-dashpot coefficients derived from them (paper sec. 2,
+// Cundall & Strack 1979, Tsuji et al. 1993). Grain size is not a material property: the radius
+// is per grain, so the damping coefficient is formed per contact from the contact's own
+// effective mass (see damping_coefficient).
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace sandflow::dem {
+
+struct Material {
+  real density = 2500.0;       // [kg/m^3]
+  real k_n = 200.0;            // normal spring stiffness [N/m]
+  real k_t = 200.0 * 2 / 7;    // tangential spring stiffness [N/m]
+  real restitution = 0.3;      // normal coefficient of restitution e, in (0, 1]
+  real friction = 0.4;         // Coulomb friction coefficient mu, >= 0
+  real tangential_damping = 0.5;  // eta_t / eta_n (LAMMPS gamma_t = gamma_n / 2)
+};
+
+/// Restitution of the linear spring-dashpot whose normal force is clamped at zero (no
+/// attraction), for damping ratio zeta < 1. With x(t) = v0/w_d exp(-zeta w t) sin(w_d t) the
+/// force k x + eta x' vanishes at w_d t* = pi - 2 asin(zeta), where x' = -v0 exp(-zeta w t*);
+/// the grains then separate freely, so e = exp(-zeta (pi - 2 asin zeta) / sqrt(1 - zeta^2)).
+/// (The unclamped model gives exp(-zeta pi / sqrt(1 - zeta^2)), i.e. gamma = -ln e /
+/// sqrt(pi^2 + ln^2 e); with the clamp that gamma would give e = 0.397 for e = 0.3.)
+/// The range is (exp(-2), 1]: exp(-2) is the limit zeta -> 1.
+inline real clamped_restitution(real zeta) {
+  return std::exp(-zeta * (pi - 2 * std::asin(zeta)) / std::sqrt(1 - zeta * zeta));
+}
+inline constexpr real min_restitution = 0.1353352832366127;  // exp(-2)
+
+/// The damping ratio gamma that gives restitution e with the clamped normal force: the
+/// inverse of clamped_restitution (monotone), by bisection to round-off. 0 for e = 1.
+inline real damping_ratio(real e) {
+  if (e >= 1) return 0;
+  real a = 0, b = 1;
+  for (int it = 0; it < 200 && b - a > 1e-16; ++it) {
+    const real m = 0.5 * (a + b);
+    (clamped_restitution(m) > e ? a : b) = m;
+  }
+  return 0.5 * (a + b);
+}
+
+/// Normal dashpot coefficient of one contact: eta_n = 2 gamma sqrt(m_eff k_n) [kg/s].
+inline real damping_coefficient(real gamma, real k_n, real m_eff) {
+  return 2.0 * gamma * std::sqrt(m_eff * k_n);
+}
+
+/// Duration of a binary contact (first touch to separation, overlap back to zero) of the
+/// clamped linear spring-dashpot: t_c = (pi - 2 asin gamma + sin(2 asin gamma)) / w_d with
+/// w_d = sqrt(k_n/m_eff - (eta_n/(2 m_eff))^2) = sqrt(k_n/m_eff) sqrt(1 - gamma^2): the force
+/// phase to w_d t*, then free separation over x(t*)/|x'(t*)| = sin(w_d t*)/w_d.
+inline real contact_time(real gamma, real k_n, real m_eff) {
+  const real wd = std::sqrt(k_n / m_eff) * std::sqrt(1 - gamma * gamma);
+  const real a = std::asin(gamma);
+  return (pi - 2 * a + std::sin(2 * a)) / wd;
+}
+inline real contact_time(const Material& m, real m_eff) {
+  return contact_time(damping_ratio(m.restitution), m.k_n, m_eff);
+}
+
+/// Contact coefficients of a pair of materials (index a*count+b). Identical materials give the
+/// material's own values; different ones combine as: k harmonic mean 2ab/(a+b) (springs in
+/// series of the two halves), gamma, mu and the tangential damping ratio arithmetic means.
+struct PairCoefficients {
+  real k_n, k_t, gamma, friction, tangential_damping;
+};
+
+class MaterialTable {
+ public:
+  std::uint16_t add(const Material& m);
+  std::size_t size() const { return materials_.size(); }
+  const Material& operator[](std::size_t i) const { return materials_[i]; }
+  const PairCoefficients& pair(std::size_t a, std::size_t b) const {
+    return pairs_[a * materials_.size() + b];
+  }
+  const std::vector<PairCoefficients>& pairs() const { return pairs_; }
+  void clear() { materials_.clear(); pairs_.clear(); }
+
+ private:
+  void rebuild_pairs();
+  std::vector<Material> materials_;
+  std::vector<PairCoefficients> pairs_;
+};
+
+}  // namespace sandflow::dem

@@ -1,0 +1,416 @@
+#include "dem/system.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "dem/contact.hpp"
+
+namespace sandflow::dem {
+
+int System::threads() const {
+  // A parallel region costs microseconds (much more on a loaded machine): by default small
+  // systems run on one thread. The results do not depend on it.
+  if (threads_ > 0) return threads_;
+  return p_.size() < 2048 ? 1 : omp_get_max_threads();
+}
+
+void System::setup_derived() {
+  const std::size_t n = p_.size();
+  if (mat_.size() == 0) throw InputError("DEM: no material defined ([material])");
+  const Vec3 L = dom_.length();
+  for (int a = 0; a < 3; ++a)
+    if (!(L[a] > 0)) throw InputError(fmt::format("[domain] hi must exceed lo on axis {}", a));
+  real rmax = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(p_.radius[i] > 0)) throw InputError(fmt::format("DEM: grain {} has radius <= 0", p_.id[i]));
+    if (p_.material[i] >= mat_.size())
+      throw InputError(fmt::format("DEM: grain {} has material {} of {}", p_.id[i], p_.material[i],
+                                   mat_.size()));
+    rmax = std::max(rmax, p_.radius[i]);
+  }
+  skin_ = skin_rel_ * 2 * rmax;
+  // Minimum image needs each periodic length to be at least twice the list cut-off.
+  const real cut = 2 * rmax + skin_;
+  if ((dom_.periodic_x && L.x < 2 * cut) || (dom_.periodic_z && L.z < 2 * cut))
+    throw InputError(fmt::format("[domain] a periodic length is below 2 (d_max + skin) = {} m", 2 * cut));
+  walls_ = walls_of(dom_);
+  inv_m_.resize(n);
+  inv_i_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    inv_m_[i] = 1 / p_.mass[i];
+    inv_i_[i] = 1 / p_.inertia[i];
+    if (p_.is_fixed(i)) {
+      p_.vx[i] = p_.vy[i] = p_.vz[i] = 0;
+      p_.wx[i] = p_.wy[i] = p_.wz[i] = 0;
+    }
+  }
+}
+
+real System::min_contact_time() const {
+  std::vector<real> mmin(mat_.size(), 0);
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (p_.is_fixed(i)) continue;
+    real& m = mmin[p_.material[i]];
+    m = m == 0 ? p_.mass[i] : std::min(m, p_.mass[i]);
+  }
+  real tc = 0;
+  for (std::size_t k = 0; k < mat_.size(); ++k) {
+    if (mmin[k] == 0) continue;
+    const PairCoefficients& c = mat_.pair(k, k);
+    const real t = contact_time(c.gamma, c.k_n, 0.5 * mmin[k]);
+    tc = tc == 0 ? t : std::min(tc, t);
+  }
+  return tc;
+}
+
+void System::check_time_step() const {
+  const real tc = min_contact_time();
+  if (tc > 0 && dt_ > tc / 50 && !allow_large_dt_)
+    throw InputError(fmt::format(
+        "[dem] dt = {:g} s exceeds t_c/50 = {:g} s (t_c = {:g} s, the grain-grain contact time of "
+        "the lightest grains); reduce it or set [dem] allow_large_dt = true",
+        dt_, tc / 50, tc));
+}
+
+void System::init() {
+  if (!(dt_ > 0)) throw InputError("[dem] dt must be > 0");
+  setup_derived();
+  check_time_step();
+  rebuild(sort_interval_ > 0);
+  compute_forces(false);
+}
+
+void System::wrap_positions() {
+  const Vec3 L = dom_.length();
+  auto wrap = [](std::vector<real>& x, real lo, real len) {
+    for (auto& v : x) {
+      v -= len * std::floor((v - lo) / len);
+      if (v >= lo + len) v -= len;  // round-off at the upper end
+      if (v < lo) v = lo;
+    }
+  };
+  if (dom_.periodic_x) wrap(p_.x, dom_.lo.x, L.x);
+  if (dom_.periodic_z) wrap(p_.z, dom_.lo.z, L.z);
+}
+
+void System::collect_history() {
+  // Every non-zero spring, keyed by the (smaller id, larger id) pair, oriented from the
+  // smaller id's side: xi_t of (b, a) is -xi_t of (a, b).
+  saved_.clear();
+  const std::size_t rows = std::min(nl_.rows(), hist_ids_.size());
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::uint32_t s = nl_.start[i]; s < nl_.start[i + 1]; ++s) {
+      const real* h = &hist_[3 * s];
+      if (h[0] == 0 && h[1] == 0 && h[2] == 0) continue;
+      const std::int64_t a = hist_ids_[i], b = hist_ids_[nl_.nbr[s]];
+      if (a < b) saved_[{a, b}] = {h[0], h[1], h[2]};
+      else saved_[{b, a}] = {-h[0], -h[1], -h[2]};
+    }
+}
+
+void System::rebuild(bool allow_sort) {
+  const std::size_t n = p_.size();
+  const std::size_t nw = walls_.size();
+  collect_history();
+  // Wall history follows the grains by id when they were changed from outside.
+  if (hist_ids_ != p_.id) {
+    std::unordered_map<std::int64_t, std::size_t> old;
+    for (std::size_t i = 0; i < hist_ids_.size(); ++i) old[hist_ids_[i]] = i;
+    std::vector<real> w(3 * nw * n, 0);
+    if (wall_hist_.size() == 3 * nw * hist_ids_.size())
+      for (std::size_t i = 0; i < n; ++i) {
+        auto it = old.find(p_.id[i]);
+        if (it == old.end()) continue;
+        std::copy_n(&wall_hist_[3 * nw * it->second], 3 * nw, &w[3 * nw * i]);
+      }
+    wall_hist_.swap(w);
+  }
+  wrap_positions();
+  if (allow_sort) {
+    CellGrid g;
+    real rmax = 0;
+    for (auto r : p_.radius) rmax = std::max(rmax, r);
+    g.setup(dom_, 2 * rmax + skin_);
+    const auto order = cell_order(p_, g);
+    p_.permute(order);
+    std::vector<real> w(wall_hist_.size());
+    for (std::size_t i = 0; i < n; ++i)
+      std::copy_n(&wall_hist_[3 * nw * order[i]], 3 * nw, &w[3 * nw * i]);
+    wall_hist_.swap(w);
+    std::vector<real> a(n), b(n);
+    for (std::size_t i = 0; i < n; ++i) { a[i] = inv_m_[order[i]]; b[i] = inv_i_[order[i]]; }
+    inv_m_.swap(a);
+    inv_i_.swap(b);
+    last_sort_ = step_;
+  }
+  rx_ = p_.x;
+  ry_ = p_.y;
+  rz_ = p_.z;
+  build_from_reference();
+  // Carry the springs over by id pair.
+  hist_.assign(3 * nl_.slots(), 0);
+  if (!saved_.empty())
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t s = nl_.start[i]; s < nl_.start[i + 1]; ++s) {
+        const std::int64_t a = p_.id[i], b = p_.id[nl_.nbr[s]];
+        const real sign = a < b ? 1 : -1;
+        auto it = saved_.find(a < b ? PairKey{a, b} : PairKey{b, a});
+        if (it == saved_.end()) continue;
+        hist_[3 * s] = sign * it->second.x;
+        hist_[3 * s + 1] = sign * it->second.y;
+        hist_[3 * s + 2] = sign * it->second.z;
+      }
+  ++rebuilds_;
+}
+
+void System::build_from_reference() {
+  const std::size_t n = p_.size();
+  nl_.build(p_, rx_.data(), ry_.data(), rz_.data(), dom_, skin_, threads());
+  hist_ids_ = p_.id;
+  wall_hist_.resize(3 * walls_.size() * n, 0);
+  out_.assign(6 * nl_.slots(), 0);
+  eta_.resize(nl_.slots());
+  const bool multi = mat_.size() > 1;
+  ptype_.resize(multi ? nl_.slots() : 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t s = nl_.start[i]; s < nl_.start[i + 1]; ++s) {
+      const std::uint32_t j = nl_.nbr[s];
+      // Effective mass of the contact; a fixed grain is infinitely heavy: m_eff = m of the
+      // mobile one, so that e holds for contacts with the fixed bed too.
+      const real mi = p_.mass[i], mj = p_.mass[j];
+      const real me = p_.is_fixed(i) ? mj : (p_.is_fixed(j) ? mi : mi * mj / (mi + mj));
+      const std::size_t t = p_.material[i] * mat_.size() + p_.material[j];
+      const PairCoefficients& c = mat_.pairs()[t];
+      eta_[s] = damping_coefficient(c.gamma, c.k_n, me);
+      if (multi) ptype_[s] = static_cast<std::uint16_t>(t);
+    }
+}
+
+template <bool Update, bool Multi>
+void System::forces() {
+  const std::size_t n = p_.size();
+  const real* __restrict x = p_.x.data();
+  const real* __restrict y = p_.y.data();
+  const real* __restrict z = p_.z.data();
+  const real* __restrict vx = p_.vx.data();
+  const real* __restrict vy = p_.vy.data();
+  const real* __restrict vz = p_.vz.data();
+  const real* __restrict wx = p_.wx.data();
+  const real* __restrict wy = p_.wy.data();
+  const real* __restrict wz = p_.wz.data();
+  const real* __restrict r = p_.radius.data();
+  const std::uint32_t* __restrict start = nl_.start.data();
+  const std::uint32_t* __restrict nbr = nl_.nbr.data();
+  const real* __restrict eta = eta_.data();
+  real* __restrict hist = hist_.data();
+  real* __restrict out = out_.data();
+  const PairCoefficients* pc = mat_.pairs().data();
+  const std::uint16_t* ptype = ptype_.data();
+  const Vec3 L = dom_.length();
+  const real Lx = dom_.periodic_x ? L.x : 0, iLx = dom_.periodic_x ? 1 / L.x : 0;
+  const real Lz = dom_.periodic_z ? L.z : 0, iLz = dom_.periodic_z ? 1 / L.z : 0;
+  const real dt = dt_;
+  std::size_t nc = 0;
+  real maxov = 0;
+
+  // Pass 1: every pair once, its force into its slot (rows are independent).
+#pragma omp parallel for schedule(static) num_threads(threads()) reduction(+ : nc) reduction(max : maxov)
+  for (std::size_t i = 0; i < n; ++i) {
+    const real xi = x[i], yi = y[i], zi = z[i], ri = r[i];
+    const real vxi = vx[i], vyi = vy[i], vzi = vz[i];
+    const real owx = ri * wx[i], owy = ri * wy[i], owz = ri * wz[i];
+    for (std::uint32_t s = start[i]; s < start[i + 1]; ++s) {
+      const std::uint32_t j = nbr[s];
+      real dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+      dx -= Lx * std::nearbyint(dx * iLx);
+      dz -= Lz * std::nearbyint(dz * iLz);
+      const real rs = ri + r[j];
+      const real d2 = dx * dx + dy * dy + dz * dz;
+      real* o = out + 6 * s;
+      if (d2 >= rs * rs) {
+        o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = 0;
+        if constexpr (Update) hist[3 * s] = hist[3 * s + 1] = hist[3 * s + 2] = 0;
+        continue;
+      }
+      const real dist = std::sqrt(d2);
+      const real inv = 1 / dist;
+      const PairCoefficients& c = Multi ? pc[ptype[s]] : pc[0];
+      const ContactCoef k{c.k_n, c.k_t, c.friction, eta[s], c.tangential_damping * eta[s]};
+      const real rj = r[j];
+      contact_force<Update>(dx * inv, dy * inv, dz * inv, rs - dist, vxi - vx[j], vyi - vy[j],
+                            vzi - vz[j], owx + rj * wx[j], owy + rj * wy[j], owz + rj * wz[j], k,
+                            dt, hist + 3 * s, o);
+      ++nc;
+      maxov = std::max(maxov, (rs - dist) / rs);
+    }
+  }
+
+  // Pass 2: per grain, in a fixed order (as second grain, then as first), plus walls, gravity
+  // and the external (fluid) force.
+  const std::uint32_t* __restrict rstart = nl_.rev_start.data();
+  const std::uint32_t* __restrict rslot = nl_.rev_slot.data();
+  const std::size_t nw = walls_.size();
+  const Wall* walls = walls_.data();
+  real* __restrict whist = wall_hist_.data();
+  const real gx = g_.x, gy = g_.y, gz = g_.z;
+  const std::size_t nmat = mat_.size();
+  Particles& p = p_;
+#pragma omp parallel for schedule(static) num_threads(threads()) reduction(+ : nc) reduction(max : maxov)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.is_fixed(i)) {
+      p.fx[i] = p.fy[i] = p.fz[i] = p.tx[i] = p.ty[i] = p.tz[i] = 0;
+      continue;
+    }
+    real f0 = 0, f1 = 0, f2 = 0, c0 = 0, c1 = 0, c2 = 0;
+    for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q) {
+      const real* o = out + 6 * rslot[q];
+      f0 -= o[0]; f1 -= o[1]; f2 -= o[2];
+      c0 += o[3]; c1 += o[4]; c2 += o[5];
+    }
+    for (std::uint32_t s = start[i]; s < start[i + 1]; ++s) {
+      const real* o = out + 6 * s;
+      f0 += o[0]; f1 += o[1]; f2 += o[2];
+      c0 += o[3]; c1 += o[4]; c2 += o[5];
+    }
+    const real ri = r[i];
+    for (std::size_t w = 0; w < nw; ++w) {
+      const Wall& W = walls[w];
+      const real pos = W.axis == 0 ? x[i] : (W.axis == 1 ? y[i] : z[i]);
+      const real delta = ri - W.normal * (pos - W.position);
+      real* h = whist + 3 * (nw * i + w);
+      if (delta <= 0) {
+        if constexpr (Update) h[0] = h[1] = h[2] = 0;
+        continue;
+      }
+      // The wall is of the grain's own material and infinitely heavy: m_eff = m_i.
+      const std::size_t mi = p.material[i];
+      const PairCoefficients& c = pc[mi * nmat + mi];
+      const real e = damping_coefficient(c.gamma, c.k_n, p.mass[i]);
+      const ContactCoef k{c.k_n, c.k_t, c.friction, e, c.tangential_damping * e};
+      const real nx = W.axis == 0 ? W.normal : 0, ny = W.axis == 1 ? W.normal : 0,
+                 nz = W.axis == 2 ? W.normal : 0;
+      real o[6];
+      contact_force<Update>(nx, ny, nz, delta, vx[i], vy[i], vz[i], ri * wx[i], ri * wy[i],
+                            ri * wz[i], k, dt, h, o);
+      f0 += o[0]; f1 += o[1]; f2 += o[2];
+      c0 += o[3]; c1 += o[4]; c2 += o[5];
+      ++nc;
+      maxov = std::max(maxov, delta / (2 * ri));
+    }
+    const real m = p.mass[i];
+    p.fx[i] = f0 + m * gx + p.fex[i];
+    p.fy[i] = f1 + m * gy + p.fey[i];
+    p.fz[i] = f2 + m * gz + p.fez[i];
+    p.tx[i] = -ri * c0 + p.tex[i];
+    p.ty[i] = -ri * c1 + p.tey[i];
+    p.tz[i] = -ri * c2 + p.tez[i];
+  }
+  contacts_ = nc;
+  max_overlap_ = maxov;
+}
+
+void System::compute_forces(bool update) {
+  const bool multi = mat_.size() > 1;
+  if (update) multi ? forces<true, true>() : forces<true, false>();
+  else multi ? forces<false, true>() : forces<false, false>();
+}
+
+void System::half_kick() {
+  const std::size_t n = p_.size();
+  const real h = 0.5 * dt_;
+  Particles& p = p_;
+  const real* __restrict im = inv_m_.data();
+  const real* __restrict ii = inv_i_.data();
+#pragma omp parallel for schedule(static) num_threads(threads())
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.is_fixed(i)) continue;
+    const real a = h * im[i], b = h * ii[i];
+    p.vx[i] += a * p.fx[i]; p.vy[i] += a * p.fy[i]; p.vz[i] += a * p.fz[i];
+    p.wx[i] += b * p.tx[i]; p.wy[i] += b * p.ty[i]; p.wz[i] += b * p.tz[i];
+  }
+}
+
+bool System::drift() {
+  const std::size_t n = p_.size();
+  const real dt = dt_;
+  Particles& p = p_;
+  real maxd2 = 0;
+#pragma omp parallel for schedule(static) num_threads(threads()) reduction(max : maxd2)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.is_fixed(i)) continue;
+    p.x[i] += dt * p.vx[i]; p.y[i] += dt * p.vy[i]; p.z[i] += dt * p.vz[i];
+    const real dx = p.x[i] - rx_[i], dy = p.y[i] - ry_[i], dz = p.z[i] - rz_[i];
+    maxd2 = std::max(maxd2, dx * dx + dy * dy + dz * dz);
+  }
+  return 4 * maxd2 > skin_ * skin_;
+}
+
+void System::step() {
+  half_kick();
+  if (drift()) rebuild(sort_interval_ > 0 && step_ + 1 - last_sort_ >= sort_interval_);
+  compute_forces(true);
+  half_kick();
+  ++step_;
+  time_ += dt_;
+}
+
+Diagnostics System::diagnostics() const {
+  Diagnostics d;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (p_.is_fixed(i)) continue;
+    const real v2 = p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];
+    const real w2 = p_.wx[i] * p_.wx[i] + p_.wy[i] * p_.wy[i] + p_.wz[i] * p_.wz[i];
+    d.kinetic_translational += 0.5 * p_.mass[i] * v2;
+    d.kinetic_rotational += 0.5 * p_.inertia[i] * w2;
+    d.potential_gravity -= p_.mass[i] * (g_.x * p_.x[i] + g_.y * p_.y[i] + g_.z * p_.z[i]);
+    d.max_speed = std::max(d.max_speed, std::sqrt(v2));
+    ++d.mobile;
+  }
+  const Vec3 L = dom_.length();
+  const real Lx = dom_.periodic_x ? L.x : 0, iLx = dom_.periodic_x ? 1 / L.x : 0;
+  const real Lz = dom_.periodic_z ? L.z : 0, iLz = dom_.periodic_z ? 1 / L.z : 0;
+  const std::size_t nm = mat_.size();
+  for (std::size_t i = 0; i < nl_.rows(); ++i)
+    for (std::uint32_t s = nl_.start[i]; s < nl_.start[i + 1]; ++s) {
+      const std::uint32_t j = nl_.nbr[s];
+      real dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j], dz = p_.z[i] - p_.z[j];
+      dx -= Lx * std::nearbyint(dx * iLx);
+      dz -= Lz * std::nearbyint(dz * iLz);
+      const real delta = p_.radius[i] + p_.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+      if (delta <= 0) continue;
+      const PairCoefficients& c = mat_.pair(p_.material[i], p_.material[j]);
+      const real* h = &hist_[3 * s];
+      d.elastic += 0.5 * c.k_n * delta * delta + 0.5 * c.k_t * (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+    }
+  const std::size_t nw = walls_.size();
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    for (std::size_t w = 0; w < nw && !p_.is_fixed(i); ++w) {
+      const Wall& W = walls_[w];
+      const real pos = W.axis == 0 ? p_.x[i] : (W.axis == 1 ? p_.y[i] : p_.z[i]);
+      const real delta = p_.radius[i] - W.normal * (pos - W.position);
+      if (delta <= 0) continue;
+      const PairCoefficients& c = mat_.pairs()[p_.material[i] * (nm + 1)];
+      const real* h = &wall_hist_[3 * (nw * i + w)];
+      d.elastic += 0.5 * c.k_n * delta * delta + 0.5 * c.k_t * (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+    }
+  d.contacts = contacts_;
+  d.max_overlap = max_overlap_;
+  return d;
+}
+
+Vec3 System::tangential_history(std::int64_t a, std::int64_t b) const {
+  for (std::size_t i = 0; i < nl_.rows(); ++i)
+    for (std::uint32_t s = nl_.start[i]; s < nl_.start[i + 1]; ++s) {
+      const std::int64_t ia = p_.id[i], ib = p_.id[nl_.nbr[s]];
+      const real* h = &hist_[3 * s];
+      if (ia == a && ib == b) return {h[0], h[1], h[2]};
+      if (ia == b && ib == a) return {-h[0], -h[1], -h[2]};
+    }
+  return {};
+}
+
+}  // namespace sandflow::dem

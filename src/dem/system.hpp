@@ -1,0 +1,144 @@
+#pragma once
+// The DEM engine: grains, materials, domain, neighbour list, contact history, time. One step()
+// is one velocity-Verlet step of the grains (paper eq. 1): half kick, drift, neighbour-list
+// rebuild when a grain has moved more than half the skin, contact forces, half kick.
+//
+// Set-up: set_from_config() (sections [dem], [material], [domain]) or the setters, then add
+// grains to particles(), then init(). After changing grains from outside (adding, removing,
+// moving them), call init() again: contact history is carried over by grain id.
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "config/config.hpp"
+#include "core/types.hpp"
+#include "dem/domain.hpp"
+#include "dem/material.hpp"
+#include "dem/neighbour_list.hpp"
+#include "dem/particles.hpp"
+
+namespace sandflow::io {
+class CheckpointWriter;
+class CheckpointReader;
+}  // namespace sandflow::io
+
+namespace sandflow::dem {
+
+struct Diagnostics {
+  real kinetic_translational = 0;  // sum 1/2 m v^2 of mobile grains [J]
+  real kinetic_rotational = 0;     // sum 1/2 I w^2 of mobile grains [J]
+  real potential_gravity = 0;      // sum -m g.x of mobile grains [J]
+  real elastic = 0;  // energy in the contact springs, 1/2 k_n delta^2 + 1/2 k_t |xi_t|^2 [J]
+  std::size_t contacts = 0;        // grain-grain and grain-wall contacts at the last force pass
+  real max_overlap = 0;            // largest overlap / (r_i + r_j) (walls: / 2 r_i)
+  real max_speed = 0;              // largest |v| of a mobile grain [m/s]
+  std::size_t mobile = 0;
+};
+
+class System {
+ public:
+  /// Reads [dem] (dt, skin, sort_interval, gravity, allow_large_dt), [material] (material 0)
+  /// and [domain]; see docs/dem.md. The time-step guard is applied by init(), once the grains
+  /// (and so the contact time) are known.
+  void set_from_config(Config& cfg);
+
+  // --- set-up (before init) ---
+  Particles& particles() { return p_; }
+  const Particles& particles() const { return p_; }
+  MaterialTable& materials() { return mat_; }
+  const MaterialTable& materials() const { return mat_; }
+  void set_domain(const Domain& d) { dom_ = d; }
+  const Domain& domain() const { return dom_; }
+  void set_dt(real dt) { dt_ = dt; }
+  void set_gravity(Vec3 g) { g_ = g; }
+  Vec3 gravity() const { return g_; }
+  /// Skin of the neighbour list, relative to the largest grain diameter.
+  void set_skin(real relative) { skin_rel_ = relative; }
+  /// Steps between re-sorts of the grains by cell (done at a list rebuild); 0 = never.
+  void set_sort_interval(long steps) { sort_interval_ = steps; }
+  void set_allow_large_dt(bool b) { allow_large_dt_ = b; }
+  /// OpenMP threads for the DEM loops; 0 = the OpenMP default. Results are identical for any
+  /// thread count (forces are gathered per grain in a fixed order).
+  void set_threads(int n) { threads_ = n; }
+
+  /// Validates the set-up (time-step guard included), wraps, sorts, builds the neighbour list
+  /// (carrying contact history over by grain id) and evaluates the forces.
+  void init();
+  void step();
+  void run(long steps) { for (long s = 0; s < steps; ++s) step(); }
+
+  real time() const { return time_; }
+  void set_time(real t) { time_ = t; }
+  long step_count() const { return step_; }
+  real dt() const { return dt_; }
+  std::size_t contacts() const { return contacts_; }
+  long rebuilds() const { return rebuilds_; }
+  const NeighbourList& neighbours() const { return nl_; }
+  Diagnostics diagnostics() const;
+  /// The shortest grain-grain contact time among the mobile grains (the lightest pair).
+  real min_contact_time() const;
+
+  /// Complete state (grains, forces, contact history, reference positions, counters), so that
+  /// a run continued after load() is bit for bit the uninterrupted one. The materials, domain
+  /// and [dem] settings come from the config, as for the first run.
+  void save(io::CheckpointWriter& w) const;
+  void load(const io::CheckpointReader& r);
+
+  /// Tangential spring of a grain-grain contact (by grain ids; zero if none), for tests.
+  Vec3 tangential_history(std::int64_t id_a, std::int64_t id_b) const;
+
+ private:
+  void setup_derived();
+  void check_time_step() const;
+  void rebuild(bool allow_sort);
+  void build_from_reference();
+  void wrap_positions();
+  void collect_history();
+  template <bool Update, bool Multi>
+  void forces();
+  void compute_forces(bool update);
+  void half_kick();
+  bool drift();  // true when the list must be rebuilt
+  int threads() const;
+
+  Particles p_;
+  MaterialTable mat_;
+  Domain dom_;
+  std::vector<Wall> walls_;
+  real dt_ = 1e-6;
+  Vec3 g_{0, -9.81, 0};
+  real skin_rel_ = 0.2;
+  long sort_interval_ = 1000;
+  bool allow_large_dt_ = false;
+  int threads_ = 0;
+
+  real time_ = 0;
+  long step_ = 0, last_sort_ = 0, rebuilds_ = 0;
+  real skin_ = 0;  // absolute [m]
+
+  NeighbourList nl_;
+  std::vector<real> hist_;   // 3 per slot: tangential spring xi_t
+  std::vector<real> out_;    // 6 per slot: force on the row grain and n x F_t
+  std::vector<real> eta_;    // per slot: eta_n from the pair's effective mass
+  std::vector<std::uint16_t> ptype_;  // per slot: material pair (several materials only)
+  std::vector<real> wall_hist_;       // 3 per (grain, wall)
+  std::vector<std::int64_t> hist_ids_;  // grain ids the history arrays refer to, by index
+  std::vector<real> rx_, ry_, rz_;      // positions at the last rebuild
+  std::vector<real> inv_m_, inv_i_;
+  std::size_t contacts_ = 0;
+  real max_overlap_ = 0;
+
+  struct PairKey {
+    std::int64_t a, b;
+    bool operator==(const PairKey& o) const { return a == o.a && b == o.b; }
+  };
+  struct PairHash {
+    std::size_t operator()(const PairKey& k) const {
+      return static_cast<std::size_t>(static_cast<std::uint64_t>(k.a) * 0x9E3779B97F4A7C15ULL ^
+                                      static_cast<std::uint64_t>(k.b));
+    }
+  };
+  std::unordered_map<PairKey, Vec3, PairHash> saved_;  // history by id pair during a rebuild
+};
+
+}  // namespace sandflow::dem

@@ -1,0 +1,107 @@
+// Reading the DEM sections of the config, and the checkpoint of the complete DEM state.
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "dem/system.hpp"
+#include "io/checkpoint.hpp"
+
+namespace sandflow::dem {
+
+void System::set_from_config(Config& cfg) {
+  Section d = cfg.section("dem");
+  dt_ = d.real("dt", 1e-6, positive());
+  skin_rel_ = d.real("skin", 0.2, positive());
+  sort_interval_ = d.integer("sort_interval", 1000, non_negative());
+  const auto g = d.vec3("gravity", {0, -9.81, 0});
+  g_ = {g[0], g[1], g[2]};
+  allow_large_dt_ = d.boolean("allow_large_dt", false);
+
+  Section m = cfg.section("material");
+  Material mat;
+  mat.density = m.real("density", 2500.0, positive());
+  mat.k_n = m.real("k_n", 200.0, positive());
+  mat.k_t = m.real("k_t", 2.0 / 7.0 * mat.k_n, positive());
+  mat.restitution = m.real("restitution", 0.3, between(min_restitution, 1.0));
+  mat.friction = m.real("friction", 0.4, non_negative());
+  mat.tangential_damping = m.real("tangential_damping", 0.5, non_negative());
+  mat_.clear();
+  mat_.add(mat);
+
+  Section s = cfg.section("domain");
+  const auto lo = s.require_vec3("lo");
+  const auto hi = s.require_vec3("hi");
+  for (int a = 0; a < 3; ++a)
+    if (!(hi[a] > lo[a]))
+      s.fail("hi", fmt::format("hi[{}] = {} must exceed lo[{}] = {}", a, hi[a], a, lo[a]));
+  dom_.lo = {lo[0], lo[1], lo[2]};
+  dom_.hi = {hi[0], hi[1], hi[2]};
+  dom_.periodic_x = s.boolean("periodic_x", true);
+  dom_.periodic_z = s.boolean("periodic_z", true);
+  dom_.wall_bottom = s.boolean("wall_bottom", true);
+  dom_.wall_top = s.boolean("wall_top", false);
+}
+
+namespace {
+template <class F>
+void for_each_particle_array(Particles& p, F&& f) {
+  f("id", p.id); f("kind", p.kind); f("material", p.material);
+  f("radius", p.radius); f("mass", p.mass); f("inertia", p.inertia);
+  f("x", p.x); f("y", p.y); f("z", p.z);
+  f("vx", p.vx); f("vy", p.vy); f("vz", p.vz);
+  f("wx", p.wx); f("wy", p.wy); f("wz", p.wz);
+  f("fx", p.fx); f("fy", p.fy); f("fz", p.fz);
+  f("tx", p.tx); f("ty", p.ty); f("tz", p.tz);
+  f("fex", p.fex); f("fey", p.fey); f("fez", p.fez);
+  f("tex", p.tex); f("tey", p.tey); f("tez", p.tez);
+}
+}  // namespace
+
+void System::save(io::CheckpointWriter& w) const {
+  auto& p = const_cast<Particles&>(p_);  // read only: the helper visits mutable arrays
+  for_each_particle_array(p, [&w](const char* name, const auto& a) {
+    w.put(std::string("dem/p/") + name, a);
+  });
+  w.put("dem/time", time_);
+  w.put("dem/step", step_);
+  w.put("dem/last_sort", last_sort_);
+  w.put("dem/rebuilds", rebuilds_);
+  w.put("dem/contacts", static_cast<std::uint64_t>(contacts_));
+  w.put("dem/max_overlap", max_overlap_);
+  w.put("dem/ref_x", rx_);
+  w.put("dem/ref_y", ry_);
+  w.put("dem/ref_z", rz_);
+  w.put("dem/slots", static_cast<std::uint64_t>(nl_.slots()));
+  w.put("dem/history", hist_);
+  w.put("dem/walls", static_cast<std::uint64_t>(walls_.size()));
+  w.put("dem/wall_history", wall_hist_);
+}
+
+void System::load(const io::CheckpointReader& r) {
+  for_each_particle_array(p_, [&r](const char* name, auto& a) {
+    r.get(std::string("dem/p/") + name, a);
+  });
+  time_ = r.get<real>("dem/time");
+  step_ = r.get<long>("dem/step");
+  last_sort_ = r.get<long>("dem/last_sort");
+  rebuilds_ = r.get<long>("dem/rebuilds");
+  contacts_ = r.get<std::uint64_t>("dem/contacts");
+  max_overlap_ = r.get<real>("dem/max_overlap");
+  r.get("dem/ref_x", rx_);
+  r.get("dem/ref_y", ry_);
+  r.get("dem/ref_z", rz_);
+  setup_derived();
+  if (r.get<std::uint64_t>("dem/walls") != walls_.size())
+    throw InputError(fmt::format("{}: the checkpoint has {} DEM walls, the config gives {}",
+                                 r.path().string(), r.get<std::uint64_t>("dem/walls"),
+                                 walls_.size()));
+  // The list from the saved reference positions is the list of the uninterrupted run, slot
+  // for slot, so the saved history applies as it is.
+  build_from_reference();
+  if (r.get<std::uint64_t>("dem/slots") != nl_.slots())
+    throw RunError(fmt::format("{}: the DEM neighbour list rebuilt from the checkpoint differs "
+                               "(config changed?)", r.path().string()));
+  r.get("dem/history", hist_);
+  r.get("dem/wall_history", wall_hist_);
+}
+
+}  // namespace sandflow::dem

@@ -1,0 +1,141 @@
+// Binary collisions against the exact solution of the clamped linear spring-dashpot:
+// restitution e and contact duration t_c (docs/dem.md), grain-grain, grain-fixed grain and
+// grain-wall; oblique sliding impacts against the Coulomb limit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dem_fixtures.hpp"
+
+using namespace sandflow;
+using namespace sandflow::dem;
+using namespace sandflow::dem::testing;
+
+namespace {
+
+struct Outcome {
+  real e;         // measured restitution
+  real duration;  // measured contact duration [s]
+};
+
+// Two grains approach head-on along x at +-v0/2 (or one grain hits a fixed grain / the bottom
+// wall at v0). dt = t_c / 2000: contact onset and end fall inside a step, so the measured
+// duration is uncertain by one step (5e-4 t_c) and e by O(dt/t_c); both far inside 1 %.
+Outcome collide(real e, int target /*0 grain, 1 fixed grain, 2 wall*/) {
+  System s;
+  setup(s, paper_material(e), {0, 0, 0}, {10 * d_p, 10 * d_p, 10 * d_p}, true, true, target == 2,
+        false);
+  const real v0 = 0.1;
+  const real m = 2500 * 4.0 / 3.0 * pi * r_p * r_p * r_p;
+  const real meff = target == 0 ? 0.5 * m : m;
+  const real tc = contact_time(s.materials()[0], meff);
+  const real dt = tc / 2000;
+  s.set_dt(dt);
+  s.set_sort_interval(0);
+  Particles& p = s.particles();
+  if (target == 2) {
+    p.add(1, Kind::mobile, 0, r_p, 2500, {5 * d_p, r_p + 1e-6, 5 * d_p}, {0, -v0, 0});
+  } else {
+    const Kind k = target == 1 ? Kind::fixed : Kind::mobile;
+    const real vb = target == 1 ? 0 : -0.5 * v0;
+    const real va = target == 1 ? v0 : 0.5 * v0;
+    p.add(1, Kind::mobile, 0, r_p, 2500, {5 * d_p - r_p - 1e-6, 5 * d_p, 5 * d_p}, {va, 0, 0});
+    p.add(2, k, 0, r_p, 2500, {5 * d_p + r_p + 1e-6, 5 * d_p, 5 * d_p}, {vb, 0, 0});
+  }
+  s.init();
+  long in_contact = 0;
+  bool touched = false;
+  for (long n = 0; n < 20000; ++n) {
+    s.step();
+    if (s.contacts() > 0) { ++in_contact; touched = true; }
+    else if (touched) break;
+  }
+  EXPECT_TRUE(touched);
+  const Particles& q = s.particles();
+  real vrel;
+  if (target == 2) vrel = q.vy[0];
+  else {
+    const std::size_t a = index_of(q, 1), b = index_of(q, 2);
+    vrel = q.vx[b] - q.vx[a];
+  }
+  return {vrel / v0, static_cast<real>(in_contact) * dt};
+}
+
+}  // namespace
+
+TEST(DemCollision, RestitutionAndContactTimeGrainGrain) {
+  for (real e : {0.3, 0.6, 0.9}) {
+    const Outcome o = collide(e, 0);
+    const real m = 2500 * 4.0 / 3.0 * pi * r_p * r_p * r_p;
+    const real tc = contact_time(paper_material(e), 0.5 * m);
+    // 1 % as asked of the model; the discretisation error at t_c/2000 is ~1e-3 (see above).
+    EXPECT_NEAR(o.e, e, 0.01 * e) << "e = " << e;
+    EXPECT_NEAR(o.duration, tc, 0.01 * tc) << "e = " << e;
+  }
+}
+
+TEST(DemCollision, RestitutionHoldsForFixedGrainsAndWalls) {
+  // Damping from the contact's own effective mass (m_eff = m for a fixed grain or a wall)
+  // keeps e; a fixed damping rate would give e ~ 0.15 there.
+  for (int target : {1, 2}) {
+    const Outcome o = collide(0.3, target);
+    EXPECT_NEAR(o.e, 0.3, 0.003) << "target " << target;
+  }
+}
+
+TEST(DemCollision, PaperGrainContactTime) {
+  // The paper's grains: t_c = 6.91e-5 s for the clamped model (6.80e-5 s for the unclamped
+  // model the paper quotes); the 1e-6 s step is below t_c / 50 = 1.38e-6 s.
+  const real m = 2500 * 4.0 / 3.0 * pi * r_p * r_p * r_p;
+  const real tc = contact_time(paper_material(), 0.5 * m);
+  EXPECT_NEAR(tc, 6.91e-5, 0.01e-5);
+  EXPECT_GT(tc / 50, 1e-6);
+  // The damping ratio inverts the clamped restitution to round-off.
+  for (real e : {0.2, 0.3, 0.6, 0.9, 1.0})
+    EXPECT_NEAR(clamped_restitution(damping_ratio(e)), e, 1e-12);
+}
+
+TEST(DemCollision, ObliqueSlidingImpactObeysCoulomb) {
+  // A grain hits a fixed grain with tangential speed 5x the normal speed: it slides through
+  // the whole contact, so |F_t| = mu F_n every step and the tangential impulse is mu times the
+  // normal impulse. Checked every step with a round-off allowance of 1e-12 relative.
+  System s;
+  const real mu = 0.4;
+  setup(s, paper_material(0.3, mu), {0, 0, 0}, {10 * d_p, 10 * d_p, 10 * d_p}, true, true, false,
+        false);
+  const real m = 2500 * 4.0 / 3.0 * pi * r_p * r_p * r_p;
+  const real dt = contact_time(s.materials()[0], m) / 2000;
+  s.set_dt(dt);
+  Particles& p = s.particles();
+  const real vn = 0.1, vt = 0.5;
+  p.add(1, Kind::mobile, 0, r_p, 2500, {5 * d_p - 2 * r_p - 1e-7, 5 * d_p, 5 * d_p}, {vn, 0, vt});
+  p.add(2, Kind::fixed, 0, r_p, 2500, {5 * d_p, 5 * d_p, 5 * d_p});
+  s.init();
+  real Jn = 0, Jt = 0, worst = 0;
+  bool touched = false;
+  for (long n = 0; n < 20000; ++n) {
+    s.step();
+    const Particles& q = s.particles();
+    const std::size_t a = index_of(q, 1), b = index_of(q, 2);
+    if (s.contacts() == 0) {
+      if (touched) break;
+      continue;
+    }
+    touched = true;
+    real nx = q.x[a] - q.x[b], ny = q.y[a] - q.y[b], nz = q.z[a] - q.z[b];
+    const real l = std::sqrt(nx * nx + ny * ny + nz * nz);
+    nx /= l; ny /= l; nz /= l;
+    const real fn = q.fx[a] * nx + q.fy[a] * ny + q.fz[a] * nz;
+    const real tx = q.fx[a] - fn * nx, ty = q.fy[a] - fn * ny, tz = q.fz[a] - fn * nz;
+    const real ft = std::sqrt(tx * tx + ty * ty + tz * tz);
+    EXPECT_GE(fn, 0);
+    EXPECT_LE(ft, mu * fn * (1 + 1e-12) + 1e-300);
+    worst = std::max(worst, ft - mu * fn);
+    Jn += fn * dt;
+    Jt += ft * dt;
+  }
+  ASSERT_TRUE(touched);
+  // Sliding throughout: the impulses' ratio is mu to round-off; 1e-6 allows for the force
+  // being sampled at step ends while the normal direction turns slightly.
+  EXPECT_NEAR(Jt / Jn, mu, 1e-6 * mu);
+}

@@ -1,0 +1,101 @@
+// Thread-count independence and bit-for-bit restart of the DEM state.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+#include "dem_fixtures.hpp"
+#include "io/checkpoint.hpp"
+
+using namespace sandflow;
+using namespace sandflow::dem;
+using namespace sandflow::dem::testing;
+
+namespace {
+
+// 1200 grains dropped from a jittered lattice onto a fixed layer and a bottom wall, periodic in
+// x and z: collisions, contacts with fixed grains and the wall, rebuilds and re-sorts.
+void falling_bed(System& s) {
+  setup(s, paper_material(), {0, 0, 0}, {10 * d_p, 30 * d_p, 10 * d_p}, true, true, true, false,
+        {0, -9.81, 0});
+  s.set_dt(1e-6);
+  s.set_sort_interval(50);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<real> u(-0.1, 0.1);
+  Particles& p = s.particles();
+  long id = 0;
+  for (int i = 0; i < 10; ++i)
+    for (int k = 0; k < 10; ++k)
+      p.add(id++, Kind::fixed, 0, r_p, 2500, {(i + 0.5) * d_p, r_p, (k + 0.5) * d_p});
+  for (int j = 0; j < 11; ++j)
+    for (int i = 0; i < 10; ++i)
+      for (int k = 0; k < 10; ++k)
+        p.add(id++, Kind::mobile, 0, r_p, 2500,
+              {(i + 0.5 + u(rng)) * d_p, (1.5 + 1.02 * j + u(rng)) * d_p, (k + 0.5 + u(rng)) * d_p},
+              {2 * u(rng), 2 * u(rng), 2 * u(rng)});
+}
+
+// Every array of the grains, compared exactly.
+void expect_identical(const Particles& a, const Particles& b) {
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.x, b.x); EXPECT_EQ(a.y, b.y); EXPECT_EQ(a.z, b.z);
+  EXPECT_EQ(a.vx, b.vx); EXPECT_EQ(a.vy, b.vy); EXPECT_EQ(a.vz, b.vz);
+  EXPECT_EQ(a.wx, b.wx); EXPECT_EQ(a.wy, b.wy); EXPECT_EQ(a.wz, b.wz);
+  EXPECT_EQ(a.fx, b.fx); EXPECT_EQ(a.fy, b.fy); EXPECT_EQ(a.fz, b.fz);
+  EXPECT_EQ(a.tx, b.tx); EXPECT_EQ(a.ty, b.ty); EXPECT_EQ(a.tz, b.tz);
+}
+
+}  // namespace
+
+TEST(DemDeterminism, OneAndTwoThreadsGiveIdenticalResults) {
+  // Pair forces go to per-pair slots and are gathered per grain in a fixed order, so the
+  // result is exactly (bit for bit) independent of the thread count.
+  System a, b;
+  falling_bed(a);
+  falling_bed(b);
+  a.set_threads(1);
+  b.set_threads(2);
+  a.init();
+  b.init();
+  a.run(600);
+  b.run(600);
+  EXPECT_GT(a.rebuilds(), 1);
+  EXPECT_GT(a.contacts(), 100u);
+  EXPECT_EQ(a.contacts(), b.contacts());
+  expect_identical(a.particles(), b.particles());
+}
+
+TEST(DemDeterminism, RestartIsBitForBit) {
+  // 2N steps in one go versus N steps, save, load into a fresh System, N steps: identical.
+  const long N = 1500;
+  System full;
+  falling_bed(full);
+  full.init();
+  full.run(2 * N);
+
+  System first;
+  falling_bed(first);
+  first.init();
+  first.run(N);
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("sandflow_dem_restart_" + std::to_string(::getpid()) + ".chk");
+  {
+    io::CheckpointWriter w;
+    first.save(w);
+    w.write(path);
+  }
+  System second;
+  setup(second, paper_material(), {0, 0, 0}, {10 * d_p, 30 * d_p, 10 * d_p}, true, true, true,
+        false, {0, -9.81, 0});
+  second.set_dt(1e-6);
+  second.set_sort_interval(50);
+  second.load(io::CheckpointReader(path));
+  std::filesystem::remove(path);
+  EXPECT_EQ(second.step_count(), N);
+  second.run(N);
+  EXPECT_GT(full.rebuilds(), 2);
+  EXPECT_EQ(second.rebuilds(), full.rebuilds());
+  EXPECT_EQ(second.time(), full.time());
+  expect_identical(full.particles(), second.particles());
+}

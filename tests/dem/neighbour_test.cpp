@@ -1,0 +1,160 @@
+// The neighbour list against brute force, with periodic boundaries and re-sorting; contact
+// history across rebuilds, re-sorts and periodic wraps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+#include <utility>
+
+#include "dem_fixtures.hpp"
+
+using namespace sandflow;
+using namespace sandflow::dem;
+using namespace sandflow::dem::testing;
+
+namespace {
+
+using PairSet = std::set<std::pair<std::int64_t, std::int64_t>>;
+
+// Minimum-image distance between grains a and b.
+real distance(const System& s, std::size_t a, std::size_t b) {
+  const Particles& p = s.particles();
+  const Vec3 L = s.domain().length();
+  real dx = p.x[a] - p.x[b], dy = p.y[a] - p.y[b], dz = p.z[a] - p.z[b];
+  if (s.domain().periodic_x) dx -= L.x * std::round(dx / L.x);
+  if (s.domain().periodic_z) dz -= L.z * std::round(dz / L.z);
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+// Pairs closer than r_a + r_b + extra, fixed-fixed left out, by brute force over all pairs.
+PairSet brute_force(const System& s, real extra) {
+  const Particles& p = s.particles();
+  PairSet out;
+  for (std::size_t a = 0; a < p.size(); ++a)
+    for (std::size_t b = a + 1; b < p.size(); ++b) {
+      if (p.is_fixed(a) && p.is_fixed(b)) continue;
+      if (distance(s, a, b) < p.radius[a] + p.radius[b] + extra)
+        out.insert(std::minmax(p.id[a], p.id[b]));
+    }
+  return out;
+}
+
+PairSet listed(const System& s) {
+  const Particles& p = s.particles();
+  const NeighbourList& nl = s.neighbours();
+  PairSet out;
+  for (std::size_t i = 0; i < nl.rows(); ++i)
+    for (std::uint32_t k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+      const auto pr = std::minmax(p.id[i], p.id[nl.nbr[k]]);
+      EXPECT_TRUE(out.insert(pr).second) << "pair listed twice";
+    }
+  return out;
+}
+
+}  // namespace
+
+TEST(DemNeighbours, ListEqualsBruteForceWithPeriodicBoundaries) {
+  // 1500 polydisperse grains at random (overlapping) positions, some fixed, in a box periodic
+  // in x and z: the list is exactly the brute-force set of pairs within r_i + r_j + skin; after
+  // random displacements below skin/2 (no rebuild) it still holds every pair in contact; after
+  // a rebuild triggered by a larger move (grains leave the box and are wrapped) it is again
+  // the brute-force set.
+  System s;
+  setup(s, paper_material(), {0, 0, 0}, {8 * d_p, 6 * d_p, 7 * d_p}, true, true, true, false);
+  s.set_sort_interval(1);
+  s.set_dt(5e-7);  // below t_c/50 of the smallest grains
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<real> u(0, 1);
+  Particles& p = s.particles();
+  for (int i = 0; i < 1500; ++i)
+    p.add(100 + 7 * i, u(rng) < 0.2 ? Kind::fixed : Kind::mobile, 0, r_p * (0.7 + 0.6 * u(rng)),
+          2500, {8 * d_p * u(rng), 6 * d_p * u(rng), 7 * d_p * u(rng)});
+  s.init();
+  real rmax = 0;
+  for (real r : p.radius) rmax = std::max(rmax, r);
+  const real skin = 0.2 * 2 * rmax;
+  EXPECT_EQ(listed(s), brute_force(s, skin));
+
+  // Move every mobile grain by up to 0.49 skin/2 without rebuilding: the list must still
+  // hold every pair in contact.
+  Particles& q = s.particles();
+  std::uniform_real_distribution<real> dirn(-1, 1);
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    if (q.is_fixed(i)) continue;
+    Vec3 v{dirn(rng), dirn(rng), dirn(rng)};
+    v = v * (0.49 * skin * u(rng) / norm(v));
+    q.x[i] += v.x;
+    q.y[i] += v.y;
+    q.z[i] += v.z;
+  }
+  const PairSet in_list = listed(s);
+  for (const auto& pr : brute_force(s, 0)) EXPECT_TRUE(in_list.count(pr)) << pr.first << " " << pr.second;
+
+  // Larger moves (up to 3 d, across the periodic faces), then re-initialise: wrapped and
+  // rebuilt, the list is the brute-force set again.
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    if (q.is_fixed(i)) continue;
+    q.x[i] += 3 * d_p * dirn(rng);
+    q.z[i] += 3 * d_p * dirn(rng);
+  }
+  s.init();
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    EXPECT_GE(q.x[i], 0);
+    EXPECT_LT(q.x[i], 8 * d_p);
+    EXPECT_GE(q.z[i], 0);
+    EXPECT_LT(q.z[i], 7 * d_p);
+  }
+  EXPECT_EQ(listed(s), brute_force(s, skin));
+}
+
+namespace {
+
+// Two grains in a long sliding contact, both moving at 5 m/s along x so that the list is
+// rebuilt (and the grains re-sorted) several times during the contact; started at x0.
+std::vector<std::array<real, 6>> sliding_pair(real x0) {
+  System s;
+  setup(s, paper_material(0.3, 0.4), {0, 0, 0}, {10 * d_p, 10 * d_p, 10 * d_p}, true, true, false,
+        false);
+  s.set_dt(2e-8);
+  s.set_sort_interval(1);
+  Particles& p = s.particles();
+  // Overlapping slightly, approaching slowly in y, sliding in z, spinning: the tangential
+  // spring loads, sticks and slips.
+  p.add(1, Kind::mobile, 0, r_p, 2500, {x0, 5 * d_p, 5 * d_p}, {5.0, 0.05, 0.02});
+  p.add(2, Kind::mobile, 0, r_p, 2500, {x0, 5 * d_p + 2 * r_p - 1e-6, 5 * d_p}, {5.0, -0.05, -0.02});
+  p.wx[0] = 30;
+  s.init();
+  std::vector<std::array<real, 6>> f;
+  for (int n = 0; n < 1500; ++n) {
+    s.step();
+    const Particles& q = s.particles();
+    const std::size_t a = index_of(q, 1);
+    f.push_back({q.fx[a], q.fy[a], q.fz[a], q.tx[a], q.ty[a], q.tz[a]});
+  }
+  EXPECT_GE(s.rebuilds(), 3);
+  EXPECT_GT(s.contacts(), 0u);  // still in contact: the history is in use throughout
+  return f;
+}
+
+}  // namespace
+
+TEST(DemNeighbours, HistorySurvivesRebuildsAndPeriodicWraps) {
+  // The pair starts 0.05 d before the periodic face at x = 10 d and crosses it (150 um in
+  // 30 us): the forces equal those of the same pair far from the face. Positions differ only by
+  // round-off of the shift (1e-16 m on 2.5e-3 m), so forces agree to ~1e-9 relative; 1e-7 of
+  // the largest force allows for the stick-slip switch amplifying it.
+  const auto near = sliding_pair(10 * d_p - 0.05 * d_p);
+  const auto away = sliding_pair(4 * d_p);
+  real fmax = 0, tmax = 0;
+  for (const auto& f : away) {
+    for (int c = 0; c < 3; ++c) fmax = std::max(fmax, std::abs(f[c]));
+    for (int c = 3; c < 6; ++c) tmax = std::max(tmax, std::abs(f[c]));
+  }
+  ASSERT_GT(fmax, 0);
+  ASSERT_GT(tmax, 0);
+  for (std::size_t n = 0; n < near.size(); ++n) {
+    for (int c = 0; c < 3; ++c) ASSERT_NEAR(near[n][c], away[n][c], 1e-7 * fmax) << n;
+    for (int c = 3; c < 6; ++c) ASSERT_NEAR(near[n][c], away[n][c], 1e-7 * tmax) << n;
+  }
+}
