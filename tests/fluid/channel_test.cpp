@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 
 using namespace sandflow;
@@ -154,4 +156,22 @@ TEST(Channel, BlownCflThrowsRunError) {
   } catch (const RunError& e) {
     EXPECT_NE(std::string(e.what()).find("CFL"), std::string::npos) << e.what();
   }
+}
+
+// A snapshot writes the HDF5/XDMF field files and, with statistics sampled, the profiles CSV
+// (one header line per column set, one row per cell row).
+TEST(Channel, SnapshotWritesFieldsAndProfiles) {
+  auto c = make(small_channel);
+  c->prepare();
+  for (int n = 0; n < 4; ++n) c->advance();
+  const auto dir = std::filesystem::temp_directory_path() / "sandflow_fluid_snapshot";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  c->write_snapshot(dir, 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "fluid_000000.h5"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "fluid.xmf"));
+  const std::string csv = read_file(dir / "fluid_profiles.csv");
+  EXPECT_NE(csv.find("y,y_plus,U,U_plus"), std::string::npos);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2 + 20);
+  std::filesystem::remove_all(dir);
 }
