@@ -42,37 +42,24 @@ std::string indent(const std::string& text, int spaces) {
   return out;
 }
 
-// Undoes indent(): strips up to `spaces` leading blanks from every line.
-std::string dedent(const std::string& text, std::size_t spaces) {
-  std::istringstream in(text);
-  std::string line, out;
-  while (std::getline(in, line)) {
-    std::size_t k = 0;
-    while (k < spaces && k < line.size() && line[k] == ' ') ++k;
-    out += line.substr(k) + "\n";
-  }
-  return out;
+std::string document(const std::string& grids, const std::string& namespaces = "") {
+  return "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\"" + namespaces + ">\n  <Domain>\n" +
+         grids + "  </Domain>\n</Xdmf>\n";
 }
 
-std::string document(const std::string& grids) {
-  return "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n  <Domain>\n" + grids +
-         "  </Domain>\n</Xdmf>\n";
-}
-
-// A snapshot file's grid and time, as written by TemporalSeries::add; false if malformed.
+// A snapshot file's time, as written by TemporalSeries::add; false if the file is malformed
+// (no complete grid, or no time).
 bool parse_snapshot(const std::string& text, SeriesEntry& e) {
   const auto begin = text.find("<Grid ");
   const auto end = text.rfind("</Grid>");
   const auto time = text.find("<Time Value=\"");
   if (begin == std::string::npos || end == std::string::npos || time == std::string::npos ||
-      end < begin)
+      end < time || time < begin)
     return false;
   const char* start = text.c_str() + time + 13;
   char* stop = nullptr;
   e.time = std::strtod(start, &stop);
-  if (stop == start || *stop != '"') return false;
-  e.grid = dedent(text.substr(begin, end + 7 - begin), 4);
-  return true;
+  return stop != start && *stop == '"';
 }
 
 // The index N of "name_N.xmf", or -1 when `file` is not a snapshot of this series.
@@ -129,7 +116,7 @@ TemporalSeries::TemporalSeries(std::filesystem::path dir, std::string name)
   for (const auto& f : std::filesystem::directory_iterator(dir_)) {
     const int index = snapshot_index(f.path().filename().string(), name_);
     if (index < 0) continue;
-    SeriesEntry e{index, 0.0, ""};
+    SeriesEntry e{index, 0.0};
     if (parse_snapshot(read_file(f.path()), e))
       entries_.push_back(std::move(e));
     else
@@ -142,25 +129,27 @@ TemporalSeries::TemporalSeries(std::filesystem::path dir, std::string name)
 
 void TemporalSeries::add(int index, double time, const std::string& grid_body) {
   if (index < 0) throw RunError(fmt::format("snapshot index {} < 0", index));
-  const std::string grid_name = numbered_name(name_, index, "");
   // {} prints the shortest text that reads back as the same double.
-  SeriesEntry e{index, time,
-                fmt::format("<Grid Name=\"{}\" GridType=\"Uniform\">\n  <Time Value=\"{}\"/>\n",
-                            grid_name, time) +
-                    indent(grid_body, 2) + "</Grid>\n"};
+  const std::string grid =
+      fmt::format("<Grid Name=\"{}\" GridType=\"Uniform\">\n  <Time Value=\"{}\"/>\n",
+                  numbered_name(name_, index, ""), time) +
+      indent(grid_body, 2) + "</Grid>\n";
+  write_file_atomic(dir_ / numbered_name(name_, index, ".xmf"), document(indent(grid, 4)));
   std::erase_if(entries_, [&](const SeriesEntry& s) { return s.index >= index; });
-  write_file_atomic(dir_ / numbered_name(name_, index, ".xmf"), document(indent(e.grid, 4)));
-  entries_.push_back(std::move(e));
+  entries_.push_back({index, time});
 
-  std::string grids;
-  for (const auto& s : entries_) grids += s.grid;
-  write_file_atomic(
-      dir_ / (name_ + ".xmf"),
-      document(indent(fmt::format("<Grid Name=\"{}\" GridType=\"Collection\" "
-                                  "CollectionType=\"Temporal\">\n",
-                                  name_) +
-                          indent(grids, 2) + "</Grid>\n",
-                      4)));
+  std::string includes;
+  for (const auto& s : entries_)
+    includes += fmt::format(
+        "<xi:include href=\"{}\" xpointer=\"xpointer(//Xdmf/Domain/Grid)\"/>\n",
+        numbered_name(name_, s.index, ".xmf"));
+  const std::string collection =
+      fmt::format("<Grid Name=\"{}\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
+                  name_) +
+      indent(includes, 2) + "</Grid>\n";
+  write_file_atomic(dir_ / (name_ + ".xmf"),
+                    document(indent(collection, 4),
+                             " xmlns:xi=\"http://www.w3.org/2001/XInclude\""));
 }
 
 }  // namespace sandflow::io::xdmf

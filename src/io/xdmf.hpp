@@ -31,12 +31,11 @@ void check_name(const std::string& name, const std::string& what);
 struct SeriesEntry {
   int index;
   double time;
-  std::string grid;  // the complete <Grid>...</Grid> element
 };
 
 /// A series of snapshots `dir/NAME_NNNNNN.xmf` (one Uniform grid each) and the temporal
-/// collection `dir/NAME.xmf` that lists them. The collection holds the grids inline (not
-/// XInclude), so every XDMF reader opens it.
+/// collection `dir/NAME.xmf` that lists them by XInclude (one short line per snapshot, so
+/// rewriting it stays cheap on long runs; ParaView's Xdmf3 and XDMF readers both resolve it).
 class TemporalSeries {
  public:
   /// Rebuilds the list from the snapshot files already in `dir` (restart, or a later run

@@ -79,9 +79,10 @@ TEST(FieldSnapshot, XdmfIsRectilinearWithCellAttributes) {
             std::string::npos);
   // Three face arrays and two fields, each naming an existing dataset of the stated shape.
   EXPECT_EQ(check_xdmf_references(xmf), 5);
-  const auto collection = dir.path() / "fluid.xmf";
-  EXPECT_EQ(count(slurp(collection), "GridType=\"Uniform\""), 2u);
-  EXPECT_EQ(check_xdmf_references(collection), 10);
+  const auto files = included_files(dir.path() / "fluid.xmf");
+  ASSERT_EQ(files.size(), 2u);
+  EXPECT_EQ(files[0].filename(), "fluid_000000.xmf");
+  EXPECT_EQ(files[1].filename(), "fluid_000001.xmf");
 }
 
 TEST(FieldSnapshot, H5pyIndexIsZYX) {

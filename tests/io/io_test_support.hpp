@@ -41,12 +41,6 @@ inline std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
-inline std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (auto pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + 1)) ++n;
-  return n;
-}
-
 /// The dimensions of `dataset` in `file` (empty if it does not exist).
 inline std::vector<hsize_t> dataset_dims(const std::filesystem::path& file,
                                          const std::string& dataset) {
@@ -121,6 +115,19 @@ inline int check_xdmf_references(const std::filesystem::path& xmf) {
     ++checked;
   }
   return checked;
+}
+
+/// The files a temporal collection includes (xi:include href), in order; each must exist.
+inline std::vector<std::filesystem::path> included_files(const std::filesystem::path& xmf) {
+  const std::string text = slurp(xmf);
+  const std::regex inc(R"re(<xi:include href="([^"]+)" xpointer="xpointer\(//Xdmf/Domain/Grid\)"/>)re");
+  std::vector<std::filesystem::path> out;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), inc);
+       it != std::sregex_iterator(); ++it) {
+    out.push_back(xmf.parent_path() / (*it)[1].str());
+    EXPECT_TRUE(std::filesystem::exists(out.back())) << out.back();
+  }
+  return out;
 }
 
 /// True when /usr/bin/python3 can import `module`.

@@ -99,14 +99,17 @@ TEST(ParticleSnapshot, TemporalCollectionListsEverySnapshotAndSurvivesRestart) {
     for (int k = 0; k < 3; ++k) w.write(k, 0.1 * k, p);
   }
   const auto collection = dir.path() / "particles.xmf";
-  std::string text = slurp(collection);
+  const std::string text = slurp(collection);
   EXPECT_NE(text.find("GridType=\"Collection\" CollectionType=\"Temporal\""), std::string::npos);
-  EXPECT_EQ(count(text, "GridType=\"Uniform\""), 3u);
+  EXPECT_NE(text.find("xmlns:xi=\"http://www.w3.org/2001/XInclude\""), std::string::npos);
+  const auto files = included_files(collection);
+  ASSERT_EQ(files.size(), 3u);
   for (int k = 0; k < 3; ++k) {
-    EXPECT_NE(text.find(fmt::format("particles_{:06d}.h5:/position", k)), std::string::npos);
-    EXPECT_NE(text.find(fmt::format("<Time Value=\"{}\"/>", 0.1 * k)), std::string::npos);
+    EXPECT_EQ(files[k].filename(), fmt::format("particles_{:06d}.xmf", k));
+    EXPECT_NE(slurp(files[k]).find(fmt::format("<Time Value=\"{}\"/>", 0.1 * k)),
+              std::string::npos);
+    EXPECT_EQ(check_xdmf_references(files[k]), 9);
   }
-  EXPECT_EQ(check_xdmf_references(collection), 27);
 
   // A restart from a checkpoint taken after snapshot 1: the list is rebuilt from the files,
   // times exactly as written, and rewriting snapshot 2 replaces the old one.
@@ -117,14 +120,16 @@ TEST(ParticleSnapshot, TemporalCollectionListsEverySnapshotAndSurvivesRestart) {
     EXPECT_EQ(again.series().entries()[k].time, 0.1 * k);
   }
   again.write(2, 0.25, p);
-  text = slurp(collection);
-  EXPECT_EQ(count(text, "GridType=\"Uniform\""), 3u);
-  EXPECT_EQ(text.find("<Time Value=\"0.2\"/>"), std::string::npos);
-  EXPECT_NE(text.find("<Time Value=\"0.25\"/>"), std::string::npos);
+  EXPECT_EQ(included_files(collection).size(), 3u);
+  EXPECT_EQ(again.series().entries().back().time, 0.25);
+  EXPECT_NE(slurp(dir.path() / "particles_000002.xmf").find("<Time Value=\"0.25\"/>"),
+            std::string::npos);
 
   // Rewriting snapshot 1 drops 2 from the series: the restarted run writes it again.
   again.write(1, 0.1, p);
-  EXPECT_EQ(count(slurp(collection), "GridType=\"Uniform\""), 2u);
+  EXPECT_EQ(included_files(collection).size(), 2u);
+  EXPECT_EQ(io::ParticleSnapshotWriter(dir.path()).series().entries().size(), 3u)
+      << "a new writer lists every snapshot file present";
 }
 
 TEST(ParticleSnapshot, XmlParsesWithPythonElementTree) {
@@ -132,15 +137,19 @@ TEST(ParticleSnapshot, XmlParsesWithPythonElementTree) {
   ScratchDir dir;
   io::ParticleSnapshotWriter w(dir.path());
   for (int k = 0; k < 2; ++k) w.write(k, 0.5 * k, three_grains());
-  // The collection must be well-formed XML with the Xdmf > Domain > Grid(Collection) > Grid
-  // structure the Xdmf3 reader walks, and each inner grid must carry its time.
+  // The collection must be well-formed XML with the Xdmf > Domain > Grid(Collection) >
+  // xi:include structure, each included file's grid (what the XPointer selects) must carry its
+  // time and the expected topology, geometry and attributes.
   const std::string script = fmt::format(R"py(
-import xml.etree.ElementTree as ET, sys
+import xml.etree.ElementTree as ET, os
+XI = "{{http://www.w3.org/2001/XInclude}}include"
 root = ET.parse("{0}/particles.xmf").getroot()
 assert root.tag == "Xdmf" and root.get("Version") == "3.0"
 coll = root.find("Domain/Grid")
 assert coll.get("GridType") == "Collection" and coll.get("CollectionType") == "Temporal"
-grids = coll.findall("Grid")
+incs = coll.findall(XI)
+assert all(i.get("xpointer") == "xpointer(//Xdmf/Domain/Grid)" for i in incs)
+grids = [ET.parse(os.path.join("{0}", i.get("href"))).getroot().find("Domain/Grid") for i in incs]
 assert [float(g.find("Time").get("Value")) for g in grids] == [0.0, 0.5], grids
 for g in grids:
     assert g.find("Topology").get("TopologyType") == "Polyvertex"
