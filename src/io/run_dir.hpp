@@ -40,7 +40,8 @@ class RunDir {
   /// The newest checkpoint that loads completely, opened; older ones are tried when a newer
   /// one fails (each failure is logged as a warning). Empty when none loads.
   std::optional<CheckpointReader> newest_checkpoint() const;
-  /// Removes all but the `keep` (>= 1) newest checkpoint files.
+  /// Removes all but the `keep` (>= 1) newest checkpoint files. Files are not validated here
+  /// (that means reading them): keep >= 2 so that one damaged newest file still leaves one.
   void prune_checkpoints(std::size_t keep) const;
 
  private:

@@ -78,7 +78,8 @@ void TimeSeries::open(const std::filesystem::path& path, double resume_after_tim
     }
     char* end = nullptr;
     const double t = std::strtod(line.c_str(), &end);
-    if (end == line.c_str() || *end != ',') break;  // not a row we wrote: stop keeping rows
+    // Not a row we wrote (no number, or junk after it): stop keeping rows.
+    if (end == line.c_str() || (*end != ',' && *end != '\0')) break;
     // Rows are in time order, so the first one past the checkpoint ends the kept part.
     if (t > resume_after_time) break;
     kept += line + "\n";

@@ -99,3 +99,16 @@ TEST(TimeSeries, RestartWithoutFileStartsFresh) {
   ts.append(1.5, {{"a", 2}});
   EXPECT_EQ(slurp(file), "time,a\n1.5,2\n");
 }
+
+TEST(TimeSeries, RestartOfTimeOnlySeries) {
+  ScratchDir dir;
+  const auto file = dir.path() / "t.csv";
+  {
+    io::TimeSeries ts;
+    ts.create(file);
+    for (int k = 0; k < 3; ++k) ts.append(k, {});
+  }
+  io::TimeSeries ts;
+  ts.open(file, 1.0);
+  EXPECT_EQ(slurp(file), "time\n0\n1\n");
+}
