@@ -15,25 +15,38 @@ void strain_rate_squared(const grid::Grid& g, const Field& u, const Field& v, co
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
-      const real dyfi = g.dyfi(j);
+      const real dyfi = g.dyfi(j), dycs = g.dyci(j - 1), dycn = g.dyci(j);
+      // Rows (j + dj, k + dk) of each component.
+      const real *u0 = &u(0, j, k), *uS = &u(0, j - 1, k), *uN = &u(0, j + 1, k),
+                 *uB = &u(0, j, k - 1), *uT = &u(0, j, k + 1);
+      const real *v0 = &v(0, j, k), *vS = &v(0, j - 1, k), *vT = &v(0, j, k + 1),
+                 *vB = &v(0, j, k - 1), *vST = &v(0, j - 1, k + 1), *vSB = &v(0, j - 1, k - 1);
+      const real *w0 = &w(0, j, k), *wB = &w(0, j, k - 1), *wN = &w(0, j + 1, k),
+                 *wS = &w(0, j - 1, k), *wNB = &w(0, j + 1, k - 1), *wSB = &w(0, j - 1, k - 1);
+      real* out = &s2(0, j, k);
       for (int i = 0; i < nx; ++i) {
-        const real s11 = (u(i, j, k) - u(i - 1, j, k)) * dxi;
-        const real s22 = (v(i, j, k) - v(i, j - 1, k)) * dyfi;
-        const real s33 = (w(i, j, k) - w(i, j, k - 1)) * dzi;
-        real s12 = 0, s13 = 0, s23 = 0;  // sums of squares over the four edges
-        for (int a = -1; a <= 0; ++a)
-          for (int b = -1; b <= 0; ++b) {
-            const real e12 = 0.5 * ((u(i + a, j + b + 1, k) - u(i + a, j + b, k)) * g.dyci(j + b) +
-                                    (v(i + a + 1, j + b, k) - v(i + a, j + b, k)) * dxi);
-            const real e13 = 0.5 * ((u(i + a, j, k + b + 1) - u(i + a, j, k + b)) * dzi +
-                                    (w(i + a + 1, j, k + b) - w(i + a, j, k + b)) * dxi);
-            const real e23 = 0.5 * ((v(i, j + a, k + b + 1) - v(i, j + a, k + b)) * dzi +
-                                    (w(i, j + a + 1, k + b) - w(i, j + a, k + b)) * g.dyci(j + a));
-            s12 += e12 * e12;
-            s13 += e13 * e13;
-            s23 += e23 * e23;
-          }
-        s2(i, j, k) = s11 * s11 + s22 * s22 + s33 * s33 + 0.5 * (s12 + s13 + s23);
+        const real s11 = (u0[i] - u0[i - 1]) * dxi;
+        const real s22 = (v0[i] - vS[i]) * dyfi;
+        const real s33 = (w0[i] - wB[i]) * dzi;
+        // S12 on the four x-y edges around the centre: (i -+ 1/2, j -+ 1/2).
+        const real a1 = (uN[i] - u0[i]) * dycn + (v0[i + 1] - v0[i]) * dxi;
+        const real a2 = (uN[i - 1] - u0[i - 1]) * dycn + (v0[i] - v0[i - 1]) * dxi;
+        const real a3 = (u0[i] - uS[i]) * dycs + (vS[i + 1] - vS[i]) * dxi;
+        const real a4 = (u0[i - 1] - uS[i - 1]) * dycs + (vS[i] - vS[i - 1]) * dxi;
+        // S13 on the four x-z edges.
+        const real b1 = (uT[i] - u0[i]) * dzi + (w0[i + 1] - w0[i]) * dxi;
+        const real b2 = (uT[i - 1] - u0[i - 1]) * dzi + (w0[i] - w0[i - 1]) * dxi;
+        const real b3 = (u0[i] - uB[i]) * dzi + (wB[i + 1] - wB[i]) * dxi;
+        const real b4 = (u0[i - 1] - uB[i - 1]) * dzi + (wB[i] - wB[i - 1]) * dxi;
+        // S23 on the four y-z edges.
+        const real c1 = (vT[i] - v0[i]) * dzi + (wN[i] - w0[i]) * dycn;
+        const real c2 = (v0[i] - vB[i]) * dzi + (wNB[i] - wB[i]) * dycn;
+        const real c3 = (vST[i] - vS[i]) * dzi + (w0[i] - wS[i]) * dycs;
+        const real c4 = (vS[i] - vSB[i]) * dzi + (wB[i] - wSB[i]) * dycs;
+        // Each edge value is twice S_ij; 2 S_ij^2 (i != j) averaged over 4 edges = sum / 8.
+        out[i] = s11 * s11 + s22 * s22 + s33 * s33 +
+                 0.125 * (a1 * a1 + a2 * a2 + a3 * a3 + a4 * a4 + b1 * b1 + b2 * b2 + b3 * b3 +
+                          b4 * b4 + c1 * c1 + c2 * c2 + c3 * c3 + c4 * c4);
       }
     }
 }

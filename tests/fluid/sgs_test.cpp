@@ -39,6 +39,20 @@ TEST(Sgs, StrainRateOfLinearShear) {
   for (int k = 0; k < 5; ++k)
     for (int j = 0; j < 11; ++j)
       for (int i = 0; i < 6; ++i) EXPECT_NEAR(s2(i, j, k), 0.5 * gamma * gamma, 1e-12);
+  // The same for w = gamma y (S23) and u = gamma z (S13; rows away from the periodic seam).
+  u.fill(0);
+  for (int k = 0; k < 5; ++k)
+    for (int j = 0; j < 12; ++j)
+      for (int i = 0; i < 6; ++i) w(i, j, k) = gamma * g.yc(j);
+  fluid::fill_velocity_halo(u, v, w, {fluid::Wall::no_slip, fluid::Wall::free_slip});
+  fluid::strain_rate_squared(g, u, v, w, s2);
+  EXPECT_NEAR(s2(2, 5, 2), 0.5 * gamma * gamma, 1e-12);
+  w.fill(0);
+  for (int k = -1; k <= 5; ++k)
+    for (int j = -1; j <= 12; ++j)
+      for (int i = -1; i <= 6; ++i) u(i, j, k) = gamma * g.zc(k);
+  fluid::strain_rate_squared(g, u, v, w, s2);
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(s2(3, 6, k), 0.5 * gamma * gamma, 1e-12);
 }
 
 namespace {
