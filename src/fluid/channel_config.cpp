@@ -31,6 +31,7 @@ ChannelSpec read_channel_spec(Config& cfg) {
     f.sgs.ce = s.real("ce", 1.048, positive());
     f.sgs.cs = s.real("cs", 0.1, positive());
     f.sgs.a_plus = s.real("a_plus", 26, positive());
+    f.sgs.van_driest_delta = s.choice("delta", "van_driest", {"van_driest", "cube_root"}) == "van_driest";
     const std::string top = s.choice("top", "free_slip", {"free_slip", "no_slip", "periodic"});
     f.walls.top = wall_from_string(top);
     f.walls.bottom = top == "periodic" ? Wall::periodic : Wall::no_slip;

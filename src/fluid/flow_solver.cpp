@@ -114,7 +114,11 @@ real FlowSolver::wall_shear_top() const {
 void FlowSolver::update_viscosity() {
   switch (p_.sgs.model) {
     case SgsModel::none: return;  // nut stays zero
-    case SgsModel::k_equation: k_equation_viscosity(g_, p_.sgs, k, nut); break;
+    case SgsModel::k_equation:
+      filter_width(g_, p_.sgs, p_.nu, p_.walls, std::sqrt(std::abs(wall_shear_bottom())),
+                   std::sqrt(std::abs(wall_shear_top())), delta_);
+      k_equation_viscosity(g_, p_.sgs, delta_, k, nut);
+      break;
     case SgsModel::smagorinsky:
       smagorinsky_viscosity(g_, p_.sgs, p_.nu, p_.walls, std::sqrt(std::abs(wall_shear_bottom())),
                             std::sqrt(std::abs(wall_shear_top())), s2_, nut);
@@ -179,7 +183,7 @@ void FlowSolver::step() {
   if (p_.sgs.model != SgsModel::none) strain_rate_squared(g_, u, v, w, s2_);
   update_viscosity();
   if (p_.sgs.model == SgsModel::k_equation) {
-    k_equation_step(g_, p_.sgs, p_.nu, p_.walls, u, v, w, s2_, nut, dt, a1, a0, k, ek_, kstar_,
+    k_equation_step(g_, p_.sgs, delta_, p_.nu, p_.walls, u, v, w, s2_, nut, dt, a1, a0, k, ek_, kstar_,
                     scratch_);
     fill_scalar_halo(k, p_.walls, true);
   }

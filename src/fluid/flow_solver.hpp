@@ -13,6 +13,7 @@
 // fraction is 1 throughout: a variable eps_f needs the variable-coefficient projection, for which
 // the spectral solver is the intended preconditioner.
 #include <limits>
+#include <vector>
 
 #include "field/field.hpp"
 #include "fluid/boundary.hpp"
@@ -93,6 +94,7 @@ class FlowSolver {
   field::Field us_, vs_, ws_, eu_, ev_, ew_, ek_, kstar_, s2_, phi_;
   SpectralSolver poisson_;
   ColumnScratch scratch_;
+  std::vector<real> delta_;  // filter width per cell row (k_equation)
   real time_ = 0, dt_, dt_old_ = 0, f_drive_ = 0;
   long steps_ = 0;
   bool history_ = false;  // AB2 history present (false before the first step)

@@ -51,12 +51,27 @@ void strain_rate_squared(const grid::Grid& g, const Field& u, const Field& v, co
     }
 }
 
-void k_equation_viscosity(const grid::Grid& g, const SgsParams& p, const Field& k, Field& nut) {
+void filter_width(const grid::Grid& g, const SgsParams& p, real nu, const Walls& walls,
+                  real utau_bottom, real utau_top, std::vector<real>& delta) {
+  delta.resize(g.ny);
+  for (int j = 0; j < g.ny; ++j) {
+    delta[j] = g.delta(j);
+    if (!p.van_driest_delta || walls.periodic()) continue;
+    auto damped = [&](real y, real utau) {
+      return karman / c_delta * y * van_driest(y * utau / nu, p.a_plus);
+    };
+    if (walls.bottom == Wall::no_slip) delta[j] = std::min(delta[j], damped(g.yc(j), utau_bottom));
+    if (walls.top == Wall::no_slip) delta[j] = std::min(delta[j], damped(g.ly - g.yc(j), utau_top));
+  }
+}
+
+void k_equation_viscosity(const grid::Grid& g, const SgsParams& p, const std::vector<real>& delta,
+                          const Field& k, Field& nut) {
 #pragma omp parallel for schedule(static)
   for (int kk = 0; kk < g.nz; ++kk)
     for (int j = 0; j < g.ny; ++j) {
-      const real delta = g.delta(j);
-      for (int i = 0; i < g.nx; ++i) nut(i, j, kk) = k_equation_nut(k(i, j, kk), delta, p.ck);
+      const real d = delta[j];
+      for (int i = 0; i < g.nx; ++i) nut(i, j, kk) = k_equation_nut(k(i, j, kk), d, p.ck);
     }
 }
 
@@ -78,8 +93,8 @@ void smagorinsky_viscosity(const grid::Grid& g, const SgsParams& p, real nu, con
     }
 }
 
-void k_equation_step(const grid::Grid& g, const SgsParams& p, real nu, const Walls& walls,
-                     const Field& u, const Field& v, const Field& w, const Field& s2,
+void k_equation_step(const grid::Grid& g, const SgsParams& p, const std::vector<real>& delta,
+                     real nu, const Walls& walls, const Field& u, const Field& v, const Field& w, const Field& s2,
                      const Field& nut, real dt, real a1, real a0, Field& k, Field& ek,
                      Field& kstar, ColumnScratch& scratch) {
   const int nx = g.nx, ny = g.ny, nz = g.nz;
@@ -117,7 +132,7 @@ void k_equation_step(const grid::Grid& g, const SgsParams& p, real nu, const Wal
   const real sb = walls.bottom == Wall::no_slip ? -1.0 : 1.0;
   const real st = walls.top == Wall::no_slip ? -1.0 : 1.0;
   solve_y_columns(kstar, ny, scratch, [&](int i, int j, int kk, real& a, real& b, real& c) {
-    const real diss = dt * p.ce * std::sqrt(k(i, j, kk)) / g.delta(j);
+    const real diss = dt * p.ce * std::sqrt(k(i, j, kk)) / delta[j];
     if (per) {
       a = c = 0;
       b = 1 + diss;

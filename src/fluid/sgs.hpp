@@ -4,10 +4,13 @@
 // for its model (no per-cell dispatch).
 //  - k_equation (Yoshizawa 1985; the paper's model, OpenFOAM kEqn constants): transport of the
 //    subgrid kinetic energy k,  dk/dt + div(U k) = div((nu + nu_t) grad k) + P - eps, with
-//    P = 2 nu_t S:S, eps = C_e k^1.5 / Delta, nu_t = C_k sqrt(k) Delta, Delta = (dx dy dz)^(1/3).
+//    P = 2 nu_t S:S, eps = C_e k^1.5 / Delta, nu_t = C_k sqrt(k) Delta, Delta = (dx dy dz)^(1/3)
+//    or, near no-slip walls, the van Driest-damped width of OpenFOAM's vanDriest delta,
+//    min((dx dy dz)^(1/3), (kappa / C_delta) y (1 - exp(-y+/A+))), kappa = 0.41, C_delta = 0.158.
 //  - smagorinsky: nu_t = (C_s D Delta)^2 sqrt(2 S:S), D = 1 - exp(-y+/A+) (van Driest damping,
 //    y+ from the plane-averaged wall shear of the nearest no-slip wall).
 #include <cmath>
+#include <vector>
 
 #include "field/field.hpp"
 #include "fluid/boundary.hpp"
@@ -22,7 +25,10 @@ struct SgsParams {
   SgsModel model = SgsModel::k_equation;
   real ck = 0.094, ce = 1.048;  // one-equation model (OpenFOAM kEqn defaults)
   real cs = 0.1, a_plus = 26;   // Smagorinsky constant, van Driest damping length
+  bool van_driest_delta = true;  // k_equation: damp the filter width near no-slip walls
 };
+
+inline constexpr real karman = 0.41, c_delta = 0.158;
 
 inline real k_equation_nut(real k, real delta, real ck) { return ck * std::sqrt(k) * delta; }
 inline real sgs_production(real nut, real s2) { return 2 * nut * s2; }
@@ -40,9 +46,14 @@ inline real smagorinsky_nut(real s2, real delta, real cs, real damping) {
 void strain_rate_squared(const grid::Grid& g, const field::Field& u, const field::Field& v,
                          const field::Field& w, field::Field& s2);
 
-/// nu_t from k (k_equation).
-void k_equation_viscosity(const grid::Grid& g, const SgsParams& p, const field::Field& k,
-                          field::Field& nut);
+/// Filter width of each cell row: (dx dy dz)^(1/3), damped near no-slip walls when
+/// p.van_driest_delta (y+ from each wall's plane-averaged friction velocity).
+void filter_width(const grid::Grid& g, const SgsParams& p, real nu, const Walls& walls,
+                  real utau_bottom, real utau_top, std::vector<real>& delta);
+
+/// nu_t from k (k_equation), delta per cell row.
+void k_equation_viscosity(const grid::Grid& g, const SgsParams& p, const std::vector<real>& delta,
+                          const field::Field& k, field::Field& nut);
 
 /// nu_t from the strain rate with van Driest damping; u_tau of each wall from its mean shear.
 void smagorinsky_viscosity(const grid::Grid& g, const SgsParams& p, real nu, const Walls& walls,
@@ -53,8 +64,8 @@ void smagorinsky_viscosity(const grid::Grid& g, const SgsParams& p, real nu, con
 /// explicit, dissipation linearised (C_e sqrt(k^n)/Delta k^{n+1}) and wall-normal diffusion
 /// backward-Euler implicit; k is clipped at zero afterwards (central convection can undershoot).
 /// k holds k^n on entry (ghosts filled) and k^{n+1} on exit; kstar is scratch.
-void k_equation_step(const grid::Grid& g, const SgsParams& p, real nu, const Walls& walls,
-                     const field::Field& u, const field::Field& v, const field::Field& w,
+void k_equation_step(const grid::Grid& g, const SgsParams& p, const std::vector<real>& delta,
+                     real nu, const Walls& walls, const field::Field& u, const field::Field& v, const field::Field& w,
                      const field::Field& s2, const field::Field& nut, real dt, real a1, real a0,
                      field::Field& k, field::Field& ek, field::Field& kstar,
                      ColumnScratch& scratch);

@@ -23,6 +23,26 @@ TEST(Sgs, ModelFormulasMatchHandValues) {
   EXPECT_EQ(fluid::van_driest(0, 26), 0.0);
 }
 
+// Filter width: the cube root of the cell volume away from walls; at the first cell of a
+// stretched grid the damped length (0.41/0.158) y (1 - exp(-y+/26)) is smaller. Hand value at
+// y+ = 26: 2.5949 y (1 - 1/e).
+TEST(Sgs, VanDriestFilterWidth) {
+  grid::Grid g(8, 32, 4, 0.1, 0.02, 0.05, grid::Stretch::tanh_both, 2.2);
+  fluid::SgsParams p;
+  std::vector<real> d;
+  const real nu = 1e-6, y0 = g.yc(0);
+  const real utau = 26 * nu / y0;  // y+ = 26 at the first centre
+  fluid::filter_width(g, p, nu, {fluid::Wall::no_slip, fluid::Wall::no_slip}, utau, utau, d);
+  const real damped = 0.41 / 0.158 * y0 * (1 - std::exp(-1.0));
+  ASSERT_LT(damped, g.delta(0));
+  EXPECT_NEAR(d[0], damped, 1e-15);
+  EXPECT_NEAR(d[31], damped, 1e-12);  // symmetric grid, same friction velocity on top
+  EXPECT_EQ(d[16], g.delta(16));      // centre: undamped
+  p.van_driest_delta = false;
+  fluid::filter_width(g, p, nu, {fluid::Wall::no_slip, fluid::Wall::no_slip}, utau, utau, d);
+  EXPECT_EQ(d[0], g.delta(0));
+}
+
 // Linear shear u = gamma y on a stretched grid: S12 = gamma/2, so S:S = gamma^2/2 exactly (the
 // discrete differences of a linear field are exact; mirrored ghosts continue it through the
 // bottom wall). Rows below the top wall only (there the ghost rule breaks linearity).
@@ -66,10 +86,11 @@ struct Homogeneous {
   Field s2{4, 4, 4, Loc::cell}, nut{4, 4, 4, Loc::cell}, k{4, 4, 4, Loc::cell};
   Field ek{4, 4, 4, Loc::cell}, ks{4, 4, 4, Loc::cell};
   fluid::ColumnScratch scratch;
+  std::vector<real> delta = std::vector<real>(4, 0.01);
   void step(real dt) {
-    fluid::k_equation_viscosity(g, prm, k, nut);
+    fluid::k_equation_viscosity(g, prm, delta, k, nut);
     fluid::fill_scalar_halo(nut, walls, true);
-    fluid::k_equation_step(g, prm, 1e-6, walls, u, v, w, s2, nut, dt, 1, 0, k, ek, ks, scratch);
+    fluid::k_equation_step(g, prm, delta, 1e-6, walls, u, v, w, s2, nut, dt, 1, 0, k, ek, ks, scratch);
     fluid::fill_scalar_halo(k, walls, true);
   }
 };
@@ -98,7 +119,7 @@ TEST(Sgs, KEquationEquilibriumIsSmagorinsky) {
   for (int n = 0; n < 400; ++n) h.step(0.05);
   const real k_eq = 2 * 0.094 * delta * delta * s2 / 1.048;
   EXPECT_NEAR(h.k(0, 0, 0), k_eq, 1e-9 * k_eq);
-  fluid::k_equation_viscosity(h.g, h.prm, h.k, h.nut);
+  fluid::k_equation_viscosity(h.g, h.prm, h.delta, h.k, h.nut);
   const real cs = std::pow(0.094 * 0.094 * 0.094 / 1.048, 0.25);
   const real smag = fluid::smagorinsky_nut(s2, delta, cs, 1.0);
   EXPECT_NEAR(h.nut(0, 0, 0), smag, 1e-9 * smag);
