@@ -34,7 +34,8 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& u, const Fiel
         const real *N = &nut(0, j, k), *Nn = &nut(0, j + 1, k), *NS = &nut(0, j - 1, k),
                    *Nt = &nut(0, j, k + 1), *Nb = &nut(0, j, k - 1);
         const real *pc = &p(0, j, k), *f = &fx(0, j, k);
-        real *e = &eu(0, j, k), *o = &us(0, j, k);
+        real *__restrict e = &eu(0, j, k);
+        real *__restrict o = &us(0, j, k);
         for (int i = 0; i < nx; ++i) {
           const real conv =
               ((uc[i] + uc[i + 1]) * (uc[i] + uc[i + 1]) - (uc[i - 1] + uc[i]) * (uc[i - 1] + uc[i])) *
@@ -71,7 +72,8 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& u, const Fiel
                    *Nnt = &nut(0, j + 1, k + 1), *NS = &nut(0, j - 1, k),
                    *NSt = &nut(0, j - 1, k + 1);
         const real *pc = &p(0, j, k), *pt = &p(0, j, k + 1), *f = &fz(0, j, k);
-        real *e = &ew(0, j, k), *o = &ws(0, j, k);
+        real *__restrict e = &ew(0, j, k);
+        real *__restrict o = &ws(0, j, k);
         for (int i = 0; i < nx; ++i) {
           const real conv =
               ((uc[i] + ut[i]) * (wc[i] + wc[i + 1]) - (uc[i - 1] + ut[i - 1]) * (wc[i - 1] + wc[i])) *
@@ -105,7 +107,8 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& u, const Fiel
                    *Nnt = &nut(0, j + 1, k + 1), *Nb = &nut(0, j, k - 1),
                    *Nnb = &nut(0, j + 1, k - 1);
         const real *pc = &p(0, j, k), *pn = &p(0, j + 1, k), *f = &fy(0, j, k);
-        real *e = &ev(0, j, k), *o = &vs(0, j, k);
+        real *__restrict e = &ev(0, j, k);
+        real *__restrict o = &vs(0, j, k);
         for (int i = 0; i < nx; ++i) {
           const real conv =
               ((uc[i] + un[i]) * (vc[i] + vc[i + 1]) - (uc[i - 1] + un[i - 1]) * (vc[i - 1] + vc[i])) *

@@ -23,7 +23,7 @@ void strain_rate_squared(const grid::Grid& g, const Field& u, const Field& v, co
                  *vB = &v(0, j, k - 1), *vST = &v(0, j - 1, k + 1), *vSB = &v(0, j - 1, k - 1);
       const real *w0 = &w(0, j, k), *wB = &w(0, j, k - 1), *wN = &w(0, j + 1, k),
                  *wS = &w(0, j - 1, k), *wNB = &w(0, j + 1, k - 1), *wSB = &w(0, j - 1, k - 1);
-      real* out = &s2(0, j, k);
+      real* __restrict out = &s2(0, j, k);
       for (int i = 0; i < nx; ++i) {
         const real s11 = (u0[i] - u0[i - 1]) * dxi;
         const real s22 = (v0[i] - vS[i]) * dyfi;
@@ -110,7 +110,8 @@ void k_equation_step(const grid::Grid& g, const SgsParams& p, const std::vector<
                  *Nt = &nut(0, j, kk + 1), *Nb = &nut(0, j, kk - 1);
       const real *uc = &u(0, j, kk), *vc = &v(0, j, kk), *vs = &v(0, j - 1, kk),
                  *wc = &w(0, j, kk), *wb = &w(0, j, kk - 1), *S = &s2(0, j, kk);
-      real *e = &ek(0, j, kk), *o = &kstar(0, j, kk);
+      real* __restrict e = &ek(0, j, kk);
+      real* __restrict o = &kstar(0, j, kk);
       for (int i = 0; i < nx; ++i) {
         const real conv =
             (uc[i] * (kc[i] + kc[i + 1]) - uc[i - 1] * (kc[i - 1] + kc[i])) * 0.5 * dxi +

@@ -36,7 +36,10 @@ void ChannelStatistics::sample(const FlowSolver& s) {
       }
     for (int c = 0; c < ncolumns; ++c) sums_[static_cast<std::size_t>(c) * ny_ + j] += a[c] * inv;
   }
-  tau_ += s.wall_shear_bottom();
+  // Closed channel: both walls (the top wall's shear is the same statistic by symmetry).
+  tau_ += s.params().walls.top == Wall::no_slip
+              ? 0.5 * (s.wall_shear_bottom() + s.wall_shear_top())
+              : s.wall_shear_bottom();
   drive_ += s.driving();
   ++n_;
 }

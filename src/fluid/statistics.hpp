@@ -19,6 +19,7 @@ class ChannelStatistics {
   long samples() const { return n_; }
   /// Mean of a profile quantity at row j (U, V, W, uu, vv, ww, uv, nut, k).
   real mean(int column, int j) const;
+  /// Mean wall shear / rho: bottom wall, or the mean of both walls in a closed channel.
   real mean_wall_shear() const { return n_ ? tau_ / static_cast<real>(n_) : 0; }
   real mean_driving() const { return n_ ? drive_ / static_cast<real>(n_) : 0; }
   /// CSV profiles: y, y_plus, U, U_plus, u_rms, v_rms, w_rms, uv, nu_t, k (SI units; + in wall
