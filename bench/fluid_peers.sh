@@ -37,7 +37,7 @@ MESH=${MESH:-120x140x40}
 # 0.156 m long) advances the flow by the same fraction of a pass through the domain as DT does
 # here (U_b = 0.1335 in a channel 4 long): DT U_b / L_x equal, hence the same streamwise
 # Courant number on the same NX.
-DT=${DT:-$(echo "5e-4 * 0.39 / 0.156 * 4 / 0.1335" | bc -l)}
+DT=${DT:-$(echo "0.0005 * 0.39 / 0.156 * 4 / 0.1335" | bc -l)}
 CORES=${CORES:-"1 2"}
 ENGINES=${ENGINES:-"openfoam sandflow"}
 FUNCTION_OBJECTS=${FUNCTION_OBJECTS:-0}
@@ -57,6 +57,7 @@ if ! [[ "$NX" =~ ^[0-9]+$ && "$NY" =~ ^[0-9]+$ && "$NZ" =~ ^[0-9]+$ ]] || [ $((N
   exit 2
 fi
 DT=$(printf '%.8g' "$DT")
+[ "$(echo "$DT > 0" | bc -l)" = 1 ] || { echo "DT must be positive, got '$DT'" >&2; exit 2; }
 END=$(printf '%.8g' "$(echo "$NSTEP * $DT" | bc -l)")
 CASES=$BENCH_DIR/work/fluid
 CASE=$CASES/channel_${MESH}_dt${DT}_n${NSTEP}
