@@ -18,7 +18,8 @@
 # Knobs (environment): REPS (3), NSTEP (2000), SIZES ("20480 81920"), CORES ("1 2"),
 #   ENGINES ("lammps liggghts sandflow"), SANDFLOW (build/sandflow), FORCE (0),
 #   QUIET_WAIT_S (0; > 0: before each run wait up to that long for the machine to be quiet,
-#   QUIET_CORES (0.3) cores busy at most)
+#   QUIET_CORES (0.3) cores busy at most), MPI_BIND (core: mpirun --bind-to; none on a
+#   machine shared with other work)
 # Output: bench/results/dem_<date>.csv and dem_<date>/ (every engine's log)
 set -u -o pipefail
 source "$(dirname "$0")/lib.sh"
@@ -113,7 +114,7 @@ echo "[check] restitution of a head-on impact at dt_run (e_n = 0.3 in grains.in)
        -var CONTACT "$BENCH_DIR/dem/contact.liggghts" -log none | grep RESTITUTION)"
 { machine_note; lmp -h | grep -m1 'Large-scale'; liggghts -h | grep -m1 Version; } | tee "$RUNS/machine.txt"
 echo "bench,engine,case,size,cores,rep,steps,loop_s,wall_s,other_cpu_s" > "$CSV"
-echo "[dem] REPS=$REPS NSTEP=$NSTEP SIZES=($SIZES) CORES=($CORES) ENGINES=($ENGINES) -> $CSV"
+echo "[dem] REPS=$REPS NSTEP=$NSTEP SIZES=($SIZES) CORES=($CORES) ENGINES=($ENGINES) MPI_BIND=${MPI_BIND:-core} -> $CSV"
 for rep in $(seq 1 "$REPS"); do
   for n in $SIZES; do
     for engine in $ENGINES; do

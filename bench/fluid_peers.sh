@@ -26,7 +26,8 @@
 #   ENGINES ("openfoam sandflow"), FUNCTION_OBJECTS (0: -noFunctionObjects, the solver alone;
 #   1: keep the tutorial's fieldAverage), SANDFLOW (build/sandflow), FORCE (0),
 #   QUIET_WAIT_S (0; > 0: before each run wait up to that long for the machine to be quiet,
-#   QUIET_CORES (0.3) cores busy at most)
+#   QUIET_CORES (0.3) cores busy at most), MPI_BIND (core: mpirun --bind-to; none on a
+#   machine shared with other work)
 # Output: bench/results/fluid_<date>.csv and fluid_<date>/ (every run's log)
 set -u -o pipefail
 source "$(dirname "$0")/lib.sh"
@@ -181,7 +182,7 @@ mkdir -p "$RUNS"
 cd "$RUNS" || exit 1
 { machine_note; echo "# pimpleFoam: $(dpkg-query -W -f='${Package} ${Version}' openfoam)"; } | tee machine.txt
 echo "bench,engine,case,size,cores,rep,steps,loop_s,wall_s,other_cpu_s" > "$CSV"
-echo "[fluid] REPS=$REPS NSTEP=$NSTEP MESH=$MESH DT=$DT CORES=($CORES) ENGINES=($ENGINES) $FOAM_ARGS -> $CSV"
+echo "[fluid] REPS=$REPS NSTEP=$NSTEP MESH=$MESH DT=$DT CORES=($CORES) ENGINES=($ENGINES) MPI_BIND=${MPI_BIND:-core} $FOAM_ARGS -> $CSV"
 for rep in $(seq 1 "$REPS"); do
   for engine in $ENGINES; do
     for np in $CORES; do

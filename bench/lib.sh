@@ -27,8 +27,11 @@ need_packages() {
     || { echo "[setup] apt-get install ${missing[*]} failed" >&2; exit 1; }
 }
 
+# MPI_BIND (core): Open MPI's --bind-to. Pinning each rank to a core is the peers' best case on
+# a quiet machine; on a machine shared with other work, "none" lets the kernel move a rank off
+# a busy core instead of stalling its partner.
 mpi_prefix() {
-  [ "$1" -eq 1 ] || echo "mpirun --allow-run-as-root -np $1 --bind-to core"
+  [ "$1" -eq 1 ] || echo "mpirun --allow-run-as-root -np $1 --bind-to ${MPI_BIND:-core}"
 }
 
 # Busy CPU ticks of the whole machine (user+nice+system+irq+softirq over all cores).
