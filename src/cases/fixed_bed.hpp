@@ -1,0 +1,44 @@
+#pragma once
+// The rough bottom: layers of fixed grains, hexagonally close packed in the x-z plane and stacked
+// in y (paper section 4: "three layers of fixed particles are arranged hexagonally at the bottom";
+// appendix: one layer). The top layer is raised by a seeded random amount so that the mobile
+// grains cannot build a perfect lattice on it.
+#include <cstdint>
+
+#include "cases/box.hpp"
+#include "config/config.hpp"
+#include "dem/particles.hpp"
+
+namespace sandflow::cases {
+
+enum class Stacking { fcc, hcp };  // ABCABC... or ABAB...
+
+struct FixedBedParams {
+  long layers = 3;
+  real diameter = 0.5e-3;        // [m]
+  Stacking stacking = Stacking::fcc;
+  real perturb = 0.2;            // top layer raised by U(0, perturb) d_p
+  std::uint64_t seed = 1;
+  std::uint16_t material = 0;
+};
+
+/// Reads [bed.fixed]; `default_diameter` is the grain diameter of the case.
+FixedBedParams read_fixed_bed(Section s, real default_diameter);
+
+struct FixedBedInfo {
+  long count = 0;
+  long per_layer = 0;
+  real top = 0;            // highest grain top (centre + radius) [m]
+  real row_spacing = 0;    // lattice spacing across rows [m] (sqrt(3)/2 d when it fits)
+  real along_spacing = 0;  // spacing along a row [m] (d when it fits)
+  int row_axis = 0;        // axis (0 = x, 2 = z) the close-packed rows run along
+};
+
+/// Appends the fixed grains on the bottom y = box.lo.y of `box`, ids from `first_id`. The lattice
+/// is oriented and stretched (never compressed) to fit the box's x and z lengths exactly, so the
+/// periodic seams need no gap; the orientation with the smaller stretch is chosen. On a walled
+/// axis, sites closer than one radius to a wall are dropped.
+FixedBedInfo build_fixed_bed(dem::Particles& p, const FixedBedParams& prm, const Box& box,
+                             real density, std::int64_t first_id);
+
+}  // namespace sandflow::cases

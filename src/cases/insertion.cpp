@@ -1,0 +1,191 @@
+#include "cases/insertion.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+
+namespace sandflow::cases {
+
+InsertParams read_insert(Section s, const Box& domain, real default_diameter) {
+  InsertParams p;
+  p.count = s.require_integer("count", between(1, 1e9));
+  const auto lo = s.vec3("region_lo", {domain.lo.x, domain.lo.y, domain.lo.z});
+  const auto hi = s.vec3("region_hi", {domain.hi.x, domain.hi.y, domain.hi.z});
+  p.lo = {lo[0], lo[1], lo[2]};
+  p.hi = {hi[0], hi[1], hi[2]};
+  for (int a = 0; a < 3; ++a) {
+    if (!(p.hi[a] > p.lo[a])) s.fail("region_hi", "must exceed region_lo on every axis");
+    if (p.lo[a] < domain.lo[a] - 1e-12 || p.hi[a] > domain.hi[a] + 1e-12)
+      s.fail("region_lo", "the region must lie inside the domain");
+  }
+  p.distribution = s.choice("distribution", "monodisperse", {"monodisperse", "uniform"}) ==
+                           "monodisperse"
+                       ? SizeDistribution::monodisperse
+                       : SizeDistribution::uniform;
+  if (p.distribution == SizeDistribution::monodisperse) {
+    p.d_min = p.d_max = s.real("diameter", default_diameter, positive());
+  } else {
+    const auto range = s.reals("diameter_range", {}, positive());
+    if (range.size() != 2 || !(range[1] > range[0]))
+      s.fail("diameter_range", "must be [d_min, d_max] with d_max > d_min > 0 (metres)");
+    p.d_min = range[0];
+    p.d_max = range[1];
+  }
+  p.seed = static_cast<std::uint64_t>(s.integer("seed", 2, non_negative()));
+  p.min_gap = s.real("min_gap", p.min_gap, between(0.0, 2.0));
+  p.max_attempts = s.integer("max_attempts", p.max_attempts, between(1, 1e7));
+  return p;
+}
+
+namespace {
+
+// Linked-cell grid over the domain: head[cell] -> next[grain] chains. Cells are at least as wide
+// as the largest centre distance that can still mean overlap, so only 27 cells are searched.
+class CellGrid {
+ public:
+  CellGrid(const Box& box, real cell_min) : box_(box) {
+    for (int a = 0; a < 3; ++a) {
+      n_[a] = std::max(1L, static_cast<long>(std::floor(box.length(a) / cell_min)));
+      inv_[a] = static_cast<real>(n_[a]) / box.length(a);
+    }
+    head_.assign(static_cast<std::size_t>(n_[0] * n_[1] * n_[2]), -1);
+  }
+  long cell_of(int a, real v) const {
+    const long c = static_cast<long>(std::floor((v - box_.lo[a]) * inv_[a]));
+    return std::clamp(c, 0L, n_[a] - 1);
+  }
+  void insert(long i, const Vec3& pos) {
+    const std::size_t c = index(cell_of(0, pos.x), cell_of(1, pos.y), cell_of(2, pos.z));
+    if (next_.size() <= static_cast<std::size_t>(i)) next_.resize(static_cast<std::size_t>(i) + 1, -1);
+    next_[static_cast<std::size_t>(i)] = head_[c];
+    head_[c] = i;
+  }
+  /// Calls f(j) for every grain in the cells around `pos`, each cell once.
+  template <class F>
+  bool any_near(const Vec3& pos, F&& f) const {
+    long lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      const long c = cell_of(a, pos[a]);
+      if (box_.periodic[a] && n_[a] >= 3) {
+        lo[a] = c - 1;
+        hi[a] = c + 1;
+      } else if (box_.periodic[a]) {
+        lo[a] = 0;
+        hi[a] = n_[a] - 1;
+      } else {
+        lo[a] = std::max(0L, c - 1);
+        hi[a] = std::min(n_[a] - 1, c + 1);
+      }
+    }
+    for (long cx = lo[0]; cx <= hi[0]; ++cx)
+      for (long cy = lo[1]; cy <= hi[1]; ++cy)
+        for (long cz = lo[2]; cz <= hi[2]; ++cz) {
+          const std::size_t c = index(wrap(0, cx), wrap(1, cy), wrap(2, cz));
+          for (long j = head_[c]; j >= 0; j = next_[static_cast<std::size_t>(j)])
+            if (f(j)) return true;
+        }
+    return false;
+  }
+
+ private:
+  long wrap(int a, long c) const { return (c % n_[a] + n_[a]) % n_[a]; }
+  std::size_t index(long cx, long cy, long cz) const {
+    return static_cast<std::size_t>((cx * n_[1] + cy) * n_[2] + cz);
+  }
+  Box box_;
+  long n_[3];
+  real inv_[3];
+  std::vector<long> head_, next_;
+};
+
+real min_image(real dx, real len, bool periodic) {
+  if (periodic) dx -= len * std::round(dx / len);
+  return dx;
+}
+
+}  // namespace
+
+void insert_random(dem::Particles& p, const InsertParams& prm, const Box& domain, real density,
+                   std::int64_t first_id, const std::string& section) {
+  const real gap = prm.min_gap * prm.d_max;
+  Box region{prm.lo, prm.hi, {false, false, false}};
+  for (int a = 0; a < 3; ++a) {
+    if (!(region.length(a) > prm.d_max + gap))
+      throw InputError(fmt::format("[{}] the region is {:.4g} m thick along axis {}, thinner than "
+                                   "one grain (d_max + min_gap = {:.4g} m)",
+                                   section, region.length(a), "xyz"[a], prm.d_max + gap));
+  }
+  // Grains on a periodic axis may straddle the seam only when the region spans the whole domain.
+  std::array<bool, 3> spans{};
+  for (int a = 0; a < 3; ++a)
+    spans[a] = domain.periodic[a] && region.length(a) >= domain.length(a) * (1 - 1e-12);
+
+  // Mean grain volume of the distribution: <d^3> of a uniform diameter is (d1^4-d0^4)/(4(d1-d0)).
+  const real d3 = prm.distribution == SizeDistribution::monodisperse
+                      ? prm.d_max * prm.d_max * prm.d_max
+                      : (std::pow(prm.d_max, 4) - std::pow(prm.d_min, 4)) /
+                            (4 * (prm.d_max - prm.d_min));
+  const real grain_volume = pi / 6 * d3;
+  const real asked = static_cast<real>(prm.count) * grain_volume / region.volume();
+  auto fail = [&](long placed) {
+    const real reached = static_cast<real>(placed) * grain_volume / region.volume();
+    return InputError(fmt::format(
+        "[{}] the region cannot hold {} grains: that is a solid fraction of {:.3f} of the "
+        "region, {}; enlarge the region (region_lo, region_hi) or lower count (random insertion "
+        "reaches about {:.2f} at best, below {:.2f} in practice; a fraction under 0.30 inserts "
+        "quickly)",
+        section, prm.count, asked,
+        placed < 0 ? fmt::format("above the jamming limit {:.2f}", rsa_jamming_fraction)
+                   : fmt::format("but only {} fitted (fraction {:.3f} reached) after {} "
+                                 "attempts for the next grain",
+                                 placed, reached, prm.max_attempts),
+        rsa_jamming_fraction, rsa_jamming_fraction));
+  };
+  if (asked > rsa_jamming_fraction) throw fail(-1);
+
+  real r_obstacle = 0.5 * prm.d_max;
+  for (std::size_t i = 0; i < p.size(); ++i) r_obstacle = std::max(r_obstacle, p.radius[i]);
+  CellGrid grid(domain, r_obstacle + 0.5 * prm.d_max + gap);
+  const std::size_t n0 = p.size();
+  for (std::size_t i = 0; i < n0; ++i) grid.insert(static_cast<long>(i), {p.x[i], p.y[i], p.z[i]});
+
+  std::mt19937_64 rng(prm.seed);
+  std::uniform_real_distribution<real> unit(0.0, 1.0);
+  for (long k = 0; k < prm.count; ++k) {
+    const real d = prm.distribution == SizeDistribution::monodisperse
+                       ? prm.d_max
+                       : prm.d_min + (prm.d_max - prm.d_min) * unit(rng);
+    const real r = 0.5 * d;
+    Vec3 pos;
+    long attempt = 0;
+    for (;; ++attempt) {
+      if (attempt == prm.max_attempts) throw fail(k);
+      for (int a = 0; a < 3; ++a) {
+        const real margin = spans[a] ? 0.0 : r + 0.5 * gap;
+        component(pos, a) = region.lo[a] + margin + (region.length(a) - 2 * margin) * unit(rng);
+      }
+      const bool overlaps = grid.any_near(pos, [&](long j) {
+        const auto jj = static_cast<std::size_t>(j);
+        const real dx = min_image(pos.x - p.x[jj], domain.length(0), domain.periodic[0]);
+        const real dy = min_image(pos.y - p.y[jj], domain.length(1), domain.periodic[1]);
+        const real dz = min_image(pos.z - p.z[jj], domain.length(2), domain.periodic[2]);
+        const real reach = r + p.radius[jj] + gap;
+        return dx * dx + dy * dy + dz * dz < reach * reach;
+      });
+      if (!overlaps) break;
+    }
+    p.add(first_id + k, dem::Kind::mobile, prm.material, r, density, pos);
+    grid.insert(static_cast<long>(p.size() - 1), pos);
+  }
+  log::info("inserted {} grains in [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}] m "
+            "(solid fraction {:.3f} of the region)",
+            prm.count, prm.lo.x, prm.hi.x, prm.lo.y, prm.hi.y, prm.lo.z, prm.hi.z, asked);
+}
+
+}  // namespace sandflow::cases
