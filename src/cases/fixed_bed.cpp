@@ -7,10 +7,10 @@
 
 namespace sandflow::cases {
 
-FixedBedParams read_fixed_bed(Section s, real default_diameter) {
+FixedBedParams read_fixed_bed(Section s) {
   FixedBedParams p;
   p.layers = s.integer("layers", p.layers, between(1, 100));
-  p.diameter = s.real("diameter", default_diameter, positive());
+  p.diameter = s.require_real("diameter", positive());
   p.stacking = s.choice("stacking", "fcc", {"fcc", "hcp"}) == "fcc" ? Stacking::fcc : Stacking::hcp;
   p.perturb = s.real("perturb", p.perturb, between(0.0, 1.0));
   p.seed = static_cast<std::uint64_t>(s.integer("seed", 1, non_negative()));

@@ -22,8 +22,8 @@ struct FixedBedParams {
   std::uint16_t material = 0;
 };
 
-/// Reads [bed.fixed]; `default_diameter` is the grain diameter of the case.
-FixedBedParams read_fixed_bed(Section s, real default_diameter);
+/// Reads [bed.fixed].
+FixedBedParams read_fixed_bed(Section s);
 
 struct FixedBedInfo {
   long count = 0;

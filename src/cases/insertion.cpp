@@ -12,11 +12,12 @@
 
 namespace sandflow::cases {
 
-InsertParams read_insert(Section s, const Box& domain, real default_diameter) {
+InsertParams read_insert(Section s, const Box& domain, const Box& default_region) {
   InsertParams p;
   p.count = s.require_integer("count", between(1, 1e9));
-  const auto lo = s.vec3("region_lo", {domain.lo.x, domain.lo.y, domain.lo.z});
-  const auto hi = s.vec3("region_hi", {domain.hi.x, domain.hi.y, domain.hi.z});
+  const Box& r = default_region;
+  const auto lo = s.vec3("region_lo", {r.lo.x, r.lo.y, r.lo.z});
+  const auto hi = s.vec3("region_hi", {r.hi.x, r.hi.y, r.hi.z});
   p.lo = {lo[0], lo[1], lo[2]};
   p.hi = {hi[0], hi[1], hi[2]};
   for (int a = 0; a < 3; ++a) {
@@ -29,7 +30,7 @@ InsertParams read_insert(Section s, const Box& domain, real default_diameter) {
                        ? SizeDistribution::monodisperse
                        : SizeDistribution::uniform;
   if (p.distribution == SizeDistribution::monodisperse) {
-    p.d_min = p.d_max = s.real("diameter", default_diameter, positive());
+    p.d_min = p.d_max = s.require_real("diameter", positive());
   } else {
     const auto range = s.reals("diameter_range", {}, positive());
     if (range.size() != 2 || !(range[1] > range[0]))
@@ -137,15 +138,15 @@ void insert_random(dem::Particles& p, const InsertParams& prm, const Box& domain
     const real reached = static_cast<real>(placed) * grain_volume / region.volume();
     return InputError(fmt::format(
         "[{}] the region cannot hold {} grains: that is a solid fraction of {:.3f} of the "
-        "region, {}; enlarge the region (region_lo, region_hi) or lower count (random insertion "
-        "reaches about {:.2f} at best, below {:.2f} in practice; a fraction under 0.30 inserts "
-        "quickly)",
+        "region, {}; enlarge the region (region_lo, region_hi), lower count or min_gap (random "
+        "insertion jams at a fraction of {:.2f}; min_gap and the walls lower that, and below "
+        "about 0.25 it is quick)",
         section, prm.count, asked,
         placed < 0 ? fmt::format("above the jamming limit {:.2f}", rsa_jamming_fraction)
                    : fmt::format("but only {} fitted (fraction {:.3f} reached) after {} "
                                  "attempts for the next grain",
                                  placed, reached, prm.max_attempts),
-        rsa_jamming_fraction, rsa_jamming_fraction));
+        rsa_jamming_fraction));
   };
   if (asked > rsa_jamming_fraction) throw fail(-1);
 

@@ -24,8 +24,9 @@ struct InsertParams {
   std::uint16_t material = 0;
 };
 
-/// Reads [bed.mobile] (or whichever section is passed); the region defaults to `domain`.
-InsertParams read_insert(Section s, const Box& domain, real default_diameter);
+/// Reads [bed.mobile] (or whichever section is passed); the region defaults to
+/// `default_region`, and must lie inside `domain`.
+InsertParams read_insert(Section s, const Box& domain, const Box& default_region);
 
 /// Random sequential addition jams near this solid fraction (Widom; Torquato, Uche &
 /// Stillinger 2006: 0.38 for equal spheres); asking for more is refused outright.

@@ -1,0 +1,40 @@
+#pragma once
+// Bed preparation: the set-up stages of a granular or coupled case, each driven by its own
+// config section (docs/bed_preparation.md), run in this order:
+//   [bed.fixed]   fixed grains, hexagonally packed on the bottom (fixed_bed.hpp)
+//   [bed.mobile]  mobile grains at random non-overlapping positions (insertion.hpp)
+//   [bed.gate]    optional temporary walls in x that hold the grains while they settle
+//   [bed.settle]  settling under gravity, collisions only (settle.hpp)
+//   gate removal  the walls go, the grains are released into the whole domain at t = 0
+// or, instead of all of them, [initial] from = "particles_NNNNNN.h5": the grains of a particle
+// snapshot (e.g. a settled bed written by an earlier run).
+#include <filesystem>
+#include <optional>
+
+#include "cases/box.hpp"
+#include "cases/settle.hpp"
+#include "config/config.hpp"
+#include "dem/system.hpp"
+
+namespace sandflow::cases {
+
+struct BedReport {
+  long fixed = 0, mobile = 0;
+  real bed_top = 0;                     // top of the fixed grains [m]
+  std::optional<SettleResult> settled;  // when the settling stage ran
+  std::filesystem::path from;           // the initial-condition file, when one was read
+};
+
+/// The DEM domain as a Box (y is never periodic).
+Box box_of(const dem::Domain& d);
+
+/// Runs the stages above on `sys`, whose [dem], [material] and [domain] are already set
+/// (dem::System::set_from_config). Leaves `sys` init()ed, at time 0, ready to step. With
+/// `run = false` only the keys are read and checked (a restart, whose grains come from the
+/// checkpoint).
+BedReport prepare_bed(dem::System& sys, Config& cfg, bool run = true);
+
+/// Appends the grains of a particle snapshot to `p`, with mass and inertia from `density`.
+void load_initial_state(dem::Particles& p, const std::filesystem::path& file, real density);
+
+}  // namespace sandflow::cases

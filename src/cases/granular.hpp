@@ -1,0 +1,52 @@
+#pragma once
+// A granular (dry DEM) case for the driver: the grains of dem::System after the bed
+// preparation stages, stepped until every mobile grain is at rest. The avalanching test of the
+// paper's appendix (cases/avalanche.toml) is one; the quiescent water of the paper is added by
+// the coupled case.
+#include <memory>
+
+#include "config/config.hpp"
+#include "dem/system.hpp"
+#include "driver/simulation.hpp"
+
+namespace sandflow::cases {
+
+struct RestCriterion {
+  real stop_speed = 1e-6;  // finished when every mobile grain has |u| below this [m/s]
+  real min_time = 0.01;    // ... and at least this much time has passed since release [s]
+  long check_every = 100;  // steps between checks
+};
+
+class GranularSimulation final : public Simulation {
+ public:
+  /// Reads [dem], [material], [domain] (the DEM engine), [granular], and runs the bed
+  /// preparation stages (prepare_bed) unless `prepare` is false (restart: load() follows).
+  GranularSimulation(Config& cfg, bool prepare);
+
+  double time() const override { return sys_.time(); }
+  long step_count() const override { return sys_.step_count() - step0_; }
+  double dt() const override { return sys_.dt(); }
+  void advance() override;
+  bool finished() const override { return finished_; }
+  std::vector<std::pair<std::string, double>> diagnostics() override;
+  void write_snapshot(const std::filesystem::path& dir, int index) override;
+  void save(io::CheckpointWriter& w) const override;
+  void load(const io::CheckpointReader& r) override;
+  std::string status() override;
+
+  dem::System& system() { return sys_; }
+  const dem::System& system() const { return sys_; }
+
+ private:
+  void check_rest();
+  dem::System sys_;
+  RestCriterion rest_;
+  long step0_ = 0;  // steps spent in the set-up stages (settling), not counted as run steps
+  bool finished_ = false;
+  real max_speed_ = 0;
+};
+
+/// The factory the driver calls for `case.type = "granular"` configs.
+std::unique_ptr<Simulation> make_granular(Config& cfg, bool prepare = true);
+
+}  // namespace sandflow::cases
