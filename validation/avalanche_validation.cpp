@@ -1,0 +1,30 @@
+// Validation (label validation, minutes): the demo avalanche (cases/avalanche_demo.toml) run to
+// rest gives an angle of repose in the range reported for monodisperse frictional spheres.
+#include <gtest/gtest.h>
+
+#include "analysis/repose.hpp"
+#include "cases/granular.hpp"
+#include "config/config.hpp"
+
+using namespace sandflow;
+
+TEST(AvalancheValidation, DemoHeapReposeAngle) {
+  auto cfg = Config::from_file(std::string(SANDFLOW_SOURCE_DIR) + "/cases/avalanche_demo.toml");
+  cfg.section("case").string("type", "granular");
+  auto sim = cases::make_granular(cfg);
+  cfg.finish();
+  // The heap is at rest well before 1 s (the demo stops at |u| < 1e-4 m/s after ~0.25 s).
+  while (!sim->finished() && sim->time() < 1.0) sim->advance();
+  ASSERT_TRUE(sim->finished());
+  auto& g = dynamic_cast<cases::GranularSimulation&>(*sim);
+  const auto r = analysis::repose_angle(g.system().particles(), analysis::ReposeParams{});
+  std::printf("demo avalanche: repose angle %.2f deg at t = %.3f s\n", r.steepest_deg,
+              sim->time());
+  // Dry monodisperse spheres with mu = 0.4: 20.0 deg (Goniva et al. 2012), 22.6 deg (Zhao et
+  // al. 2013), 19.8 deg in the paper (wet). The band 16-26 deg allows for the small heap (its
+  // flank is only 35 d_p long) and the spread between studies.
+  EXPECT_GT(r.steepest_deg, 16.0);
+  EXPECT_LT(r.steepest_deg, 26.0);
+  // One flank only: the heap leans on the left wall.
+  EXPECT_LT(r.rising_deg, 5.0);
+}
