@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <filesystem>
 
+#include <omp.h>
+
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 
@@ -174,4 +176,20 @@ TEST(Channel, SnapshotWritesFieldsAndProfiles) {
   EXPECT_NE(csv.find("y,y_plus,U,U_plus"), std::string::npos);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2 + 20);
   std::filesystem::remove_all(dir);
+}
+
+// Every reduction is summed in a fixed order, and each FFT plane and tridiagonal column is
+// done by one thread: the state after some steps is the same bits for 1 and 3 threads.
+TEST(Channel, SameBitsForAnyThreadCount) {
+  std::vector<real> u1, u3;
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 3}) {
+    omp_set_num_threads(threads);
+    auto c = make(small_channel);
+    c->prepare();
+    for (int n = 0; n < 5; ++n) c->advance();
+    (threads == 1 ? u1 : u3) = c->flow().u.values();
+  }
+  omp_set_num_threads(saved);
+  EXPECT_EQ(u1, u3);
 }
