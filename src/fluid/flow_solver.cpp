@@ -19,7 +19,8 @@ FlowSolver::FlowSolver(const grid::Grid& g, FlowParams prm)
       w(g.nx, g.ny, g.nz, Loc::face_z), p(g.nx, g.ny, g.nz, Loc::cell),
       k(g.nx, g.ny, g.nz, Loc::cell), nut(g.nx, g.ny, g.nz, Loc::cell),
       fx(g.nx, g.ny, g.nz, Loc::face_x), fy(g.nx, g.ny, g.nz, Loc::face_y),
-      fz(g.nx, g.ny, g.nz, Loc::face_z), div_src(g.nx, g.ny, g.nz, Loc::cell), g_(g), p_(prm),
+      fz(g.nx, g.ny, g.nz, Loc::face_z), div_src(g.nx, g.ny, g.nz, Loc::cell),
+      eps_f(g.nx, g.ny, g.nz, Loc::cell), g_(g), p_(prm),
       us_(g.nx, g.ny, g.nz, Loc::face_x), vs_(g.nx, g.ny, g.nz, Loc::face_y),
       ws_(g.nx, g.ny, g.nz, Loc::face_z), eu_(g.nx, g.ny, g.nz, Loc::face_x),
       ev_(g.nx, g.ny, g.nz, Loc::face_y), ew_(g.nx, g.ny, g.nz, Loc::face_z),
@@ -29,6 +30,7 @@ FlowSolver::FlowSolver(const grid::Grid& g, FlowParams prm)
   if (g.periodic_y != p_.walls.periodic())
     throw InputError("a periodic y direction needs periodic walls and a periodic grid");
   if (p_.forcing == Forcing::pressure_gradient) f_drive_ = p_.f_fixed;
+  eps_f.fill(1.0);
   scratch_.reserve(static_cast<std::size_t>(g.ny) * g.nx);
 }
 
@@ -43,10 +45,23 @@ real FlowSolver::bulk_velocity() const {
   // Row sums in parallel, then summed in a fixed order: the same bits for any thread count.
   std::vector<real> rows(g_.ny);
 #pragma omp parallel for schedule(static)
-  for (int j = 0; j < g_.ny; ++j) rows[j] = row_mean(u, j) * g_.dyf(j);
+  for (int j = 0; j < g_.ny; ++j) {
+    real r = 0;
+    for (int kk = 0; kk < g_.nz; ++kk)
+      for (int i = 0; i < g_.nx; ++i) r += ex(i, j, kk) * u(i, j, kk);
+    rows[j] = r / (static_cast<real>(g_.nx) * g_.nz) * g_.dyf(j);
+  }
   real s = 0;
   for (real r : rows) s += r;
   return s / g_.ly;
+}
+
+real FlowSolver::divergence(const Field& a, const Field& b, const Field& c, int i, int j,
+                            int kk) const {
+  return (ex(i, j, kk) * a(i, j, kk) - ex(i - 1, j, kk) * a(i - 1, j, kk)) * g_.dxi +
+         (ey(i, j, kk) * b(i, j, kk) - ey(i, j - 1, kk) * b(i, j - 1, kk)) * g_.dyfi(j) +
+         (ez(i, j, kk) * c(i, j, kk) - ez(i, j, kk - 1) * c(i, j, kk - 1)) * g_.dzi +
+         div_src(i, j, kk);
 }
 
 real FlowSolver::max_divergence() const {
@@ -54,12 +69,7 @@ real FlowSolver::max_divergence() const {
 #pragma omp parallel for schedule(static) reduction(max : m)
   for (int kk = 0; kk < g_.nz; ++kk)
     for (int j = 0; j < g_.ny; ++j)
-      for (int i = 0; i < g_.nx; ++i) {
-        const real d = (u(i, j, kk) - u(i - 1, j, kk)) * g_.dxi +
-                       (v(i, j, kk) - v(i, j - 1, kk)) * g_.dyfi(j) +
-                       (w(i, j, kk) - w(i, j, kk - 1)) * g_.dzi;
-        m = std::max(m, std::abs(d));
-      }
+      for (int i = 0; i < g_.nx; ++i) m = std::max(m, std::abs(divergence(u, v, w, i, j, kk)));
   return m;
 }
 
@@ -149,15 +159,13 @@ void FlowSolver::choose_dt() {
 }
 
 void FlowSolver::project_initial() {
+  fill_scalar_halo(eps_f, p_.walls, false);
   fill_velocity_halo(u, v, w, p_.walls);
   const int nx = g_.nx, ny = g_.ny, nz = g_.nz;
 #pragma omp parallel for schedule(static)
   for (int kk = 0; kk < nz; ++kk)
     for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i)
-        phi_(i, j, kk) = (u(i, j, kk) - u(i - 1, j, kk)) * g_.dxi +
-                         (v(i, j, kk) - v(i, j - 1, kk)) * g_.dyfi(j) +
-                         (w(i, j, kk) - w(i, j, kk - 1)) * g_.dzi;
+      for (int i = 0; i < nx; ++i) phi_(i, j, kk) = divergence(u, v, w, i, j, kk);
   poisson_.solve(phi_);
   fill_scalar_halo(phi_, p_.walls, false);
   const int nyv = g_.periodic_y ? ny : ny - 1;
@@ -165,9 +173,9 @@ void FlowSolver::project_initial() {
   for (int kk = 0; kk < nz; ++kk)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
-        u(i, j, kk) -= (phi_(i + 1, j, kk) - phi_(i, j, kk)) * g_.dxi;
-        w(i, j, kk) -= (phi_(i, j, kk + 1) - phi_(i, j, kk)) * g_.dzi;
-        if (j < nyv) v(i, j, kk) -= (phi_(i, j + 1, kk) - phi_(i, j, kk)) * g_.dyci(j);
+        u(i, j, kk) -= (phi_(i + 1, j, kk) - phi_(i, j, kk)) * g_.dxi / ex(i, j, kk);
+        w(i, j, kk) -= (phi_(i, j, kk + 1) - phi_(i, j, kk)) * g_.dzi / ez(i, j, kk);
+        if (j < nyv) v(i, j, kk) -= (phi_(i, j + 1, kk) - phi_(i, j, kk)) * g_.dyci(j) / ey(i, j, kk);
       }
   fill_velocity_halo(u, v, w, p_.walls);
 }
@@ -175,6 +183,7 @@ void FlowSolver::project_initial() {
 void FlowSolver::step() {
   const int nx = g_.nx, ny = g_.ny, nz = g_.nz;
   // 1. time step
+  fill_scalar_halo(eps_f, p_.walls, false);
   choose_dt();
   const real dt = dt_;
   const real r = history_ ? dt / dt_old_ : 0.0;
@@ -190,7 +199,7 @@ void FlowSolver::step() {
   // 3. momentum predictor
   const bool implicit_y = !g_.periodic_y;
   const real f_in = p_.forcing == Forcing::pressure_gradient ? p_.f_fixed : f_drive_;
-  momentum_predictor(g_, p_.nu, u, v, w, p, nut, fx, fy, fz, eu_, ev_, ew_, us_, vs_, ws_,
+  momentum_predictor(g_, p_.nu, eps_f, u, v, w, p, nut, fx, fy, fz, eu_, ev_, ew_, us_, vs_, ws_,
                      {dt, a1, a0, implicit_y, f_in});
   if (implicit_y) implicit_diffusion_y(g_, p_.nu, nut, p_.walls, 0.5 * dt, us_, vs_, ws_, scratch_);
   fill_velocity_halo(us_, vs_, ws_, p_.walls);
@@ -199,10 +208,7 @@ void FlowSolver::step() {
 #pragma omp parallel for schedule(static)
   for (int kk = 0; kk < nz; ++kk)
     for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i)
-        phi_(i, j, kk) = ((us_(i, j, kk) - us_(i - 1, j, kk)) * g_.dxi +
-                          (vs_(i, j, kk) - vs_(i, j - 1, kk)) * g_.dyfi(j) +
-                          (ws_(i, j, kk) - ws_(i, j, kk - 1)) * g_.dzi + div_src(i, j, kk)) * dti;
+      for (int i = 0; i < nx; ++i) phi_(i, j, kk) = divergence(us_, vs_, ws_, i, j, kk) * dti;
   poisson_.solve(phi_);
   fill_scalar_halo(phi_, p_.walls, false);
   const int nyv = g_.periodic_y ? ny : ny - 1;
@@ -210,10 +216,11 @@ void FlowSolver::step() {
   for (int kk = 0; kk < nz; ++kk)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
-        u(i, j, kk) = us_(i, j, kk) - dt * (phi_(i + 1, j, kk) - phi_(i, j, kk)) * g_.dxi;
-        w(i, j, kk) = ws_(i, j, kk) - dt * (phi_(i, j, kk + 1) - phi_(i, j, kk)) * g_.dzi;
+        // eps_f U = eps_f U* - dt grad phi (model B: the pressure acts on the mixture volume)
+        u(i, j, kk) = us_(i, j, kk) - dt * (phi_(i + 1, j, kk) - phi_(i, j, kk)) * g_.dxi / ex(i, j, kk);
+        w(i, j, kk) = ws_(i, j, kk) - dt * (phi_(i, j, kk + 1) - phi_(i, j, kk)) * g_.dzi / ez(i, j, kk);
         if (j < nyv)
-          v(i, j, kk) = vs_(i, j, kk) - dt * (phi_(i, j + 1, kk) - phi_(i, j, kk)) * g_.dyci(j);
+          v(i, j, kk) = vs_(i, j, kk) - dt * (phi_(i, j + 1, kk) - phi_(i, j, kk)) * g_.dyci(j) / ey(i, j, kk);
         p(i, j, kk) += phi_(i, j, kk);
       }
   // 5. constant discharge
@@ -223,7 +230,7 @@ void FlowSolver::step() {
 #pragma omp parallel for schedule(static)
     for (int kk = 0; kk < nz; ++kk)
       for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) u(i, j, kk) += du;
+        for (int i = 0; i < nx; ++i) u(i, j, kk) += du / ex(i, j, kk);  // uniform in eps_f U
     f_drive_ = f_in + du * dti;
   }
   fill_velocity_halo(u, v, w, p_.walls);

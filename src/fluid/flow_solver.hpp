@@ -8,10 +8,13 @@
 //      U = U* - dt G phi, p += phi (incremental pressure correction)
 //   5. constant discharge: a uniform streamwise correction returns U_b to its target; the
 //      driving acceleration of the step (= -dP/dx / rho) is kept for diagnostics.
-// Coupling inputs (zero here; the grain coupling fills them): body force per unit mass on the
-// faces (fx, fy, fz) and the divergence source div(eps_s U_s) at cell centres. The fluid volume
-// fraction is 1 throughout: a variable eps_f needs the variable-coefficient projection, for which
-// the spectral solver is the intended preconditioner.
+// Coupling inputs (eps_f = 1 and zero sources here; the grain coupling fills them): the fluid
+// volume fraction eps_f at cell centres, the force on the fluid per unit volume divided by
+// rho_f on the faces (fx, fy, fz) and the divergence source div(eps_s U_s) at cell centres. The
+// transported variable is eps_f U (paper eq. 2, model B: the whole pressure gradient acts on
+// it), so the projection D G phi = (div(eps_f U*) + div(eps_s U_s)) / dt keeps a constant
+// coefficient and the direct solver is exact for any eps_f. eps_f is frozen within a step; its
+// face value is the mean of the two cells. U_b is the superficial bulk velocity mean(eps_f u).
 #include <limits>
 #include <vector>
 
@@ -54,7 +57,7 @@ class FlowSolver {
   // State: velocity on the faces, kinematic pressure p/rho, subgrid k and viscosity at centres.
   field::Field u, v, w, p, k, nut;
   // Coupling inputs.
-  field::Field fx, fy, fz, div_src;
+  field::Field fx, fy, fz, div_src, eps_f;
 
   /// Makes (u, v, w) discretely divergence-free (initial conditions); fills the ghosts.
   void project_initial();
@@ -69,8 +72,9 @@ class FlowSolver {
   void set_dt(real dt) { dt_ = dt; }
   /// Driving acceleration -dP/dx / rho applied in the last step [m/s^2].
   real driving() const { return f_drive_; }
+  /// Superficial bulk velocity: volume mean of eps_f u [m/s].
   real bulk_velocity() const;
-  /// Largest |div U| over the cells [1/s].
+  /// Largest |div(eps_f U) + div(eps_s U_s)| over the cells [1/s].
   real max_divergence() const;
   real max_velocity() const;
   /// Convective CFL number and diffusion number of a step dt with the present fields.
@@ -88,6 +92,12 @@ class FlowSolver {
   void update_viscosity();
   void choose_dt();
   real row_mean(const field::Field& f, int j) const;
+  // eps_f on the x, y, z faces of cell (i, j, k).
+  real ex(int i, int j, int l) const { return 0.5 * (eps_f(i, j, l) + eps_f(i + 1, j, l)); }
+  real ey(int i, int j, int l) const { return 0.5 * (eps_f(i, j, l) + eps_f(i, j + 1, l)); }
+  real ez(int i, int j, int l) const { return 0.5 * (eps_f(i, j, l) + eps_f(i, j, l + 1)); }
+  real divergence(const field::Field& a, const field::Field& b, const field::Field& c, int i,
+                  int j, int l) const;
 
   const grid::Grid& g_;
   FlowParams p_;

@@ -5,14 +5,19 @@ namespace sandflow::fluid {
 using field::Field;
 
 namespace {
-// Eddy viscosity averaged to the edge shared by four cell centres.
+// A cell-centred quantity (eddy viscosity, volume fraction) averaged to the edge shared by four
+// cell centres: rows a, b, c, d at i, or rows a, b at i and i + 1.
 inline real edge(const real* a, const real* b, const real* c, const real* d, int i) {
   return 0.25 * (a[i] + b[i] + c[i] + d[i]);
 }
+inline real edge4(const real* a, const real* b, int i) {
+  return 0.25 * (a[i] + a[i + 1] + b[i] + b[i + 1]);
+}
 }  // namespace
 
-void momentum_predictor(const grid::Grid& g, real nu, const Field& u, const Field& v,
-                        const Field& w, const Field& p, const Field& nut, const Field& fx,
+void momentum_predictor(const grid::Grid& g, real nu, const Field& eps, const Field& u,
+                        const Field& v, const Field& w, const Field& p, const Field& nut,
+                        const Field& fx,
                         const Field& fy, const Field& fz, Field& eu, Field& ev, Field& ew,
                         Field& us, Field& vs, Field& ws, const PredictorStep& s) {
   const int nx = g.nx, ny = g.ny, nz = g.nz;
@@ -33,17 +38,20 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& u, const Fiel
         const real *wc = &w(0, j, k), *wb = &w(0, j, k - 1);
         const real *N = &nut(0, j, k), *Nn = &nut(0, j + 1, k), *NS = &nut(0, j - 1, k),
                    *Nt = &nut(0, j, k + 1), *Nb = &nut(0, j, k - 1);
+        const real *X = &eps(0, j, k), *Xn = &eps(0, j + 1, k), *XS = &eps(0, j - 1, k),
+                   *Xt = &eps(0, j, k + 1), *Xb = &eps(0, j, k - 1);
         const real *pc = &p(0, j, k), *f = &fx(0, j, k);
         real *__restrict e = &eu(0, j, k);
         real *__restrict o = &us(0, j, k);
         for (int i = 0; i < nx; ++i) {
+          const real ef = 0.5 * (X[i] + X[i + 1]);
           const real conv =
-              ((uc[i] + uc[i + 1]) * (uc[i] + uc[i + 1]) - (uc[i - 1] + uc[i]) * (uc[i - 1] + uc[i])) *
-                  0.25 * dxi +
-              ((vc[i] + vc[i + 1]) * (uc[i] + un[i]) - (vS[i] + vS[i + 1]) * (uS[i] + uc[i])) *
-                  0.25 * dyfi +
-              ((wc[i] + wc[i + 1]) * (uc[i] + ut[i]) - (wb[i] + wb[i + 1]) * (ub[i] + uc[i])) *
-                  0.25 * dzi;
+              (X[i + 1] * (uc[i] + uc[i + 1]) * (uc[i] + uc[i + 1]) -
+               X[i] * (uc[i - 1] + uc[i]) * (uc[i - 1] + uc[i])) * 0.25 * dxi +
+              (edge4(X, Xn, i) * (vc[i] + vc[i + 1]) * (uc[i] + un[i]) -
+               edge4(X, XS, i) * (vS[i] + vS[i + 1]) * (uS[i] + uc[i])) * 0.25 * dyfi +
+              (edge4(X, Xt, i) * (wc[i] + wc[i + 1]) * (uc[i] + ut[i]) -
+               edge4(X, Xb, i) * (wb[i] + wb[i + 1]) * (ub[i] + uc[i])) * 0.25 * dzi;
           const real nxy_n = 0.25 * (N[i] + N[i + 1] + Nn[i] + Nn[i + 1]);
           const real nxy_s = 0.25 * (N[i] + N[i + 1] + NS[i] + NS[i + 1]);
           const real nxz_t = 0.25 * (N[i] + N[i + 1] + Nt[i] + Nt[i + 1]);
@@ -55,9 +63,9 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& u, const Fiel
                             (nu + nxz_b) * (uc[i] - ub[i]) * dzi - nxz_b * (wb[i + 1] - wb[i]) * dxi) * dzi;
           const real dy = ((nu + nxy_n) * (un[i] - uc[i]) * dycn -
                            (nu + nxy_s) * (uc[i] - uS[i]) * dycs) * dyfi;
-          const real en = -conv + dfx + dfy_cross + dfz + ey * dy;
-          o[i] = uc[i] + dt * (a1 * en - a0 * e[i]) +
-                 dt * (-(pc[i + 1] - pc[i]) * dxi + fd + f[i]) + hy * dy;
+          const real en = -conv + ef * (dfx + dfy_cross + dfz + ey * dy);
+          o[i] = uc[i] + (dt * (a1 * en - a0 * e[i]) + dt * (-(pc[i + 1] - pc[i]) * dxi + fd + f[i])) / ef +
+                 hy * dy;
           e[i] = en;
         }
       }
@@ -71,15 +79,21 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& u, const Fiel
         const real *N = &nut(0, j, k), *Nt = &nut(0, j, k + 1), *Nn = &nut(0, j + 1, k),
                    *Nnt = &nut(0, j + 1, k + 1), *NS = &nut(0, j - 1, k),
                    *NSt = &nut(0, j - 1, k + 1);
+        const real *X = &eps(0, j, k), *Xt = &eps(0, j, k + 1), *Xn = &eps(0, j + 1, k),
+                   *Xnt = &eps(0, j + 1, k + 1), *XS = &eps(0, j - 1, k),
+                   *XSt = &eps(0, j - 1, k + 1);
         const real *pc = &p(0, j, k), *pt = &p(0, j, k + 1), *f = &fz(0, j, k);
         real *__restrict e = &ew(0, j, k);
         real *__restrict o = &ws(0, j, k);
         for (int i = 0; i < nx; ++i) {
+          const real ef = 0.5 * (X[i] + Xt[i]);
           const real conv =
-              ((uc[i] + ut[i]) * (wc[i] + wc[i + 1]) - (uc[i - 1] + ut[i - 1]) * (wc[i - 1] + wc[i])) *
-                  0.25 * dxi +
-              ((vc[i] + vt[i]) * (wc[i] + wn[i]) - (vS[i] + vSt[i]) * (wS[i] + wc[i])) * 0.25 * dyfi +
-              ((wc[i] + wt[i]) * (wc[i] + wt[i]) - (wb[i] + wc[i]) * (wb[i] + wc[i])) * 0.25 * dzi;
+              (edge4(X, Xt, i) * (uc[i] + ut[i]) * (wc[i] + wc[i + 1]) -
+               edge4(X, Xt, i - 1) * (uc[i - 1] + ut[i - 1]) * (wc[i - 1] + wc[i])) * 0.25 * dxi +
+              (edge(X, Xn, Xt, Xnt, i) * (vc[i] + vt[i]) * (wc[i] + wn[i]) -
+               edge(X, XS, Xt, XSt, i) * (vS[i] + vSt[i]) * (wS[i] + wc[i])) * 0.25 * dyfi +
+              (Xt[i] * (wc[i] + wt[i]) * (wc[i] + wt[i]) - X[i] * (wb[i] + wc[i]) * (wb[i] + wc[i])) *
+                  0.25 * dzi;
           const real nxz_e = 0.25 * (N[i] + N[i + 1] + Nt[i] + Nt[i + 1]);
           const real nxz_w = 0.25 * (N[i - 1] + N[i] + Nt[i - 1] + Nt[i]);
           const real nyz_n = edge(N, Nn, Nt, Nnt, i);
@@ -90,8 +104,8 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& u, const Fiel
           const real dfz = ((nu + 2 * Nt[i]) * (wt[i] - wc[i]) - (nu + 2 * N[i]) * (wc[i] - wb[i])) * dzi2;
           const real dy = ((nu + nyz_n) * (wn[i] - wc[i]) * dycn -
                            (nu + nyz_s) * (wc[i] - wS[i]) * dycs) * dyfi;
-          const real en = -conv + dfx + dfy_cross + dfz + ey * dy;
-          o[i] = wc[i] + dt * (a1 * en - a0 * e[i]) + dt * (-(pt[i] - pc[i]) * dzi + f[i]) + hy * dy;
+          const real en = -conv + ef * (dfx + dfy_cross + dfz + ey * dy);
+          o[i] = wc[i] + (dt * (a1 * en - a0 * e[i]) + dt * (-(pt[i] - pc[i]) * dzi + f[i])) / ef + hy * dy;
           e[i] = en;
         }
       }
@@ -106,15 +120,21 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& u, const Fiel
         const real *N = &nut(0, j, k), *Nn = &nut(0, j + 1, k), *Nt = &nut(0, j, k + 1),
                    *Nnt = &nut(0, j + 1, k + 1), *Nb = &nut(0, j, k - 1),
                    *Nnb = &nut(0, j + 1, k - 1);
+        const real *X = &eps(0, j, k), *Xn = &eps(0, j + 1, k), *Xt = &eps(0, j, k + 1),
+                   *Xnt = &eps(0, j + 1, k + 1), *Xb = &eps(0, j, k - 1),
+                   *Xnb = &eps(0, j + 1, k - 1);
         const real *pc = &p(0, j, k), *pn = &p(0, j + 1, k), *f = &fy(0, j, k);
         real *__restrict e = &ev(0, j, k);
         real *__restrict o = &vs(0, j, k);
         for (int i = 0; i < nx; ++i) {
+          const real ef = 0.5 * (X[i] + Xn[i]);
           const real conv =
-              ((uc[i] + un[i]) * (vc[i] + vc[i + 1]) - (uc[i - 1] + un[i - 1]) * (vc[i - 1] + vc[i])) *
-                  0.25 * dxi +
-              ((vc[i] + vn[i]) * (vc[i] + vn[i]) - (vS[i] + vc[i]) * (vS[i] + vc[i])) * 0.25 * dyc +
-              ((wc[i] + wn[i]) * (vc[i] + vt[i]) - (wb[i] + wnb[i]) * (vb[i] + vc[i])) * 0.25 * dzi;
+              (edge4(X, Xn, i) * (uc[i] + un[i]) * (vc[i] + vc[i + 1]) -
+               edge4(X, Xn, i - 1) * (uc[i - 1] + un[i - 1]) * (vc[i - 1] + vc[i])) * 0.25 * dxi +
+              (Xn[i] * (vc[i] + vn[i]) * (vc[i] + vn[i]) - X[i] * (vS[i] + vc[i]) * (vS[i] + vc[i])) *
+                  0.25 * dyc +
+              (edge(X, Xn, Xt, Xnt, i) * (wc[i] + wn[i]) * (vc[i] + vt[i]) -
+               edge(X, Xn, Xb, Xnb, i) * (wb[i] + wnb[i]) * (vb[i] + vc[i])) * 0.25 * dzi;
           const real nxy_e = 0.25 * (N[i] + N[i + 1] + Nn[i] + Nn[i + 1]);
           const real nxy_w = 0.25 * (N[i - 1] + N[i] + Nn[i - 1] + Nn[i]);
           const real nyz_t = edge(N, Nn, Nt, Nnt, i);
@@ -125,8 +145,8 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& u, const Fiel
                             (nu + nyz_b) * (vc[i] - vb[i]) * dzi - nyz_b * (wnb[i] - wb[i]) * dyc) * dzi;
           const real dy = ((nu + 2 * Nn[i]) * (vn[i] - vc[i]) * dyfn -
                            (nu + 2 * N[i]) * (vc[i] - vS[i]) * dyfi) * dyc;
-          const real en = -conv + dfx + dfz + ey * dy;
-          o[i] = vc[i] + dt * (a1 * en - a0 * e[i]) + dt * (-(pn[i] - pc[i]) * dyc + f[i]) + hy * dy;
+          const real en = -conv + ef * (dfx + dfz + ey * dy);
+          o[i] = vc[i] + (dt * (a1 * en - a0 * e[i]) + dt * (-(pn[i] - pc[i]) * dyc + f[i])) / ef + hy * dy;
           e[i] = en;
         }
       }

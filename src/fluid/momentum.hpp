@@ -19,16 +19,21 @@ struct PredictorStep {
   real f_drive;      // uniform streamwise driving acceleration (mean pressure gradient / rho)
 };
 
-/// q* = q + dt (a1 E - a0 E_old) + dt (-grad p + f) [+ dt/2 Dy q]; E_old is replaced by E.
-/// p is the kinematic pressure (p / rho); f = (fx, fy, fz) body forces per unit mass.
-void momentum_predictor(const grid::Grid& g, real nu, const field::Field& u,
-                        const field::Field& v, const field::Field& w, const field::Field& p,
+/// Volume-filtered form (paper eq. 2, model B) for m = eps_f U on the faces:
+/// m* = m + dt (a1 E - a0 E_old) + dt (-grad p + f) [+ eps_f dt/2 Dy U], with
+/// E = -div(eps_f U U) + eps_f div(2 (nu + nu_t) S)_explicit; returns U* = m* / eps_f (face
+/// value of eps_f: mean of the two cells) in (us, vs, ws); E_old is replaced by E.
+/// p is the kinematic pressure (p / rho); f = (fx, fy, fz) = F / rho_f, F the force per unit
+/// volume on the fluid. eps (cell-centred, ghosts filled) is 1 in pure fluid.
+void momentum_predictor(const grid::Grid& g, real nu, const field::Field& eps,
+                        const field::Field& u, const field::Field& v, const field::Field& w, const field::Field& p,
                         const field::Field& nut, const field::Field& fx, const field::Field& fy,
                         const field::Field& fz, field::Field& eu, field::Field& ev,
                         field::Field& ew, field::Field& us, field::Field& vs, field::Field& ws,
                         const PredictorStep& s);
 
-/// Solves (I - h Dy) q = q* for the three components in place (h = dt/2 for Crank-Nicolson),
+/// Solves (I - h Dy) q = q* for the three components in place (eps_f factors out: the
+/// implicit part of eps_f div(tau) is eps_f Dy U) (h = dt/2 for Crank-Nicolson),
 /// Dy the wall-normal stress operator with viscosity nu + nu_t and the walls' ghost rules.
 void implicit_diffusion_y(const grid::Grid& g, real nu, const field::Field& nut,
                           const Walls& walls, real h, field::Field& us, field::Field& vs,

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include <omp.h>
@@ -77,6 +78,30 @@ TEST(Channel, DivergenceAtRoundOffAfterEveryProjection) {
         EXPECT_LT(f.max_divergence(), bound) << sgs << " " << top << " step " << n;
       }
     }
+}
+
+// With a non-uniform fluid fraction (0.5 to 1, as in and above a bed) and a divergence source
+// the projected field satisfies div(eps_f U) + div(eps_s U_s) = 0 to the same round-off bound.
+TEST(Channel, VolumeFilteredContinuityAtRoundOff) {
+  auto c = make(small_channel);
+  c->prepare();
+  auto& f = c->flow();
+  const auto& g = f.grid();
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        f.eps_f(i, j, k) = 0.75 + 0.25 * std::tanh((g.yc(j) - 0.004) / 0.001) *
+                                      (1 + 0.1 * std::sin(2 * pi * g.xc(i) / g.lx));
+        f.div_src(i, j, k) = 0.5 * std::sin(2 * pi * g.xc(i) / g.lx) * std::cos(pi * g.yc(j) / g.ly);
+      }
+  f.project_initial();
+  const real bound = 1e-12 * f.max_velocity() / g.dy_min();
+  EXPECT_LT(f.max_divergence(), bound) << "initial projection";
+  for (int n = 0; n < 6; ++n) {
+    c->advance();
+    EXPECT_LT(f.max_divergence(), bound) << "step " << n;
+  }
+  EXPECT_NEAR(f.bulk_velocity(), 0.39, 1e-12 * 0.39);  // superficial discharge held
 }
 
 // N + N steps through a checkpoint equal 2N steps bit for bit (velocity, pressure, subgrid k,

@@ -49,18 +49,28 @@ FlowParams laminar(Wall top, fluid::Forcing forcing) {
 }
 
 // Max-norm error of the steady profile against u_exact(y), relative to max |u_exact|.
-real steady_profile_error(int ny, Wall top, grid::Stretch law, real beta,
-                          const std::function<real(real)>& exact, real f) {
+std::vector<real> steady_profile(int ny, Wall top, grid::Stretch law, real beta, real f,
+                                 real eps) {
   const real h = 1.0;
   grid::Grid g(2, ny, 2, 1e3, h, 1e3, law, beta);
   auto prm = laminar(top, fluid::Forcing::pressure_gradient);
   prm.f_fixed = f;
   FlowSolver s(g, prm);
+  s.eps_f.fill(eps);
   const real lmin = prm.nu * pi * pi / (4 * h * h), lmax = 4 * prm.nu / std::pow(g.dy_min(), 2);
   drive_to_steady_state(s, lmin, lmax);
+  std::vector<real> out(ny);
+  for (int j = 0; j < ny; ++j) out[j] = s.u(0, j, 0);
+  return out;
+}
+
+real steady_profile_error(int ny, Wall top, grid::Stretch law, real beta,
+                          const std::function<real(real)>& exact, real f) {
+  const grid::Grid g(2, ny, 2, 1e3, 1.0, 1e3, law, beta);
+  const auto u = steady_profile(ny, top, law, beta, f, 1.0);
   real err = 0, scale = 0;
   for (int j = 0; j < ny; ++j) {
-    err = std::max(err, std::abs(s.u(0, j, 0) - exact(g.yc(j))));
+    err = std::max(err, std::abs(u[j] - exact(g.yc(j))));
     scale = std::max(scale, std::abs(exact(g.yc(j))));
   }
   return err / scale;
@@ -97,6 +107,16 @@ TEST(Laminar, OpenChannelHalfPoiseuilleSecondOrderOnStretchedGrid) {
     e.push_back(steady_profile_error(ny, Wall::free_slip, grid::Stretch::tanh_bottom, 2.0, exact, f));
   EXPECT_LT(e.back(), 1e-3);  // observed 4.2e-3, 1.05e-3, 2.6e-4
   expect_second_order(e);
+}
+
+// Volume-filtered form with a uniform fluid fraction eps_f = 0.6: the mean pressure gradient
+// acts on eps_f U (model B), so the steady velocity is that of eps_f = 1 with f / eps_f, to
+// round-off (1e-12 relative).
+TEST(Laminar, UniformFluidFractionScalesTheDrivingForce) {
+  const real f = 2e-3, eps = 0.6;
+  const auto a = steady_profile(24, Wall::no_slip, grid::Stretch::tanh_both, 2.0, f, eps);
+  const auto b = steady_profile(24, Wall::no_slip, grid::Stretch::tanh_both, 2.0, f / eps, 1.0);
+  for (std::size_t j = 0; j < a.size(); ++j) EXPECT_NEAR(a[j], b[j], 1e-12 * b[12]);
 }
 
 // Constant discharge: U_b equals its target after every step (the correction is exact up to
