@@ -81,7 +81,7 @@ void System::init() {
   setup_derived();
   check_time_step();
   rebuild(sort_interval_ > 0);
-  compute_forces(false);
+  compute_forces(false, false);
 }
 
 void System::wrap_positions() {
@@ -191,7 +191,7 @@ void System::build_from_reference() {
 }
 
 template <bool Update, bool Multi>
-void System::forces() {
+void System::forces(bool kick) {
   const std::size_t n = p_.size();
   const real* __restrict x = p_.x.data();
   const real* __restrict y = p_.y.data();
@@ -259,6 +259,9 @@ void System::forces() {
   const real gx = g_.x, gy = g_.y, gz = g_.z;
   const std::size_t nmat = mat_.size();
   Particles& p = p_;
+  const real hk = 0.5 * dt_;
+  const real* __restrict im = inv_m_.data();
+  const real* __restrict ii = inv_i_.data();
 #pragma omp parallel for schedule(static) num_threads(threads()) reduction(+ : nc) reduction(max : maxov)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.is_fixed(i)) {
@@ -308,40 +311,35 @@ void System::forces() {
     p.tx[i] = -ri * c0 + p.tex[i];
     p.ty[i] = -ri * c1 + p.tey[i];
     p.tz[i] = -ri * c2 + p.tez[i];
+    if (kick) {  // the closing half kick of velocity Verlet, while the grain is at hand
+      const real a = hk * im[i], b = hk * ii[i];
+      p.vx[i] += a * p.fx[i]; p.vy[i] += a * p.fy[i]; p.vz[i] += a * p.fz[i];
+      p.wx[i] += b * p.tx[i]; p.wy[i] += b * p.ty[i]; p.wz[i] += b * p.tz[i];
+    }
   }
   contacts_ = nc;
   max_overlap_ = maxov;
 }
 
-void System::compute_forces(bool update) {
+void System::compute_forces(bool update, bool kick) {
   const bool multi = mat_.size() > 1;
-  if (update) multi ? forces<true, true>() : forces<true, false>();
-  else multi ? forces<false, true>() : forces<false, false>();
+  if (update) multi ? forces<true, true>(kick) : forces<true, false>(kick);
+  else multi ? forces<false, true>(kick) : forces<false, false>(kick);
 }
 
-void System::half_kick() {
+bool System::kick_drift() {
   const std::size_t n = p_.size();
-  const real h = 0.5 * dt_;
+  const real dt = dt_, h = 0.5 * dt_;
   Particles& p = p_;
   const real* __restrict im = inv_m_.data();
   const real* __restrict ii = inv_i_.data();
-#pragma omp parallel for schedule(static) num_threads(threads())
+  real maxd2 = 0;
+#pragma omp parallel for schedule(static) num_threads(threads()) reduction(max : maxd2)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.is_fixed(i)) continue;
     const real a = h * im[i], b = h * ii[i];
     p.vx[i] += a * p.fx[i]; p.vy[i] += a * p.fy[i]; p.vz[i] += a * p.fz[i];
     p.wx[i] += b * p.tx[i]; p.wy[i] += b * p.ty[i]; p.wz[i] += b * p.tz[i];
-  }
-}
-
-bool System::drift() {
-  const std::size_t n = p_.size();
-  const real dt = dt_;
-  Particles& p = p_;
-  real maxd2 = 0;
-#pragma omp parallel for schedule(static) num_threads(threads()) reduction(max : maxd2)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (p.is_fixed(i)) continue;
     p.x[i] += dt * p.vx[i]; p.y[i] += dt * p.vy[i]; p.z[i] += dt * p.vz[i];
     const real dx = p.x[i] - rx_[i], dy = p.y[i] - ry_[i], dz = p.z[i] - rz_[i];
     maxd2 = std::max(maxd2, dx * dx + dy * dy + dz * dz);
@@ -350,10 +348,8 @@ bool System::drift() {
 }
 
 void System::step() {
-  half_kick();
-  if (drift()) rebuild(sort_interval_ > 0 && step_ + 1 - last_sort_ >= sort_interval_);
-  compute_forces(true);
-  half_kick();
+  if (kick_drift()) rebuild(sort_interval_ > 0 && step_ + 1 - last_sort_ >= sort_interval_);
+  compute_forces(true, true);
   ++step_;
   time_ += dt_;
 }

@@ -95,10 +95,12 @@ class System {
   void wrap_positions();
   void collect_history();
   template <bool Update, bool Multi>
-  void forces();
-  void compute_forces(bool update);
-  void half_kick();
-  bool drift();  // true when the list must be rebuilt
+  void forces(bool kick);
+  /// Forces at the current state; Update advances the springs by one step, kick applies the
+  /// closing half kick.
+  void compute_forces(bool update, bool kick);
+  /// Opening half kick and drift; true when the list must be rebuilt.
+  bool kick_drift();
   int threads() const;
 
   Particles p_;

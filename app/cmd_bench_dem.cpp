@@ -1,0 +1,181 @@
+// `sandflow bench dem`: DEM throughput on a settled bed of the paper's grains (the peer
+// benchmark's geometry and contact parameters), one JSON line per run.
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "command.hpp"
+#include "core/error.hpp"
+#include "dem/system.hpp"
+#include "io/checkpoint.hpp"
+#include "io/lammps_data.hpp"
+
+namespace sandflow::app {
+
+namespace {
+
+// Progress goes to stderr: stdout carries only the JSON lines.
+template <class... Args>
+void progress(fmt::format_string<Args...> f, Args&&... args) {
+  fmt::print(stderr, "{}\n", fmt::format(f, std::forward<Args>(args)...));
+}
+
+constexpr real d_p = 0.5e-3;  // paper grains
+constexpr real rho_p = 2500;
+constexpr int layers = 20;
+constexpr real spacing = 1.25 * d_p;
+
+dem::Material paper_material() {
+  dem::Material m;
+  m.density = rho_p;
+  m.k_n = 200;
+  m.k_t = 2.0 / 7.0 * m.k_n;
+  m.restitution = 0.3;
+  m.friction = 0.4;
+  m.tangential_damping = 0.5;
+  return m;
+}
+
+void configure(dem::System& s, Vec3 lo, Vec3 hi) {
+  s.materials().clear();
+  s.materials().add(paper_material());
+  dem::Domain d;
+  d.lo = lo;
+  d.hi = hi;
+  d.periodic_x = d.periodic_z = true;
+  d.wall_bottom = true;
+  d.wall_top = false;
+  s.set_domain(d);
+  s.set_gravity({0, -9.81, 0});
+  s.set_dt(1e-6);
+}
+
+// The peer's loose simple-cubic lattice (spacing 1.25 d, NX x 20 x NZ sites, 0.1 d uniform
+// jitter), settled under gravity at 5e-6 s (~14 steps per contact, preparation only), then
+// relaxed at the benchmark's 1e-6 s.
+void settle_lattice(dem::System& s, int nx, int nz, long settle, long relax) {
+  configure(s, {0, 0, 0}, {nx * spacing, (layers + 4) * spacing, nz * spacing});
+  std::mt19937_64 rng(4711);
+  std::uniform_real_distribution<real> jit(-0.1 * d_p, 0.1 * d_p);
+  long id = 1;
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < layers; ++j)
+      for (int k = 0; k < nz; ++k)
+        s.particles().add(id++, dem::Kind::mobile, 0, 0.5 * d_p, rho_p,
+                          {(i + 0.5) * spacing + jit(rng), (j + 0.5) * spacing + jit(rng),
+                           (k + 0.5) * spacing + jit(rng)});
+  s.set_dt(5e-6);
+  s.set_allow_large_dt(true);
+  s.init();
+  progress("bench dem: settling {} grains, {} steps of 5e-6 s + {} of 1e-6 s", s.particles().size(),
+            settle, relax);
+  s.run(settle);
+  s.set_dt(1e-6);
+  s.set_allow_large_dt(false);
+  s.init();
+  s.run(relax);
+  const dem::Diagnostics d = s.diagnostics();
+  progress("bench dem: settled, kinetic energy {:.3e} J, max speed {:.3e} m/s, {} contacts",
+            d.kinetic_translational, d.max_speed, d.contacts);
+}
+
+void run_bench(long grains, long steps, const std::vector<int>& threads, const std::string& bed,
+               std::string cache, long settle, long relax, int repeat) {
+  dem::System base;
+  std::string source;
+  if (!bed.empty()) {
+    Vec3 lo, hi;
+    base.particles() = io::read_lammps_data(bed, lo, hi);
+    configure(base, lo, hi);
+    base.init();
+    // A data file carries no contact history: relax so that the springs are rebuilt.
+    base.run(relax);
+    source = bed;
+  } else {
+    if (grains < 5 * 16) throw InputError("bench dem: --grains must be at least 80");
+    // NX x 20 x NX/4 sites, as the peer's 64x20x16 and 128x20x32.
+    const int nz = std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<double>(grains) / (4.0 * layers)))));
+    const int nx = 4 * nz;
+    if (cache.empty()) cache = fmt::format("sandflow-bench-dem-{}x{}x{}.chk", nx, layers, nz);
+    configure(base, {0, 0, 0}, {nx * spacing, (layers + 4) * spacing, nz * spacing});
+    if (std::filesystem::exists(cache)) {
+      base.load(io::CheckpointReader(cache));
+      progress("bench dem: settled bed from {}", cache);
+    } else {
+      settle_lattice(base, nx, nz, settle, relax);
+      io::CheckpointWriter w;
+      base.save(w);
+      w.write(cache);
+      progress("bench dem: settled bed cached in {}", cache);
+    }
+    source = fmt::format("lattice {}x{}x{}", nx, layers, nz);
+  }
+  io::CheckpointWriter snapshot;
+  base.save(snapshot);
+  const auto tmp = std::filesystem::temp_directory_path() /
+                   fmt::format("sandflow-bench-dem-{}.chk", static_cast<long>(::getpid()));
+  snapshot.write(tmp);
+  const io::CheckpointReader start(tmp);
+  std::filesystem::remove(tmp);
+  for (int rep = 0; rep < repeat; ++rep)
+    for (int t : threads) {
+      dem::System s;  // the same state for every run
+      configure(s, base.domain().lo, base.domain().hi);
+      s.set_threads(t);
+      s.load(start);
+      const long r0 = s.rebuilds();
+      const auto t0 = std::chrono::steady_clock::now();
+      s.run(steps);
+      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const std::size_t n = s.particles().size();
+      std::printf(
+          "{\"bench\":\"dem\",\"grains\":%zu,\"threads\":%d,\"steps\":%ld,"
+          "\"particle_steps_per_s\":%.4g,\"seconds\":%.4g,\"contacts_per_grain\":%.3f,"
+          "\"neighbours_per_grain\":%.3f,\"rebuilds\":%ld,\"bed\":\"%s\"}\n",
+          n, t, steps, static_cast<double>(n) * static_cast<double>(steps) / sec, sec,
+          static_cast<double>(s.contacts()) / static_cast<double>(n),
+          static_cast<double>(s.neighbours().slots()) / static_cast<double>(n), s.rebuilds() - r0, source.c_str());
+      std::fflush(stdout);
+    }
+}
+
+void add(CLI::App& root, int& /*exit_code*/) {
+  auto* cmd = bench_command(root).add_subcommand(
+      "dem", "DEM throughput (particle-steps/s) on a settled bed of the paper's grains");
+  auto grains = std::make_shared<long>(20480);
+  auto steps = std::make_shared<long>(2000);
+  auto threads = std::make_shared<std::vector<int>>(std::vector<int>{1});
+  auto bed = std::make_shared<std::string>();
+  auto cache = std::make_shared<std::string>();
+  auto settle = std::make_shared<long>(24000);
+  auto relax = std::make_shared<long>(10000);
+  auto repeat = std::make_shared<int>(1);
+  cmd->add_option("--grains", *grains, "Grains of the lattice bed (NX x 20 x NX/4 sites)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--steps", *steps, "Timed steps per run")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", *threads, "Thread counts, one run each (e.g. 1,2)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--bed", *bed, "LAMMPS data file (atom_style sphere) of a bed to use instead")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--cache", *cache,
+                  "Settled-bed checkpoint (default sandflow-bench-dem-<NX>x20x<NZ>.chk here)");
+  cmd->add_option("--settle-steps", *settle, "Settling steps at 5e-6 s")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--relax-steps", *relax, "Relaxation steps at 1e-6 s")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--repeat", *repeat, "Repetitions of the set of runs")->check(CLI::PositiveNumber);
+  cmd->callback([=] {
+    run_bench(*grains, *steps, *threads, *bed, *cache, *settle, *relax, *repeat);
+  });
+}
+
+RegisterCommand reg(add);
+
+}  // namespace
+
+}  // namespace sandflow::app
