@@ -1,3 +1,11 @@
+// No floating-point contraction (FMA) in this file: the one-thread scatter and the multi-thread
+// gather inline the same contact kernel in two places, and the compiler may fuse different
+// products in each, which would break the bit-for-bit thread independence.
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
 #include "dem/system.hpp"
 
 #include <omp.h>
@@ -217,9 +225,9 @@ void System::forces(bool kick) {
   std::size_t nc = 0;
   real maxov = 0;
 
-  // Pass 1: every pair once, its force into its slot (rows are independent).
-#pragma omp parallel for schedule(static) num_threads(threads()) reduction(+ : nc) reduction(max : maxov)
-  for (std::size_t i = 0; i < n; ++i) {
+  // One row: every pair (i, j > i). A pair in contact goes to take(s, j, F[6]) (force on i,
+  // n x F_t), one out of contact to skip(s).
+  auto row = [&](std::size_t i, auto&& take, auto&& skip, std::size_t& count, real& worst) {
     const real xi = x[i], yi = y[i], zi = z[i], ri = r[i];
     const real vxi = vx[i], vyi = vy[i], vzi = vz[i];
     const real owx = ri * wx[i], owy = ri * wy[i], owz = ri * wz[i];
@@ -230,10 +238,9 @@ void System::forces(bool kick) {
       dz -= Lz * std::nearbyint(dz * iLz);
       const real rs = ri + r[j];
       const real d2 = dx * dx + dy * dy + dz * dz;
-      real* o = out + 6 * s;
       if (d2 >= rs * rs) {
-        o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = 0;
         if constexpr (Update) hist[3 * s] = hist[3 * s + 1] = hist[3 * s + 2] = 0;
+        skip(s);
         continue;
       }
       const real dist = std::sqrt(d2);
@@ -241,12 +248,46 @@ void System::forces(bool kick) {
       const PairCoefficients& c = Multi ? pc[ptype[s]] : pc[0];
       const ContactCoef k{c.k_n, c.k_t, c.friction, eta[s], c.tangential_damping * eta[s]};
       const real rj = r[j];
+      real o[6];
       contact_force<Update>(dx * inv, dy * inv, dz * inv, rs - dist, vxi - vx[j], vyi - vy[j],
                             vzi - vz[j], owx + rj * wx[j], owy + rj * wy[j], owz + rj * wz[j], k,
                             dt, hist + 3 * s, o);
-      ++nc;
-      maxov = std::max(maxov, (rs - dist) / rs);
+      take(s, j, o);
+      ++count;
+      worst = std::max(worst, (rs - dist) / rs);
     }
+  };
+  Particles& p = p_;
+  const bool scatter = threads() == 1;
+  if (scatter) {
+    // One thread: add each pair straight to both grains (Newton's third law). Grain k then
+    // receives its terms in the same order as the gather below (rows i < k in order, then its
+    // own row), so the sums are bit for bit those of any thread count. The torque arrays
+    // collect sum n x F_t until pass 2.
+    std::fill(p.fx.begin(), p.fx.end(), 0); std::fill(p.fy.begin(), p.fy.end(), 0);
+    std::fill(p.fz.begin(), p.fz.end(), 0); std::fill(p.tx.begin(), p.tx.end(), 0);
+    std::fill(p.ty.begin(), p.ty.end(), 0); std::fill(p.tz.begin(), p.tz.end(), 0);
+    real* __restrict ax = p.fx.data(); real* __restrict ay = p.fy.data();
+    real* __restrict az = p.fz.data(); real* __restrict bx = p.tx.data();
+    real* __restrict by = p.ty.data(); real* __restrict bz = p.tz.data();
+    for (std::size_t i = 0; i < n; ++i)
+      row(i, [&](std::uint32_t, std::uint32_t j, const real* o) {
+            ax[i] += o[0]; ay[i] += o[1]; az[i] += o[2];
+            bx[i] += o[3]; by[i] += o[4]; bz[i] += o[5];
+            ax[j] += -o[0]; ay[j] += -o[1]; az[j] += -o[2];
+            bx[j] += o[3]; by[j] += o[4]; bz[j] += o[5];
+          }, [](std::uint32_t) {}, nc, maxov);
+  } else {
+    // Pass 1: every pair once, its force into its slot (rows are independent).
+#pragma omp parallel for schedule(static) num_threads(threads()) reduction(+ : nc) reduction(max : maxov)
+    for (std::size_t i = 0; i < n; ++i)
+      row(i, [&](std::uint32_t s, std::uint32_t, const real* o) {
+            real* d = out + 6 * s;
+            d[0] = o[0]; d[1] = o[1]; d[2] = o[2]; d[3] = o[3]; d[4] = o[4]; d[5] = o[5];
+          }, [&](std::uint32_t s) {
+            real* d = out + 6 * s;
+            d[0] = d[1] = d[2] = d[3] = d[4] = d[5] = 0;
+          }, nc, maxov);
   }
 
   // Pass 2: per grain, in a fixed order (as second grain, then as first), plus walls, gravity
@@ -258,7 +299,6 @@ void System::forces(bool kick) {
   real* __restrict whist = wall_hist_.data();
   const real gx = g_.x, gy = g_.y, gz = g_.z;
   const std::size_t nmat = mat_.size();
-  Particles& p = p_;
   const real hk = 0.5 * dt_;
   const real* __restrict im = inv_m_.data();
   const real* __restrict ii = inv_i_.data();
@@ -269,15 +309,20 @@ void System::forces(bool kick) {
       continue;
     }
     real f0 = 0, f1 = 0, f2 = 0, c0 = 0, c1 = 0, c2 = 0;
-    for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q) {
-      const real* o = out + 6 * rslot[q];
-      f0 -= o[0]; f1 -= o[1]; f2 -= o[2];
-      c0 += o[3]; c1 += o[4]; c2 += o[5];
-    }
-    for (std::uint32_t s = start[i]; s < start[i + 1]; ++s) {
-      const real* o = out + 6 * s;
-      f0 += o[0]; f1 += o[1]; f2 += o[2];
-      c0 += o[3]; c1 += o[4]; c2 += o[5];
+    if (scatter) {
+      f0 = p.fx[i]; f1 = p.fy[i]; f2 = p.fz[i];
+      c0 = p.tx[i]; c1 = p.ty[i]; c2 = p.tz[i];
+    } else {
+      for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q) {
+        const real* o = out + 6 * rslot[q];
+        f0 += -o[0]; f1 += -o[1]; f2 += -o[2];
+        c0 += o[3]; c1 += o[4]; c2 += o[5];
+      }
+      for (std::uint32_t s = start[i]; s < start[i + 1]; ++s) {
+        const real* o = out + 6 * s;
+        f0 += o[0]; f1 += o[1]; f2 += o[2];
+        c0 += o[3]; c1 += o[4]; c2 += o[5];
+      }
     }
     const real ri = r[i];
     for (std::size_t w = 0; w < nw; ++w) {

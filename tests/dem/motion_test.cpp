@@ -35,7 +35,7 @@ TEST(DemMotion, ElasticGasConservesEnergy) {
   // box closed by walls in y, at solid fraction 0.1 with speeds ~0.3 m/s: every grain collides
   // about 15 times over 1e5 steps of dt = t_c/50. Velocity Verlet does not conserve energy
   // exactly at the kink of the contact force (onset/end inside a step); the measured relative
-  // drift is ~1e-4 [see docs/dem.md]; the bound 1e-3 leaves a factor of ~10.
+  // drift is 2.0e-4; the bound 1e-3 leaves a factor of 5.
   System s;
   const real L = 12 * d_p;
   setup(s, paper_material(1.0, 0.0), {0, 0, 0}, {L, L, L}, true, true, true, true);
