@@ -4,7 +4,7 @@
 #if defined(__clang__)
 #pragma clang fp contract(off)
 #elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=off")
+#pragma GCC optimize("fp-contract=off", "no-math-errno")
 #endif
 #include "dem/system.hpp"
 
@@ -201,21 +201,28 @@ void System::build_from_reference() {
 template <bool Update, bool Multi>
 void System::forces(bool kick) {
   const std::size_t n = p_.size();
-  const real* __restrict x = p_.x.data();
-  const real* __restrict y = p_.y.data();
-  const real* __restrict z = p_.z.data();
-  const real* __restrict vx = p_.vx.data();
-  const real* __restrict vy = p_.vy.data();
-  const real* __restrict vz = p_.vz.data();
-  const real* __restrict wx = p_.wx.data();
-  const real* __restrict wy = p_.wy.data();
-  const real* __restrict wz = p_.wz.data();
-  const real* __restrict r = p_.radius.data();
+  // Pack what the pair loop reads of a grain into one record (position and radius; velocity
+  // and angular velocity), so that a neighbour costs one or two cache lines, not ten arrays.
+  pos_.resize(n);
+  vel_.resize(n);
+  acc_.resize(n);
+  {
+    Packed4* __restrict P = pos_.data();
+    Packed8* __restrict V = vel_.data();
+    const Particles& q = p_;
+#pragma omp parallel for schedule(static) num_threads(threads())
+    for (std::size_t i = 0; i < n; ++i) {
+      P[i] = {{q.x[i], q.y[i], q.z[i], q.radius[i]}};
+      V[i] = {{q.vx[i], q.vy[i], q.vz[i], q.radius[i] * q.wx[i], q.radius[i] * q.wy[i],
+               q.radius[i] * q.wz[i], 0, 0}};
+    }
+  }
+  const Packed4* __restrict P = pos_.data();
+  const Packed8* __restrict V = vel_.data();
   const std::uint32_t* __restrict start = nl_.start.data();
   const std::uint32_t* __restrict nbr = nl_.nbr.data();
   const real* __restrict eta = eta_.data();
   real* __restrict hist = hist_.data();
-  real* __restrict out = out_.data();
   const PairCoefficients* pc = mat_.pairs().data();
   const std::uint16_t* ptype = ptype_.data();
   const Vec3 L = dom_.length();
@@ -227,16 +234,17 @@ void System::forces(bool kick) {
 
   // One row: every pair (i, j > i). A pair in contact goes to take(s, j, F[6]) (force on i,
   // n x F_t), one out of contact to skip(s).
-  auto row = [&](std::size_t i, auto&& take, auto&& skip, std::size_t& count, real& worst) {
-    const real xi = x[i], yi = y[i], zi = z[i], ri = r[i];
-    const real vxi = vx[i], vyi = vy[i], vzi = vz[i];
-    const real owx = ri * wx[i], owy = ri * wy[i], owz = ri * wz[i];
-    for (std::uint32_t s = start[i]; s < start[i + 1]; ++s) {
+  auto row = [=](std::size_t i, auto&& take, auto&& skip, std::size_t& count, real& worst) {
+    const Packed4 pi = P[i];
+    const Packed8 vi = V[i];
+    const std::uint32_t s1 = start[i + 1];
+    for (std::uint32_t s = start[i]; s < s1; ++s) {
       const std::uint32_t j = nbr[s];
-      real dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+      const Packed4& pj = P[j];
+      real dx = pi.v[0] - pj.v[0], dy = pi.v[1] - pj.v[1], dz = pi.v[2] - pj.v[2];
       dx -= Lx * std::nearbyint(dx * iLx);
       dz -= Lz * std::nearbyint(dz * iLz);
-      const real rs = ri + r[j];
+      const real rs = pi.v[3] + pj.v[3];
       const real d2 = dx * dx + dy * dy + dz * dz;
       if (d2 >= rs * rs) {
         if constexpr (Update) hist[3 * s] = hist[3 * s + 1] = hist[3 * s + 2] = 0;
@@ -247,44 +255,40 @@ void System::forces(bool kick) {
       const real inv = 1 / dist;
       const PairCoefficients& c = Multi ? pc[ptype[s]] : pc[0];
       const ContactCoef k{c.k_n, c.k_t, c.friction, eta[s], c.tangential_damping * eta[s]};
-      const real rj = r[j];
+      const Packed8& vj = V[j];
       real o[6];
-      contact_force<Update>(dx * inv, dy * inv, dz * inv, rs - dist, vxi - vx[j], vyi - vy[j],
-                            vzi - vz[j], owx + rj * wx[j], owy + rj * wy[j], owz + rj * wz[j], k,
-                            dt, hist + 3 * s, o);
+      contact_force<Update>(dx * inv, dy * inv, dz * inv, rs - dist, vi.v[0] - vj.v[0],
+                            vi.v[1] - vj.v[1], vi.v[2] - vj.v[2], vi.v[3] + vj.v[3],
+                            vi.v[4] + vj.v[4], vi.v[5] + vj.v[5], k, dt, hist + 3 * s, o);
       take(s, j, o);
       ++count;
       worst = std::max(worst, (rs - dist) / rs);
     }
   };
-  Particles& p = p_;
+  Packed8* __restrict A = acc_.data();
+  real* __restrict out = out_.data();
   const bool scatter = threads() == 1;
   if (scatter) {
     // One thread: add each pair straight to both grains (Newton's third law). Grain k then
     // receives its terms in the same order as the gather below (rows i < k in order, then its
-    // own row), so the sums are bit for bit those of any thread count. The torque arrays
-    // collect sum n x F_t until pass 2.
-    std::fill(p.fx.begin(), p.fx.end(), 0); std::fill(p.fy.begin(), p.fy.end(), 0);
-    std::fill(p.fz.begin(), p.fz.end(), 0); std::fill(p.tx.begin(), p.tx.end(), 0);
-    std::fill(p.ty.begin(), p.ty.end(), 0); std::fill(p.tz.begin(), p.tz.end(), 0);
-    real* __restrict ax = p.fx.data(); real* __restrict ay = p.fy.data();
-    real* __restrict az = p.fz.data(); real* __restrict bx = p.tx.data();
-    real* __restrict by = p.ty.data(); real* __restrict bz = p.tz.data();
+    // own row), so the sums are bit for bit those of any thread count. The accumulator holds
+    // the force and sum n x F_t.
+    std::fill(acc_.begin(), acc_.end(), Packed8{});
     for (std::size_t i = 0; i < n; ++i)
-      row(i, [&](std::uint32_t, std::uint32_t j, const real* o) {
-            ax[i] += o[0]; ay[i] += o[1]; az[i] += o[2];
-            bx[i] += o[3]; by[i] += o[4]; bz[i] += o[5];
-            ax[j] += -o[0]; ay[j] += -o[1]; az[j] += -o[2];
-            bx[j] += o[3]; by[j] += o[4]; bz[j] += o[5];
+      row(i, [A, i](std::uint32_t, std::uint32_t j, const real* o) {
+            real* a = A[i].v;
+            real* b = A[j].v;
+            a[0] += o[0]; a[1] += o[1]; a[2] += o[2]; a[3] += o[3]; a[4] += o[4]; a[5] += o[5];
+            b[0] += -o[0]; b[1] += -o[1]; b[2] += -o[2]; b[3] += o[3]; b[4] += o[4]; b[5] += o[5];
           }, [](std::uint32_t) {}, nc, maxov);
   } else {
     // Pass 1: every pair once, its force into its slot (rows are independent).
 #pragma omp parallel for schedule(static) num_threads(threads()) reduction(+ : nc) reduction(max : maxov)
     for (std::size_t i = 0; i < n; ++i)
-      row(i, [&](std::uint32_t s, std::uint32_t, const real* o) {
+      row(i, [out](std::uint32_t s, std::uint32_t, const real* o) {
             real* d = out + 6 * s;
             d[0] = o[0]; d[1] = o[1]; d[2] = o[2]; d[3] = o[3]; d[4] = o[4]; d[5] = o[5];
-          }, [&](std::uint32_t s) {
+          }, [out](std::uint32_t s) {
             real* d = out + 6 * s;
             d[0] = d[1] = d[2] = d[3] = d[4] = d[5] = 0;
           }, nc, maxov);
@@ -292,6 +296,7 @@ void System::forces(bool kick) {
 
   // Pass 2: per grain, in a fixed order (as second grain, then as first), plus walls, gravity
   // and the external (fluid) force.
+  Particles& p = p_;
   const std::uint32_t* __restrict rstart = nl_.rev_start.data();
   const std::uint32_t* __restrict rslot = nl_.rev_slot.data();
   const std::size_t nw = walls_.size();
@@ -310,8 +315,9 @@ void System::forces(bool kick) {
     }
     real f0 = 0, f1 = 0, f2 = 0, c0 = 0, c1 = 0, c2 = 0;
     if (scatter) {
-      f0 = p.fx[i]; f1 = p.fy[i]; f2 = p.fz[i];
-      c0 = p.tx[i]; c1 = p.ty[i]; c2 = p.tz[i];
+      const real* a = A[i].v;
+      f0 = a[0]; f1 = a[1]; f2 = a[2];
+      c0 = a[3]; c1 = a[4]; c2 = a[5];
     } else {
       for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q) {
         const real* o = out + 6 * rslot[q];
@@ -324,10 +330,10 @@ void System::forces(bool kick) {
         c0 += o[3]; c1 += o[4]; c2 += o[5];
       }
     }
-    const real ri = r[i];
+    const real ri = P[i].v[3];
     for (std::size_t w = 0; w < nw; ++w) {
       const Wall& W = walls[w];
-      const real pos = W.axis == 0 ? x[i] : (W.axis == 1 ? y[i] : z[i]);
+      const real pos = P[i].v[W.axis];
       const real delta = ri - W.normal * (pos - W.position);
       real* h = whist + 3 * (nw * i + w);
       if (delta <= 0) {
@@ -342,8 +348,8 @@ void System::forces(bool kick) {
       const real nx = W.axis == 0 ? W.normal : 0, ny = W.axis == 1 ? W.normal : 0,
                  nz = W.axis == 2 ? W.normal : 0;
       real o[6];
-      contact_force<Update>(nx, ny, nz, delta, vx[i], vy[i], vz[i], ri * wx[i], ri * wy[i],
-                            ri * wz[i], k, dt, h, o);
+      const real* v = V[i].v;
+      contact_force<Update>(nx, ny, nz, delta, v[0], v[1], v[2], v[3], v[4], v[5], k, dt, h, o);
       f0 += o[0]; f1 += o[1]; f2 += o[2];
       c0 += o[3]; c1 += o[4]; c2 += o[5];
       ++nc;

@@ -127,6 +127,11 @@ class System {
   std::vector<std::int64_t> hist_ids_;  // grain ids the history arrays refer to, by index
   std::vector<real> rx_, ry_, rz_;      // positions at the last rebuild
   std::vector<real> inv_m_, inv_i_;
+  struct alignas(32) Packed4 { real v[4]; };
+  struct alignas(64) Packed8 { real v[8]; };
+  std::vector<Packed4> pos_;  // x, y, z, r: what the pair loop reads of a grain
+  std::vector<Packed8> vel_;  // v, r w
+  std::vector<Packed8> acc_;  // one-thread accumulators: force, sum n x F_t
   std::size_t contacts_ = 0;
   real max_overlap_ = 0;
 
