@@ -38,10 +38,18 @@ inline void contact_force(real nx, real ny, real nz, real delta, real vx, real v
   real hx = h[0], hy = h[1], hz = h[2];
   const real hn = hx * nx + hy * ny + hz * nz;
   if (hn != 0) {
+    // Scale |h|/|h - hn n| = 1/sqrt(1 - q), q = hn^2/|h|^2. The normal drifts by ~w dt per
+    // step, so q is ~1e-12: the series 1 + q/2 + 3q^2/8 (error 5q^3/16 < 4e-13 for q < 1e-4)
+    // saves a square root on the hot path; the exact form otherwise.
     const real old2 = hx * hx + hy * hy + hz * hz;
+    const real q = hn * hn / old2;
     hx -= hn * nx; hy -= hn * ny; hz -= hn * nz;
-    const real new2 = hx * hx + hy * hy + hz * hz;
-    const real s = new2 > 0 ? std::sqrt(old2 / new2) : real(0);
+    real s;
+    if (q < 1e-4) s = 1 + q * (0.5 + 0.375 * q);
+    else {
+      const real new2 = hx * hx + hy * hy + hz * hz;
+      s = new2 > 0 ? std::sqrt(old2 / new2) : real(0);
+    }
     hx *= s; hy *= s; hz *= s;
   }
   if constexpr (Update) { hx += vtx * dt; hy += vty * dt; hz += vtz * dt; }

@@ -237,32 +237,50 @@ void System::forces(bool kick) {
   auto row = [=](std::size_t i, auto&& take, auto&& skip, std::size_t& count, real& worst) {
     const Packed4 pi = P[i];
     const Packed8 vi = V[i];
-    const std::uint32_t s1 = start[i + 1];
-    for (std::uint32_t s = start[i]; s < s1; ++s) {
-      const std::uint32_t j = nbr[s];
-      const Packed4& pj = P[j];
-      real dx = pi.v[0] - pj.v[0], dy = pi.v[1] - pj.v[1], dz = pi.v[2] - pj.v[2];
-      dx -= Lx * std::nearbyint(dx * iLx);
-      dz -= Lz * std::nearbyint(dz * iLz);
-      const real rs = pi.v[3] + pj.v[3];
-      const real d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 >= rs * rs) {
-        if constexpr (Update) hist[3 * s] = hist[3 * s + 1] = hist[3 * s + 2] = 0;
+    // About half the listed pairs touch: a branch on it would be mispredicted half the time.
+    // So first find the touching slots without branching (a chunk at a time, no allocation),
+    // then evaluate only those.
+    constexpr std::uint32_t chunk = 32;
+    std::uint32_t touching[chunk];
+    real ddx[chunk], ddy[chunk], ddz[chunk], dd2[chunk];
+    for (std::uint32_t s0 = start[i]; s0 < start[i + 1]; s0 += chunk) {
+      const std::uint32_t s1 = std::min(start[i + 1], s0 + chunk);
+      std::uint32_t m = 0;
+      for (std::uint32_t s = s0; s < s1; ++s) {
+        const Packed4& pj = P[nbr[s]];
+        real dx = pi.v[0] - pj.v[0], dy = pi.v[1] - pj.v[1], dz = pi.v[2] - pj.v[2];
+        dx -= Lx * std::nearbyint(dx * iLx);
+        dz -= Lz * std::nearbyint(dz * iLz);
+        const real rs = pi.v[3] + pj.v[3];
+        const real d2 = dx * dx + dy * dy + dz * dz;
+        const bool in = d2 < rs * rs;
+        touching[m] = s;
+        ddx[m] = dx; ddy[m] = dy; ddz[m] = dz; dd2[m] = d2;
+        m += in;
+        if constexpr (Update) {  // an open contact forgets its spring
+          real* h = hist + 3 * s;
+          h[0] = in ? h[0] : 0; h[1] = in ? h[1] : 0; h[2] = in ? h[2] : 0;
+        }
         skip(s);
-        continue;
       }
-      const real dist = std::sqrt(d2);
-      const real inv = 1 / dist;
-      const PairCoefficients& c = Multi ? pc[ptype[s]] : pc[0];
-      const ContactCoef k{c.k_n, c.k_t, c.friction, eta[s], c.tangential_damping * eta[s]};
-      const Packed8& vj = V[j];
-      real o[6];
-      contact_force<Update>(dx * inv, dy * inv, dz * inv, rs - dist, vi.v[0] - vj.v[0],
-                            vi.v[1] - vj.v[1], vi.v[2] - vj.v[2], vi.v[3] + vj.v[3],
-                            vi.v[4] + vj.v[4], vi.v[5] + vj.v[5], k, dt, hist + 3 * s, o);
-      take(s, j, o);
-      ++count;
-      worst = std::max(worst, (rs - dist) / rs);
+      for (std::uint32_t q = 0; q < m; ++q) {
+        const std::uint32_t s = touching[q];
+        const std::uint32_t j = nbr[s];
+        const real dx = ddx[q], dy = ddy[q], dz = ddz[q];
+        const real rs = pi.v[3] + P[j].v[3];
+        const real dist = std::sqrt(dd2[q]);
+        const real inv = 1 / dist;
+        const PairCoefficients& c = Multi ? pc[ptype[s]] : pc[0];
+        const ContactCoef k{c.k_n, c.k_t, c.friction, eta[s], c.tangential_damping * eta[s]};
+        const Packed8& vj = V[j];
+        real o[6];
+        contact_force<Update>(dx * inv, dy * inv, dz * inv, rs - dist, vi.v[0] - vj.v[0],
+                              vi.v[1] - vj.v[1], vi.v[2] - vj.v[2], vi.v[3] + vj.v[3],
+                              vi.v[4] + vj.v[4], vi.v[5] + vj.v[5], k, dt, hist + 3 * s, o);
+        take(s, j, o);
+        worst = std::max(worst, (rs - dist) / rs);
+      }
+      count += m;
     }
   };
   Packed8* __restrict A = acc_.data();

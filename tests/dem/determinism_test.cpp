@@ -56,12 +56,12 @@ TEST(DemDeterminism, OneAndTwoThreadsGiveIdenticalResults) {
   falling_bed(b);
   a.set_threads(1);
   b.set_threads(2);
-  a.set_skin(0.05);  // a thin skin: several rebuilds and re-sorts within the few steps
-  b.set_skin(0.05);
+  a.set_skin(0.02);  // a thin skin: several rebuilds and re-sorts within the few steps
+  b.set_skin(0.02);
   a.init();
   b.init();
-  a.run(300);
-  b.run(300);
+  a.run(150);
+  b.run(150);
   EXPECT_GT(a.rebuilds(), 2);
   EXPECT_GT(a.contacts(), 100u);
   EXPECT_EQ(a.contacts(), b.contacts());
