@@ -95,10 +95,12 @@ class System {
   void wrap_positions();
   void collect_history();
   template <bool Update, bool Multi>
-  void forces();
-  void compute_forces(bool update);
-  void half_kick();
-  bool drift();  // true when the list must be rebuilt
+  void forces(bool kick);
+  /// Forces at the current state; Update advances the springs by one step, kick applies the
+  /// closing half kick.
+  void compute_forces(bool update, bool kick);
+  /// Opening half kick and drift; true when the list must be rebuilt.
+  bool kick_drift();
   int threads() const;
 
   Particles p_;
@@ -125,6 +127,11 @@ class System {
   std::vector<std::int64_t> hist_ids_;  // grain ids the history arrays refer to, by index
   std::vector<real> rx_, ry_, rz_;      // positions at the last rebuild
   std::vector<real> inv_m_, inv_i_;
+  struct alignas(32) Packed4 { real v[4]; };
+  struct alignas(64) Packed8 { real v[8]; };
+  std::vector<Packed4> pos_;  // x, y, z, r: what the pair loop reads of a grain
+  std::vector<Packed8> vel_;  // v, r w
+  std::vector<Packed8> acc_;  // one-thread accumulators: force, sum n x F_t
   std::size_t contacts_ = 0;
   real max_overlap_ = 0;
 
