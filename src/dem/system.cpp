@@ -1,3 +1,11 @@
+// No floating-point contraction (FMA) in this file: the one-thread scatter and the multi-thread
+// gather inline the same contact kernel in two places, and the compiler may fuse different
+// products in each, which would break the bit-for-bit thread independence.
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off", "no-math-errno")
+#endif
 #include "dem/system.hpp"
 
 #include <omp.h>
@@ -81,7 +89,7 @@ void System::init() {
   setup_derived();
   check_time_step();
   rebuild(sort_interval_ > 0);
-  compute_forces(false);
+  compute_forces(false, false);
 }
 
 void System::wrap_positions() {
@@ -191,23 +199,30 @@ void System::build_from_reference() {
 }
 
 template <bool Update, bool Multi>
-void System::forces() {
+void System::forces(bool kick) {
   const std::size_t n = p_.size();
-  const real* __restrict x = p_.x.data();
-  const real* __restrict y = p_.y.data();
-  const real* __restrict z = p_.z.data();
-  const real* __restrict vx = p_.vx.data();
-  const real* __restrict vy = p_.vy.data();
-  const real* __restrict vz = p_.vz.data();
-  const real* __restrict wx = p_.wx.data();
-  const real* __restrict wy = p_.wy.data();
-  const real* __restrict wz = p_.wz.data();
-  const real* __restrict r = p_.radius.data();
+  // Pack what the pair loop reads of a grain into one record (position and radius; velocity
+  // and angular velocity), so that a neighbour costs one or two cache lines, not ten arrays.
+  pos_.resize(n);
+  vel_.resize(n);
+  acc_.resize(n);
+  {
+    Packed4* __restrict P = pos_.data();
+    Packed8* __restrict V = vel_.data();
+    const Particles& q = p_;
+#pragma omp parallel for schedule(static) num_threads(threads())
+    for (std::size_t i = 0; i < n; ++i) {
+      P[i] = {{q.x[i], q.y[i], q.z[i], q.radius[i]}};
+      V[i] = {{q.vx[i], q.vy[i], q.vz[i], q.radius[i] * q.wx[i], q.radius[i] * q.wy[i],
+               q.radius[i] * q.wz[i], 0, 0}};
+    }
+  }
+  const Packed4* __restrict P = pos_.data();
+  const Packed8* __restrict V = vel_.data();
   const std::uint32_t* __restrict start = nl_.start.data();
   const std::uint32_t* __restrict nbr = nl_.nbr.data();
   const real* __restrict eta = eta_.data();
   real* __restrict hist = hist_.data();
-  real* __restrict out = out_.data();
   const PairCoefficients* pc = mat_.pairs().data();
   const std::uint16_t* ptype = ptype_.data();
   const Vec3 L = dom_.length();
@@ -217,40 +232,89 @@ void System::forces() {
   std::size_t nc = 0;
   real maxov = 0;
 
-  // Pass 1: every pair once, its force into its slot (rows are independent).
-#pragma omp parallel for schedule(static) num_threads(threads()) reduction(+ : nc) reduction(max : maxov)
-  for (std::size_t i = 0; i < n; ++i) {
-    const real xi = x[i], yi = y[i], zi = z[i], ri = r[i];
-    const real vxi = vx[i], vyi = vy[i], vzi = vz[i];
-    const real owx = ri * wx[i], owy = ri * wy[i], owz = ri * wz[i];
-    for (std::uint32_t s = start[i]; s < start[i + 1]; ++s) {
-      const std::uint32_t j = nbr[s];
-      real dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
-      dx -= Lx * std::nearbyint(dx * iLx);
-      dz -= Lz * std::nearbyint(dz * iLz);
-      const real rs = ri + r[j];
-      const real d2 = dx * dx + dy * dy + dz * dz;
-      real* o = out + 6 * s;
-      if (d2 >= rs * rs) {
-        o[0] = o[1] = o[2] = o[3] = o[4] = o[5] = 0;
-        if constexpr (Update) hist[3 * s] = hist[3 * s + 1] = hist[3 * s + 2] = 0;
-        continue;
+  // One row: every pair (i, j > i). A pair in contact goes to take(s, j, F[6]) (force on i,
+  // n x F_t), one out of contact to skip(s).
+  auto row = [=](std::size_t i, auto&& take, auto&& skip, std::size_t& count, real& worst) {
+    const Packed4 pi = P[i];
+    const Packed8 vi = V[i];
+    // About half the listed pairs touch: a branch on it would be mispredicted half the time.
+    // So first find the touching slots without branching (a chunk at a time, no allocation),
+    // then evaluate only those.
+    constexpr std::uint32_t chunk = 32;
+    std::uint32_t touching[chunk];
+    real ddx[chunk], ddy[chunk], ddz[chunk], dd2[chunk];
+    for (std::uint32_t s0 = start[i]; s0 < start[i + 1]; s0 += chunk) {
+      const std::uint32_t s1 = std::min(start[i + 1], s0 + chunk);
+      std::uint32_t m = 0;
+      for (std::uint32_t s = s0; s < s1; ++s) {
+        const Packed4& pj = P[nbr[s]];
+        real dx = pi.v[0] - pj.v[0], dy = pi.v[1] - pj.v[1], dz = pi.v[2] - pj.v[2];
+        dx -= Lx * std::nearbyint(dx * iLx);
+        dz -= Lz * std::nearbyint(dz * iLz);
+        const real rs = pi.v[3] + pj.v[3];
+        const real d2 = dx * dx + dy * dy + dz * dz;
+        const bool in = d2 < rs * rs;
+        touching[m] = s;
+        ddx[m] = dx; ddy[m] = dy; ddz[m] = dz; dd2[m] = d2;
+        m += in;
+        if constexpr (Update) {  // an open contact forgets its spring
+          real* h = hist + 3 * s;
+          h[0] = in ? h[0] : 0; h[1] = in ? h[1] : 0; h[2] = in ? h[2] : 0;
+        }
+        skip(s);
       }
-      const real dist = std::sqrt(d2);
-      const real inv = 1 / dist;
-      const PairCoefficients& c = Multi ? pc[ptype[s]] : pc[0];
-      const ContactCoef k{c.k_n, c.k_t, c.friction, eta[s], c.tangential_damping * eta[s]};
-      const real rj = r[j];
-      contact_force<Update>(dx * inv, dy * inv, dz * inv, rs - dist, vxi - vx[j], vyi - vy[j],
-                            vzi - vz[j], owx + rj * wx[j], owy + rj * wy[j], owz + rj * wz[j], k,
-                            dt, hist + 3 * s, o);
-      ++nc;
-      maxov = std::max(maxov, (rs - dist) / rs);
+      for (std::uint32_t q = 0; q < m; ++q) {
+        const std::uint32_t s = touching[q];
+        const std::uint32_t j = nbr[s];
+        const real dx = ddx[q], dy = ddy[q], dz = ddz[q];
+        const real rs = pi.v[3] + P[j].v[3];
+        const real dist = std::sqrt(dd2[q]);
+        const real inv = 1 / dist;
+        const PairCoefficients& c = Multi ? pc[ptype[s]] : pc[0];
+        const ContactCoef k{c.k_n, c.k_t, c.friction, eta[s], c.tangential_damping * eta[s]};
+        const Packed8& vj = V[j];
+        real o[6];
+        contact_force<Update>(dx * inv, dy * inv, dz * inv, rs - dist, vi.v[0] - vj.v[0],
+                              vi.v[1] - vj.v[1], vi.v[2] - vj.v[2], vi.v[3] + vj.v[3],
+                              vi.v[4] + vj.v[4], vi.v[5] + vj.v[5], k, dt, hist + 3 * s, o);
+        take(s, j, o);
+        worst = std::max(worst, (rs - dist) / rs);
+      }
+      count += m;
     }
+  };
+  Packed8* __restrict A = acc_.data();
+  real* __restrict out = out_.data();
+  const bool scatter = threads() == 1;
+  if (scatter) {
+    // One thread: add each pair straight to both grains (Newton's third law). Grain k then
+    // receives its terms in the same order as the gather below (rows i < k in order, then its
+    // own row), so the sums are bit for bit those of any thread count. The accumulator holds
+    // the force and sum n x F_t.
+    std::fill(acc_.begin(), acc_.end(), Packed8{});
+    for (std::size_t i = 0; i < n; ++i)
+      row(i, [A, i](std::uint32_t, std::uint32_t j, const real* o) {
+            real* a = A[i].v;
+            real* b = A[j].v;
+            a[0] += o[0]; a[1] += o[1]; a[2] += o[2]; a[3] += o[3]; a[4] += o[4]; a[5] += o[5];
+            b[0] += -o[0]; b[1] += -o[1]; b[2] += -o[2]; b[3] += o[3]; b[4] += o[4]; b[5] += o[5];
+          }, [](std::uint32_t) {}, nc, maxov);
+  } else {
+    // Pass 1: every pair once, its force into its slot (rows are independent).
+#pragma omp parallel for schedule(static) num_threads(threads()) reduction(+ : nc) reduction(max : maxov)
+    for (std::size_t i = 0; i < n; ++i)
+      row(i, [out](std::uint32_t s, std::uint32_t, const real* o) {
+            real* d = out + 6 * s;
+            d[0] = o[0]; d[1] = o[1]; d[2] = o[2]; d[3] = o[3]; d[4] = o[4]; d[5] = o[5];
+          }, [out](std::uint32_t s) {
+            real* d = out + 6 * s;
+            d[0] = d[1] = d[2] = d[3] = d[4] = d[5] = 0;
+          }, nc, maxov);
   }
 
   // Pass 2: per grain, in a fixed order (as second grain, then as first), plus walls, gravity
   // and the external (fluid) force.
+  Particles& p = p_;
   const std::uint32_t* __restrict rstart = nl_.rev_start.data();
   const std::uint32_t* __restrict rslot = nl_.rev_slot.data();
   const std::size_t nw = walls_.size();
@@ -258,7 +322,9 @@ void System::forces() {
   real* __restrict whist = wall_hist_.data();
   const real gx = g_.x, gy = g_.y, gz = g_.z;
   const std::size_t nmat = mat_.size();
-  Particles& p = p_;
+  const real hk = 0.5 * dt_;
+  const real* __restrict im = inv_m_.data();
+  const real* __restrict ii = inv_i_.data();
 #pragma omp parallel for schedule(static) num_threads(threads()) reduction(+ : nc) reduction(max : maxov)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.is_fixed(i)) {
@@ -266,20 +332,26 @@ void System::forces() {
       continue;
     }
     real f0 = 0, f1 = 0, f2 = 0, c0 = 0, c1 = 0, c2 = 0;
-    for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q) {
-      const real* o = out + 6 * rslot[q];
-      f0 -= o[0]; f1 -= o[1]; f2 -= o[2];
-      c0 += o[3]; c1 += o[4]; c2 += o[5];
+    if (scatter) {
+      const real* a = A[i].v;
+      f0 = a[0]; f1 = a[1]; f2 = a[2];
+      c0 = a[3]; c1 = a[4]; c2 = a[5];
+    } else {
+      for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q) {
+        const real* o = out + 6 * rslot[q];
+        f0 += -o[0]; f1 += -o[1]; f2 += -o[2];
+        c0 += o[3]; c1 += o[4]; c2 += o[5];
+      }
+      for (std::uint32_t s = start[i]; s < start[i + 1]; ++s) {
+        const real* o = out + 6 * s;
+        f0 += o[0]; f1 += o[1]; f2 += o[2];
+        c0 += o[3]; c1 += o[4]; c2 += o[5];
+      }
     }
-    for (std::uint32_t s = start[i]; s < start[i + 1]; ++s) {
-      const real* o = out + 6 * s;
-      f0 += o[0]; f1 += o[1]; f2 += o[2];
-      c0 += o[3]; c1 += o[4]; c2 += o[5];
-    }
-    const real ri = r[i];
+    const real ri = P[i].v[3];
     for (std::size_t w = 0; w < nw; ++w) {
       const Wall& W = walls[w];
-      const real pos = W.axis == 0 ? x[i] : (W.axis == 1 ? y[i] : z[i]);
+      const real pos = P[i].v[W.axis];
       const real delta = ri - W.normal * (pos - W.position);
       real* h = whist + 3 * (nw * i + w);
       if (delta <= 0) {
@@ -294,8 +366,8 @@ void System::forces() {
       const real nx = W.axis == 0 ? W.normal : 0, ny = W.axis == 1 ? W.normal : 0,
                  nz = W.axis == 2 ? W.normal : 0;
       real o[6];
-      contact_force<Update>(nx, ny, nz, delta, vx[i], vy[i], vz[i], ri * wx[i], ri * wy[i],
-                            ri * wz[i], k, dt, h, o);
+      const real* v = V[i].v;
+      contact_force<Update>(nx, ny, nz, delta, v[0], v[1], v[2], v[3], v[4], v[5], k, dt, h, o);
       f0 += o[0]; f1 += o[1]; f2 += o[2];
       c0 += o[3]; c1 += o[4]; c2 += o[5];
       ++nc;
@@ -308,40 +380,35 @@ void System::forces() {
     p.tx[i] = -ri * c0 + p.tex[i];
     p.ty[i] = -ri * c1 + p.tey[i];
     p.tz[i] = -ri * c2 + p.tez[i];
+    if (kick) {  // the closing half kick of velocity Verlet, while the grain is at hand
+      const real a = hk * im[i], b = hk * ii[i];
+      p.vx[i] += a * p.fx[i]; p.vy[i] += a * p.fy[i]; p.vz[i] += a * p.fz[i];
+      p.wx[i] += b * p.tx[i]; p.wy[i] += b * p.ty[i]; p.wz[i] += b * p.tz[i];
+    }
   }
   contacts_ = nc;
   max_overlap_ = maxov;
 }
 
-void System::compute_forces(bool update) {
+void System::compute_forces(bool update, bool kick) {
   const bool multi = mat_.size() > 1;
-  if (update) multi ? forces<true, true>() : forces<true, false>();
-  else multi ? forces<false, true>() : forces<false, false>();
+  if (update) multi ? forces<true, true>(kick) : forces<true, false>(kick);
+  else multi ? forces<false, true>(kick) : forces<false, false>(kick);
 }
 
-void System::half_kick() {
+bool System::kick_drift() {
   const std::size_t n = p_.size();
-  const real h = 0.5 * dt_;
+  const real dt = dt_, h = 0.5 * dt_;
   Particles& p = p_;
   const real* __restrict im = inv_m_.data();
   const real* __restrict ii = inv_i_.data();
-#pragma omp parallel for schedule(static) num_threads(threads())
+  real maxd2 = 0;
+#pragma omp parallel for schedule(static) num_threads(threads()) reduction(max : maxd2)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.is_fixed(i)) continue;
     const real a = h * im[i], b = h * ii[i];
     p.vx[i] += a * p.fx[i]; p.vy[i] += a * p.fy[i]; p.vz[i] += a * p.fz[i];
     p.wx[i] += b * p.tx[i]; p.wy[i] += b * p.ty[i]; p.wz[i] += b * p.tz[i];
-  }
-}
-
-bool System::drift() {
-  const std::size_t n = p_.size();
-  const real dt = dt_;
-  Particles& p = p_;
-  real maxd2 = 0;
-#pragma omp parallel for schedule(static) num_threads(threads()) reduction(max : maxd2)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (p.is_fixed(i)) continue;
     p.x[i] += dt * p.vx[i]; p.y[i] += dt * p.vy[i]; p.z[i] += dt * p.vz[i];
     const real dx = p.x[i] - rx_[i], dy = p.y[i] - ry_[i], dz = p.z[i] - rz_[i];
     maxd2 = std::max(maxd2, dx * dx + dy * dy + dz * dz);
@@ -350,10 +417,8 @@ bool System::drift() {
 }
 
 void System::step() {
-  half_kick();
-  if (drift()) rebuild(sort_interval_ > 0 && step_ + 1 - last_sort_ >= sort_interval_);
-  compute_forces(true);
-  half_kick();
+  if (kick_drift()) rebuild(sort_interval_ > 0 && step_ + 1 - last_sort_ >= sort_interval_);
+  compute_forces(true, true);
   ++step_;
   time_ += dt_;
 }
