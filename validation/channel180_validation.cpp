@@ -7,6 +7,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "config/config.hpp"
 #include "fluid/channel.hpp"
@@ -14,7 +18,14 @@
 using namespace sandflow;
 
 TEST(ChannelValidation, ReTau180OneEquationLes) {
-  Config cfg = Config::from_file(std::string(SANDFLOW_SOURCE_DIR) + "/cases/channel180.toml");
+  // Overrides for sweeps, e.g. CHANNEL180_OVERRIDES="grid.nx=48 grid.nz=48 run.t_end=20".
+  std::vector<std::string> overrides;
+  if (const char* env = std::getenv("CHANNEL180_OVERRIDES")) {
+    std::istringstream in(env);
+    for (std::string o; in >> o;) overrides.push_back(o);
+  }
+  Config cfg = Config::from_file(std::string(SANDFLOW_SOURCE_DIR) + "/cases/channel180.toml",
+                                 overrides);
   const double t_end = cfg.section("run").require_real("t_end", positive());
   fluid::ChannelFlow sim(fluid::read_channel_spec(cfg));
   sim.prepare();

@@ -28,7 +28,7 @@ MKM = np.array([
 
 def main():
     path, out = sys.argv[1], sys.argv[2]
-    d = np.genfromtxt(path, delimiter=",", names=True, comments="#")
+    d = np.genfromtxt(path, delimiter=",", names=True, skip_header=1)  # line 1: "# samples ..."
     rows = int(sys.argv[3]) if len(sys.argv) > 3 else len(d)
     d = d[:rows]
     utau = d["U"][0] / d["U_plus"][0]
