@@ -48,6 +48,8 @@ void solve_y_columns(field::Field& q, int n, ColumnScratch& scratch, Coef coef) 
       const real* dm = &q(0, j - 1, k);
       real* c_row = cp + static_cast<std::size_t>(j) * nx;
       const real* c_prev = cp + static_cast<std::size_t>(j > 0 ? j - 1 : 0) * nx;
+      // Columns are independent: the i loop carries no dependence.
+#pragma omp simd
       for (int i = 0; i < nx; ++i) {
         real a, b, c;
         coef(i, j, k, a, b, c);
@@ -61,6 +63,7 @@ void solve_y_columns(field::Field& q, int n, ColumnScratch& scratch, Coef coef) 
       real* d = &q(0, j, k);
       const real* dp = &q(0, j + 1, k);
       const real* c_row = cp + static_cast<std::size_t>(j) * nx;
+#pragma omp simd
       for (int i = 0; i < nx; ++i) d[i] -= c_row[i] * dp[i];
     }
   }

@@ -43,6 +43,7 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& eps, const Fi
         const real *pc = &p(0, j, k), *f = &fx(0, j, k);
         real *__restrict e = &eu(0, j, k);
         real *__restrict o = &us(0, j, k);
+#pragma omp simd  // no dependence across i (outputs restrict)
         for (int i = 0; i < nx; ++i) {
           const real ef = 0.5 * (X[i] + X[i + 1]);
           const real conv =
@@ -85,6 +86,7 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& eps, const Fi
         const real *pc = &p(0, j, k), *pt = &p(0, j, k + 1), *f = &fz(0, j, k);
         real *__restrict e = &ew(0, j, k);
         real *__restrict o = &ws(0, j, k);
+#pragma omp simd
         for (int i = 0; i < nx; ++i) {
           const real ef = 0.5 * (X[i] + Xt[i]);
           const real conv =
@@ -126,6 +128,7 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& eps, const Fi
         const real *pc = &p(0, j, k), *pn = &p(0, j + 1, k), *f = &fy(0, j, k);
         real *__restrict e = &ev(0, j, k);
         real *__restrict o = &vs(0, j, k);
+#pragma omp simd
         for (int i = 0; i < nx; ++i) {
           const real ef = 0.5 * (X[i] + Xn[i]);
           const real conv =

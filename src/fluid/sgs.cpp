@@ -24,6 +24,7 @@ void strain_rate_squared(const grid::Grid& g, const Field& u, const Field& v, co
       const real *w0 = &w(0, j, k), *wB = &w(0, j, k - 1), *wN = &w(0, j + 1, k),
                  *wS = &w(0, j - 1, k), *wNB = &w(0, j + 1, k - 1), *wSB = &w(0, j - 1, k - 1);
       real* __restrict out = &s2(0, j, k);
+#pragma omp simd
       for (int i = 0; i < nx; ++i) {
         const real s11 = (u0[i] - u0[i - 1]) * dxi;
         const real s22 = (v0[i] - vS[i]) * dyfi;
@@ -112,6 +113,7 @@ void k_equation_step(const grid::Grid& g, const SgsParams& p, const std::vector<
                  *wc = &w(0, j, kk), *wb = &w(0, j, kk - 1), *S = &s2(0, j, kk);
       real* __restrict e = &ek(0, j, kk);
       real* __restrict o = &kstar(0, j, kk);
+#pragma omp simd
       for (int i = 0; i < nx; ++i) {
         const real conv =
             (uc[i] * (kc[i] + kc[i + 1]) - uc[i - 1] * (kc[i - 1] + kc[i])) * 0.5 * dxi +
