@@ -85,7 +85,18 @@ BedReport prepare_bed(dem::System& sys, Config& cfg, bool run) {
   // With an initial-condition file the insertion keys may be left out.
   InsertParams ins;
   if (from.empty() || bed.has_sub("mobile")) ins = read_insert(bed.sub("mobile"), domain, region);
-  if (!run) return rep;
+  rep.mobile_diameter = ins.d_max;
+  if (!run) {
+    rep.from = from;
+    if (from.empty()) {
+      rep.mobile = ins.count;
+      if (fixed_prm) {
+        dem::Particles scratch;  // geometry only: cheap, and the count is exact
+        rep.fixed = build_fixed_bed(scratch, *fixed_prm, domain, density, 0).count;
+      }
+    }
+    return rep;
+  }
 
   if (!from.empty()) {
     load_initial_state(all, from, density);

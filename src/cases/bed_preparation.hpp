@@ -19,7 +19,8 @@
 namespace sandflow::cases {
 
 struct BedReport {
-  long fixed = 0, mobile = 0;
+  long fixed = 0, mobile = 0;  // with run = false: the counts the stages will build
+  real mobile_diameter = 0;    // largest mobile grain diameter [m]
   real bed_top = 0;                     // top of the fixed grains [m]
   std::optional<SettleResult> settled;  // when the settling stage ran
   std::filesystem::path from;           // the initial-condition file, when one was read
@@ -30,8 +31,8 @@ Box box_of(const dem::Domain& d);
 
 /// Runs the stages above on `sys`, whose [dem], [material] and [domain] are already set
 /// (dem::System::set_from_config). Leaves `sys` init()ed, at time 0, ready to step. With
-/// `run = false` only the keys are read and checked (a restart, whose grains come from the
-/// checkpoint).
+/// `run = false` only the keys are read and checked and the counts planned (for `check`, and a
+/// restart, whose grains come from the checkpoint).
 BedReport prepare_bed(dem::System& sys, Config& cfg, bool run = true);
 
 /// Appends the grains of a particle snapshot to `p`, with mass and inertia from `density`.

@@ -8,16 +8,19 @@
 
 namespace sandflow::cases {
 
-GranularSimulation::GranularSimulation(Config& cfg, bool prepare) {
+GranularSimulation::GranularSimulation(Config& cfg) : cfg_(&cfg) {
   sys_.set_from_config(cfg);
   Section g = cfg.section("granular");
   rest_.stop_speed = g.real("stop_speed", rest_.stop_speed, positive());
   rest_.min_time = g.real("min_time", rest_.min_time, non_negative());
   rest_.check_every = g.integer("check_every", rest_.check_every, between(1, 1e9));
-  const BedReport rep = prepare_bed(sys_, cfg, prepare);
+  plan_ = prepare_bed(sys_, cfg, false);
+}
+
+void GranularSimulation::prepare() {
+  const BedReport rep = prepare_bed(sys_, *cfg_, true);
   step0_ = sys_.step_count();
-  if (prepare)
-    log::info("[granular] {} fixed and {} mobile grains; finished when every mobile grain has "
+  log::info("[granular] {} fixed and {} mobile grains; finished when every mobile grain has "
               "|u| < {:.3g} m/s (checked every {} steps, after t = {:.3g} s)",
               rep.fixed, rep.mobile, rest_.stop_speed, rest_.check_every, rest_.min_time);
 }
@@ -65,8 +68,45 @@ std::string GranularSimulation::status() {
                      d.kinetic_translational + d.kinetic_rotational, d.contacts);
 }
 
-std::unique_ptr<Simulation> make_granular(Config& cfg, bool prepare) {
-  return std::make_unique<GranularSimulation>(cfg, prepare);
+std::vector<std::pair<std::string, std::string>> GranularSimulation::derived() const {
+  const dem::Material& m = sys_.materials()[0];
+  const real d = plan_.mobile_diameter;
+  const real mass = m.density * pi / 6 * d * d * d;
+  // Grain-grain contacts have m_eff = m/2, contacts with fixed grains and walls m_eff = m.
+  const real tc = dem::contact_time(m, mass / 2);
+  const real tc_fixed = dem::contact_time(m, mass);
+  const long grains = plan_.fixed + plan_.mobile;
+  // Per grain: 24 reals and 11 bytes of grain arrays, ~8 neighbour slots of 84 bytes (index,
+  // tangential history, pair force, damping), cell list; measured runs stay below this.
+  const double bytes_per_grain = 24 * 8 + 11 + 8 * 84 + 16;
+  return {{"grains (fixed + mobile)", fmt::format("{} + {} = {}", plan_.fixed, plan_.mobile, grains)},
+          {"mobile grain diameter", fmt::format("{:.4g} m", d)},
+          {"mobile grain mass", fmt::format("{:.4g} kg", mass)},
+          {"contact time t_c (grain-grain)", fmt::format("{:.4g} s", tc)},
+          {"contact time (fixed grain, wall)", fmt::format("{:.4g} s", tc_fixed)},
+          {"dt_p", fmt::format("{:.4g} s", sys_.dt())},
+          {"dt_p / t_c", fmt::format("{:.4g} (limit 1/50 = 0.02)", sys_.dt() / tc)},
+          {"steps per contact", fmt::format("{:.1f}", tc / sys_.dt())},
+          {"memory estimate", fmt::format("{:.1f} MiB", grains * bytes_per_grain / 1048576.0)},
+          {"stop criterion", fmt::format("every mobile |u| < {:.3g} m/s after t = {:.3g} s",
+                                         rest_.stop_speed, rest_.min_time)}};
+}
+
+std::vector<std::string> GranularSimulation::warnings() const {
+  std::vector<std::string> w;
+  const dem::Material& m = sys_.materials()[0];
+  const real d = plan_.mobile_diameter;
+  const real tc = dem::contact_time(m, m.density * pi / 12 * d * d * d);
+  if (sys_.dt() > tc / 50)
+    w.push_back(fmt::format("dt_p = {:.3g} s exceeds t_c / 50 = {:.3g} s ([dem] allow_large_dt "
+                            "is set): contacts are under-resolved",
+                            sys_.dt(), tc / 50));
+  if (plan_.mobile == 0 && plan_.from.empty()) w.push_back("no mobile grains");
+  return w;
+}
+
+std::unique_ptr<Simulation> make_granular(Config& cfg) {
+  return std::make_unique<GranularSimulation>(cfg);
 }
 
 }  // namespace sandflow::cases

@@ -5,6 +5,7 @@
 // the coupled case.
 #include <memory>
 
+#include "cases/bed_preparation.hpp"
 #include "config/config.hpp"
 #include "dem/system.hpp"
 #include "driver/simulation.hpp"
@@ -19,10 +20,14 @@ struct RestCriterion {
 
 class GranularSimulation final : public Simulation {
  public:
-  /// Reads [dem], [material], [domain] (the DEM engine), [granular], and runs the bed
-  /// preparation stages (prepare_bed) unless `prepare` is false (restart: load() follows).
-  GranularSimulation(Config& cfg, bool prepare);
+  /// Reads and checks [dem], [material], [domain] (the DEM engine), [granular] and the bed
+  /// preparation sections; `cfg` must outlive the simulation until prepare().
+  explicit GranularSimulation(Config& cfg);
 
+  /// Runs the bed preparation stages (prepare_bed): fresh runs only; a restart calls load().
+  void prepare() override;
+  std::vector<std::pair<std::string, std::string>> derived() const override;
+  std::vector<std::string> warnings() const override;
   double time() const override { return sys_.time(); }
   long step_count() const override { return sys_.step_count() - step0_; }
   double dt() const override { return sys_.dt(); }
@@ -39,7 +44,9 @@ class GranularSimulation final : public Simulation {
 
  private:
   void check_rest();
+  Config* cfg_;
   dem::System sys_;
+  BedReport plan_;  // what the preparation stages will build (counts), from the config
   RestCriterion rest_;
   long step0_ = 0;  // steps spent in the set-up stages (settling), not counted as run steps
   bool finished_ = false;
@@ -47,6 +54,6 @@ class GranularSimulation final : public Simulation {
 };
 
 /// The factory the driver calls for `case.type = "granular"` configs.
-std::unique_ptr<Simulation> make_granular(Config& cfg, bool prepare = true);
+std::unique_ptr<Simulation> make_granular(Config& cfg);
 
 }  // namespace sandflow::cases

@@ -1,0 +1,15 @@
+#include "case_factory.hpp"
+
+#include "cases/granular.hpp"
+#include "fluid/channel.hpp"
+
+namespace sandflow::app {
+
+std::unique_ptr<Simulation> make_simulation(Config& cfg) {
+  auto c = cfg.section("case");
+  const std::string type = c.choice("type", "granular", {"granular", "channel"});
+  if (type == "channel") return fluid::make_channel(cfg);
+  return cases::make_granular(cfg);
+}
+
+}  // namespace sandflow::app
