@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+
+#include <omp.h>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -75,6 +78,30 @@ TEST(Channel, DivergenceAtRoundOffAfterEveryProjection) {
         EXPECT_LT(f.max_divergence(), bound) << sgs << " " << top << " step " << n;
       }
     }
+}
+
+// With a non-uniform fluid fraction (0.5 to 1, as in and above a bed) and a divergence source
+// the projected field satisfies div(eps_f U) + div(eps_s U_s) = 0 to the same round-off bound.
+TEST(Channel, VolumeFilteredContinuityAtRoundOff) {
+  auto c = make(small_channel);
+  c->prepare();
+  auto& f = c->flow();
+  const auto& g = f.grid();
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        f.eps_f(i, j, k) = 0.75 + 0.25 * std::tanh((g.yc(j) - 0.004) / 0.001) *
+                                      (1 + 0.1 * std::sin(2 * pi * g.xc(i) / g.lx));
+        f.div_src(i, j, k) = 0.5 * std::sin(2 * pi * g.xc(i) / g.lx) * std::cos(pi * g.yc(j) / g.ly);
+      }
+  f.project_initial();
+  const real bound = 1e-12 * f.max_velocity() / g.dy_min();
+  EXPECT_LT(f.max_divergence(), bound) << "initial projection";
+  for (int n = 0; n < 6; ++n) {
+    c->advance();
+    EXPECT_LT(f.max_divergence(), bound) << "step " << n;
+  }
+  EXPECT_NEAR(f.bulk_velocity(), 0.39, 1e-12 * 0.39);  // superficial discharge held
 }
 
 // N + N steps through a checkpoint equal 2N steps bit for bit (velocity, pressure, subgrid k,
@@ -174,4 +201,20 @@ TEST(Channel, SnapshotWritesFieldsAndProfiles) {
   EXPECT_NE(csv.find("y,y_plus,U,U_plus"), std::string::npos);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2 + 20);
   std::filesystem::remove_all(dir);
+}
+
+// Every reduction is summed in a fixed order, and each FFT plane and tridiagonal column is
+// done by one thread: the state after some steps is the same bits for 1 and 3 threads.
+TEST(Channel, SameBitsForAnyThreadCount) {
+  std::vector<real> u1, u3;
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 3}) {
+    omp_set_num_threads(threads);
+    auto c = make(small_channel);
+    c->prepare();
+    for (int n = 0; n < 5; ++n) c->advance();
+    (threads == 1 ? u1 : u3) = c->flow().u.values();
+  }
+  omp_set_num_threads(saved);
+  EXPECT_EQ(u1, u3);
 }
