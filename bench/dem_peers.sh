@@ -54,7 +54,7 @@ make_bed() {
   cd "$BEDS" || exit 1  # the engines drop log files in their working directory
   echo "[bed] settling $n grains ($nx x $ny x $nz lattice) with LAMMPS on 2 ranks -> $bed"
   timed "$BEDS/settle$n" $(mpi_prefix 2) lmp -nocite -in "$BENCH_DIR/dem/settle.lmp" \
-    -var GRAINS "$GRAINS" -var NX "$nx" -var NY "$ny" -var NZ "$nz" -var SEED 4711 \
+    -var GRAINS "$GRAINS" -var CONTACT "$BENCH_DIR/dem/contact.lmp" -var NX "$nx" -var NY "$ny" -var NZ "$nz" -var SEED 4711 \
     -var OUT "$bed.tmp" -log none || exit 1
   mv "$bed.tmp" "$bed"
   echo "[bed] done in ${WALL_S} s; last thermo line (step atoms ke ke_rot y_top):"
