@@ -119,16 +119,20 @@ clean_run_output() {  # every time directory but 0, serial and per processor
   rm -rf "$CASE/postProcessing"
 }
 
-SANDFLOW_OK=0
-if [[ " $ENGINES " == *" sandflow "* ]]; then
-  if [ -x "$SANDFLOW" ] && "$SANDFLOW" bench fluid --help 2>&1 | grep -q -- '--mesh'; then
-    SANDFLOW_OK=1
-  else
-    echo "[sandflow] skipped: $SANDFLOW has no 'bench fluid --mesh' (build it with"
-    echo "           cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && make -C build sandflow);"
-    echo "           OpenFOAM runs alone and no ratio is printed"
+# sandflow takes part if its CLI has `bench fluid --mesh`; checked at its first run.
+SANDFLOW_OK=""
+sandflow_ready() {
+  if [ -z "$SANDFLOW_OK" ]; then
+    SANDFLOW_OK=0
+    if [ -x "$SANDFLOW" ] && "$SANDFLOW" bench fluid --help 2>&1 | grep -q -- '--mesh'; then
+      SANDFLOW_OK=1
+    else
+      echo "  [sandflow] skipped: $SANDFLOW has no 'bench fluid --mesh' (build it with"
+      echo "             cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && make -C build sandflow)"
+    fi
   fi
-fi
+  [ "$SANDFLOW_OK" = 1 ]
+}
 
 FOAM_ARGS=""
 [ "$FUNCTION_OBJECTS" = 1 ] || FOAM_ARGS="-noFunctionObjects"
@@ -164,7 +168,7 @@ run_one() {  # engine cores rep
         "$wall_loop" "$(echo "$cells * $steps / $wall_loop" | bc -l)"
       printf ' p iterations/step %s, Co max %s  (other load %s cpu-s)\n' "$pit" "$co" "$OTHER_CPU_S" ;;
     sandflow)
-      [ $SANDFLOW_OK = 1 ] || return 0
+      sandflow_ready || return 0
       OMP_NUM_THREADS=$np timed "$pre" "$SANDFLOW" bench fluid --mesh "$MESH" --steps "$NSTEP" \
         --threads "$np" || return 1
       rate=$(grep -o '"cell_steps_per_s": *[0-9.eE+-]*' "$pre.log" | tail -1 | sed 's/.*: *//')
