@@ -93,15 +93,16 @@ run_one() {  # engine grains cores rep
       fi ;;
     sandflow)
       [ $SANDFLOW_OK = 1 ] || return 0
+      # --relax-steps 0: start from the data file with empty contact history, as the peers do.
       OMP_NUM_THREADS=$np timed "$pre" "$SANDFLOW" bench dem --bed "$bed" --steps "$NSTEP" \
-        --threads "$np" || return 1
+        --threads "$np" --relax-steps 0 || return 1
       rate=$(grep -o '"particle_steps_per_s": *[0-9.eE+-]*' "$pre.log" | tail -1 | sed 's/.*: *//')
       [ -n "$rate" ] || { echo "  no particle_steps_per_s in $pre.log" >&2; return 1; }
-      loop=$(echo "$n * $NSTEP / $rate" | bc -l) ;;
+      loop=$(ratio $((n * NSTEP)) "$rate") ;;
   esac
   record "$CSV" dem "$engine" "bed$n" "$n" "$np" "$rep" "$NSTEP" "$loop" "$WALL_S" "$OTHER_CPU_S"
   printf '  %-8s bed%-6s cores=%d rep=%d  loop %8.3f s  %10.4g particle-steps/s  (other load %s cpu-s)\n' \
-    "$engine" "$n" "$np" "$rep" "$loop" "$(echo "$n * $NSTEP / $loop" | bc -l)" "$OTHER_CPU_S"
+    "$engine" "$n" "$np" "$rep" "$loop" "$(ratio $((n * NSTEP)) "$loop")" "$OTHER_CPU_S"
 }
 
 for n in $SIZES; do make_bed "$n"; done

@@ -58,8 +58,8 @@ if ! [[ "$NX" =~ ^[0-9]+$ && "$NY" =~ ^[0-9]+$ && "$NZ" =~ ^[0-9]+$ ]] || [ $((N
   exit 2
 fi
 DT=$(printf '%.8g' "$DT")
-[ "$(echo "$DT > 0" | bc -l)" = 1 ] || { echo "DT must be positive, got '$DT'" >&2; exit 2; }
-END=$(printf '%.8g' "$(echo "$NSTEP * $DT" | bc -l)")
+awk -v dt="$DT" 'BEGIN { exit !(dt > 0) }' || { echo "DT must be positive, got '$DT'" >&2; exit 2; }
+END=$(awk -v n="$NSTEP" -v dt="$DT" 'BEGIN { printf "%.8g", n * dt }')
 CASES=$BENCH_DIR/work/fluid
 CASE=$CASES/channel_${MESH}_dt${DT}_n${NSTEP}
 
@@ -164,8 +164,8 @@ run_one() {  # engine cores rep
       fi
       steps=$((n - 1))
       printf '  %-8s cores=%d rep=%d  %d steps: cpu %7.2f s (%.4g cell-steps/s), wall %7.2f s (%.4g),' \
-        "$engine" "$np" "$rep" "$steps" "$loop" "$(echo "$cells * $steps / $loop" | bc -l)" \
-        "$wall_loop" "$(echo "$cells * $steps / $wall_loop" | bc -l)"
+        "$engine" "$np" "$rep" "$steps" "$loop" "$(ratio $((cells * steps)) "$loop")" \
+        "$wall_loop" "$(ratio $((cells * steps)) "$wall_loop")"
       printf ' p iterations/step %s, Co max %s  (other load %s cpu-s)\n' "$pit" "$co" "$OTHER_CPU_S" ;;
     sandflow)
       sandflow_ready || return 0
@@ -174,7 +174,7 @@ run_one() {  # engine cores rep
       rate=$(grep -o '"cell_steps_per_s": *[0-9.eE+-]*' "$pre.log" | tail -1 | sed 's/.*: *//')
       [ -n "$rate" ] || { echo "  no cell_steps_per_s in $pre.log" >&2; return 1; }
       steps=$NSTEP
-      loop=$(echo "$cells * $steps / $rate" | bc -l)
+      loop=$(ratio $((cells * steps)) "$rate")
       printf '  %-8s cores=%d rep=%d  %.4g cell-steps/s  (other load %s cpu-s)\n' \
         "$engine" "$np" "$rep" "$rate" "$OTHER_CPU_S" ;;
   esac

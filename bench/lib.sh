@@ -7,6 +7,7 @@
 #                               OTHER_CPU_S (CPU seconds the rest of the machine used meanwhile)
 #   wait_quiet                  with QUIET_WAIT_S > 0: wait (at most that long) until the rest
 #                               of the machine uses less than QUIET_CORES (0.3) cores
+#   ratio A B                   A / B (awk: the engines print exponents, which bc cannot read)
 #   record CSV FIELDS...        append one comma-separated row
 #   machine_note                one line on the machine and its load
 BENCH_DIR="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -67,6 +68,8 @@ timed() {
   fi
   return $rc
 }
+
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.9g", a / b }'; }
 
 record() {
   local csv=$1; shift
