@@ -1,11 +1,3 @@
-// No floating-point contraction (FMA) in this file: the one-thread scatter and the multi-thread
-// gather inline the same contact kernel in two places, and the compiler may fuse different
-// products in each, which would break the bit-for-bit thread independence.
-#if defined(__clang__)
-#pragma clang fp contract(off)
-#elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=off", "no-math-errno")
-#endif
 #include "dem/system.hpp"
 
 #include <omp.h>
@@ -181,6 +173,20 @@ void System::build_from_reference() {
   hist_ids_ = p_.id;
   wall_hist_.resize(3 * walls_.size() * n, 0);
   out_.assign(6 * nl_.slots(), 0);
+  // For each grain, the slots that reach it from an earlier block of rows, in slot order.
+  list_block_rows_ = block_rows_;
+  cross_start_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t s = nl_.start[i]; s < nl_.start[i + 1]; ++s)
+      if (nl_.nbr[s] / list_block_rows_ != i / list_block_rows_) ++cross_start_[nl_.nbr[s] + 1];
+  for (std::size_t i = 0; i < n; ++i) cross_start_[i + 1] += cross_start_[i];
+  cross_slot_.resize(cross_start_[n]);
+  {
+    std::vector<std::uint32_t> fill(cross_start_.begin(), cross_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t s = nl_.start[i]; s < nl_.start[i + 1]; ++s)
+        if (nl_.nbr[s] / list_block_rows_ != i / list_block_rows_) cross_slot_[fill[nl_.nbr[s]]++] = s;
+  }
   eta_.resize(nl_.slots());
   const bool multi = mat_.size() > 1;
   ptype_.resize(multi ? nl_.slots() : 0);
@@ -283,30 +289,31 @@ void System::forces(bool kick) {
       count += m;
     }
   };
+  // Pass 1, by fixed blocks of rows (independent of the thread count): a pair whose grains
+  // are both in the block is added straight to both (Newton's third law), in row order; a
+  // pair reaching into a later block leaves its force in its slot. Every grain's sum is thus
+  // defined by the block layout alone, and bit for bit the same on any number of threads.
   Packed8* __restrict A = acc_.data();
   real* __restrict out = out_.data();
-  const bool scatter = threads() == 1;
-  if (scatter) {
-    // One thread: add each pair straight to both grains (Newton's third law). Grain k then
-    // receives its terms in the same order as the gather below (rows i < k in order, then its
-    // own row), so the sums are bit for bit those of any thread count. The accumulator holds
-    // the force and sum n x F_t.
-    std::fill(acc_.begin(), acc_.end(), Packed8{});
-    for (std::size_t i = 0; i < n; ++i)
-      row(i, [A, i](std::uint32_t, std::uint32_t j, const real* o) {
-            real* a = A[i].v;
-            real* b = A[j].v;
-            a[0] += o[0]; a[1] += o[1]; a[2] += o[2]; a[3] += o[3]; a[4] += o[4]; a[5] += o[5];
-            b[0] += -o[0]; b[1] += -o[1]; b[2] += -o[2]; b[3] += o[3]; b[4] += o[4]; b[5] += o[5];
-          }, [](std::uint32_t) {}, nc, maxov);
-  } else {
-    // Pass 1: every pair once, its force into its slot (rows are independent).
+  const std::size_t block_rows = list_block_rows_;
+  const std::size_t nblocks = (n + block_rows - 1) / block_rows;
 #pragma omp parallel for schedule(static) num_threads(threads()) reduction(+ : nc) reduction(max : maxov)
-    for (std::size_t i = 0; i < n; ++i)
-      row(i, [out](std::uint32_t s, std::uint32_t, const real* o) {
-            real* d = out + 6 * s;
-            d[0] = o[0]; d[1] = o[1]; d[2] = o[2]; d[3] = o[3]; d[4] = o[4]; d[5] = o[5];
-          }, [out](std::uint32_t s) {
+  for (std::size_t b = 0; b < nblocks; ++b) {
+    const std::size_t lo = b * block_rows, hi = std::min(n, lo + block_rows);
+    std::fill(A + lo, A + hi, Packed8{});
+    for (std::size_t i = lo; i < hi; ++i)
+      row(i, [A, out, i, hi](std::uint32_t s, std::uint32_t j, const real* o) {
+            real* a = A[i].v;
+            a[0] += o[0]; a[1] += o[1]; a[2] += o[2]; a[3] += o[3]; a[4] += o[4]; a[5] += o[5];
+            if (j < hi) {
+              real* c = A[j].v;
+              c[0] += -o[0]; c[1] += -o[1]; c[2] += -o[2]; c[3] += o[3]; c[4] += o[4]; c[5] += o[5];
+            } else {
+              real* d = out + 6 * s;
+              d[0] = o[0]; d[1] = o[1]; d[2] = o[2]; d[3] = o[3]; d[4] = o[4]; d[5] = o[5];
+            }
+          }, [out, nbr, hi](std::uint32_t s) {
+            if (nbr[s] < hi) return;
             real* d = out + 6 * s;
             d[0] = d[1] = d[2] = d[3] = d[4] = d[5] = 0;
           }, nc, maxov);
@@ -315,8 +322,8 @@ void System::forces(bool kick) {
   // Pass 2: per grain, in a fixed order (as second grain, then as first), plus walls, gravity
   // and the external (fluid) force.
   Particles& p = p_;
-  const std::uint32_t* __restrict rstart = nl_.rev_start.data();
-  const std::uint32_t* __restrict rslot = nl_.rev_slot.data();
+  const std::uint32_t* __restrict xstart = cross_start_.data();
+  const std::uint32_t* __restrict xslot = cross_slot_.data();
   const std::size_t nw = walls_.size();
   const Wall* walls = walls_.data();
   real* __restrict whist = wall_hist_.data();
@@ -332,21 +339,16 @@ void System::forces(bool kick) {
       continue;
     }
     real f0 = 0, f1 = 0, f2 = 0, c0 = 0, c1 = 0, c2 = 0;
-    if (scatter) {
+    // Pairs from earlier blocks (in slot order), then this block's sum.
+    for (std::uint32_t q = xstart[i]; q < xstart[i + 1]; ++q) {
+      const real* o = out + 6 * xslot[q];
+      f0 += -o[0]; f1 += -o[1]; f2 += -o[2];
+      c0 += o[3]; c1 += o[4]; c2 += o[5];
+    }
+    {
       const real* a = A[i].v;
-      f0 = a[0]; f1 = a[1]; f2 = a[2];
-      c0 = a[3]; c1 = a[4]; c2 = a[5];
-    } else {
-      for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q) {
-        const real* o = out + 6 * rslot[q];
-        f0 += -o[0]; f1 += -o[1]; f2 += -o[2];
-        c0 += o[3]; c1 += o[4]; c2 += o[5];
-      }
-      for (std::uint32_t s = start[i]; s < start[i + 1]; ++s) {
-        const real* o = out + 6 * s;
-        f0 += o[0]; f1 += o[1]; f2 += o[2];
-        c0 += o[3]; c1 += o[4]; c2 += o[5];
-      }
+      f0 += a[0]; f1 += a[1]; f2 += a[2];
+      c0 += a[3]; c1 += a[4]; c2 += a[5];
     }
     const real ri = P[i].v[3];
     for (std::size_t w = 0; w < nw; ++w) {

@@ -60,6 +60,10 @@ class System {
   /// OpenMP threads for the DEM loops; 0 = the OpenMP default. Results are identical for any
   /// thread count (forces are gathered per grain in a fixed order).
   void set_threads(int n) { threads_ = n; }
+  /// Rows per block of the pair loop (threads share out whole blocks). The force sums depend on
+  /// the block layout at round-off level, never on the thread count. Takes effect at the next
+  /// list build.
+  void set_block_rows(std::size_t rows) { block_rows_ = rows > 0 ? rows : 1; }
 
   /// Validates the set-up (time-step guard included), wraps, sorts, builds the neighbour list
   /// (carrying contact history over by grain id) and evaluates the forces.
@@ -120,7 +124,9 @@ class System {
 
   NeighbourList nl_;
   std::vector<real> hist_;   // 3 per slot: tangential spring xi_t
-  std::vector<real> out_;    // 6 per slot: force on the row grain and n x F_t
+  std::vector<real> out_;    // 6 per slot: force on the row grain and n x F_t (cross-block)
+  std::size_t block_rows_ = 2048, list_block_rows_ = 2048;  // asked; used by the current list
+  std::vector<std::uint32_t> cross_start_, cross_slot_;  // slots reaching a grain from earlier blocks
   std::vector<real> eta_;    // per slot: eta_n from the pair's effective mass
   std::vector<std::uint16_t> ptype_;  // per slot: material pair (several materials only)
   std::vector<real> wall_hist_;       // 3 per (grain, wall)

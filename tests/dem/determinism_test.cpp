@@ -49,13 +49,16 @@ void expect_identical(const Particles& a, const Particles& b) {
 }  // namespace
 
 TEST(DemDeterminism, OneAndTwoThreadsGiveIdenticalResults) {
-  // Pair forces go to per-pair slots and are gathered per grain in a fixed order, so the
-  // result is exactly (bit for bit) independent of the thread count.
+  // Threads share out fixed blocks of rows; pairs inside a block are summed in row order, pairs
+  // across blocks gathered in slot order, so the result is exactly (bit for bit) independent of
+  // the thread count. Blocks of 100 rows: 12 blocks, most pairs of the sorted bed cross one.
   System a, b;
   falling_bed(a);
   falling_bed(b);
   a.set_threads(1);
   b.set_threads(2);
+  a.set_block_rows(100);
+  b.set_block_rows(100);
   a.set_skin(0.02);  // a thin skin: several rebuilds and re-sorts within the few steps
   b.set_skin(0.02);
   a.init();
