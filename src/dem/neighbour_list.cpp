@@ -103,13 +103,6 @@ void NeighbourList::build(const Particles& p, const real* x, const real* y, cons
     std::uint32_t s = start[i];
     scan(i, [&](std::uint32_t j) { nbr[s++] = j; });
   }
-  // Transposed index: for each j, its slots in increasing order.
-  rev_start.assign(n + 1, 0);
-  for (auto j : nbr) ++rev_start[j + 1];
-  for (std::size_t i = 0; i < n; ++i) rev_start[i + 1] += rev_start[i];
-  rev_slot.resize(nbr.size());
-  std::vector<std::uint32_t> fill(rev_start.begin(), rev_start.end() - 1);
-  for (std::size_t s = 0; s < nbr.size(); ++s) rev_slot[fill[nbr[s]]++] = static_cast<std::uint32_t>(s);
 }
 
 }  // namespace sandflow::dem

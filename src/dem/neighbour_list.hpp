@@ -1,8 +1,7 @@
 #pragma once
 // Cell-list binning and a Verlet half list with skin (compressed rows): row i holds every j > i
 // within r_i + r_j + skin (minimum image across periodic boundaries), fixed-fixed pairs left
-// out. A transposed index (for each j, the slots where it is the second grain, in slot order)
-// lets forces be gathered per grain in a fixed order, so results do not depend on threads.
+// out. Rows are built in parallel, each in a fixed order, so the list does not depend on threads.
 #include <cstdint>
 #include <vector>
 
@@ -40,7 +39,6 @@ class NeighbourList {
 
   std::vector<std::uint32_t> start;  // row i: slots start[i] .. start[i+1]-1
   std::vector<std::uint32_t> nbr;    // the second grain of each slot
-  std::vector<std::uint32_t> rev_start, rev_slot;  // transposed: slots where j is second
 
  private:
   CellGrid grid_;

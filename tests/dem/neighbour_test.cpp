@@ -134,6 +134,11 @@ std::vector<std::array<real, 6>> sliding_pair(real x0) {
   }
   EXPECT_GE(s.rebuilds(), 3);
   EXPECT_GT(s.contacts(), 0u);  // still in contact: the history is in use throughout
+  // The spring, looked up by id pair, is loaded and antisymmetric in the pair's order.
+  const Vec3 h12 = s.tangential_history(1, 2), h21 = s.tangential_history(2, 1);
+  EXPECT_GT(norm(h12), 0);
+  EXPECT_EQ(h12.x, -h21.x);
+  EXPECT_EQ(h12.z, -h21.z);
   return f;
 }
 
