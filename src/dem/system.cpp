@@ -116,8 +116,15 @@ void System::rebuild(bool allow_sort) {
   const std::size_t n = p_.size();
   const std::size_t nw = walls_.size();
   collect_history();
-  // Wall history follows the grains by id when they were changed from outside.
-  if (hist_ids_ != p_.id) {
+  // Wall springs: reset when the walls changed (set_domain between inits), else they follow
+  // the grains by id when grains were changed from outside.
+  auto same = [](const Wall& a, const Wall& b) {
+    return a.axis == b.axis && a.position == b.position && a.normal == b.normal;
+  };
+  if (!std::equal(walls_.begin(), walls_.end(), hist_walls_.begin(), hist_walls_.end(), same)) {
+    wall_hist_.assign(3 * nw * n, 0);
+    hist_walls_ = walls_;
+  } else if (hist_ids_ != p_.id) {
     std::unordered_map<std::int64_t, std::size_t> old;
     for (std::size_t i = 0; i < hist_ids_.size(); ++i) old[hist_ids_[i]] = i;
     std::vector<real> w(3 * nw * n, 0);

@@ -130,6 +130,7 @@ class System {
   std::vector<real> eta_;    // per slot: eta_n from the pair's effective mass
   std::vector<std::uint16_t> ptype_;  // per slot: material pair (several materials only)
   std::vector<real> wall_hist_;       // 3 per (grain, wall)
+  std::vector<Wall> hist_walls_;      // the walls wall_hist_ refers to
   std::vector<std::int64_t> hist_ids_;  // grain ids the history arrays refer to, by index
   std::vector<real> rx_, ry_, rz_;      // positions at the last rebuild
   std::vector<real> inv_m_, inv_i_;

@@ -102,6 +102,7 @@ void System::load(const io::CheckpointReader& r) {
                                "(config changed?)", r.path().string()));
   r.get("dem/history", hist_);
   r.get("dem/wall_history", wall_hist_);
+  hist_walls_ = walls_;
 }
 
 }  // namespace sandflow::dem

@@ -66,3 +66,25 @@ TEST(DemMotion, ElasticGasConservesEnergy) {
   // mu = 0: no grain spins up.
   EXPECT_EQ(s.diagnostics().kinetic_rotational, 0);
 }
+
+TEST(DemMotion, WallsCanChangeBetweenInits) {
+  // Bed preparation settles with one set of walls and continues with another: the wall
+  // springs are reset when the walls change, and a grain resting on the bottom stays put
+  // (its static overlap is m g / k_n = 8e-9 m; 1e-9 m allows for the settling transient).
+  System s;
+  setup(s, paper_material(), {0, 0, 0}, {10 * d_p, 10 * d_p, 10 * d_p}, true, true, true, true,
+        {0, -9.81, 0});
+  s.particles().add(1, Kind::mobile, 0, r_p, 2500, {5 * d_p, r_p, 5 * d_p});
+  s.init();
+  s.run(2000);
+  const real y0 = s.particles().y[0];
+  Domain d = s.domain();
+  d.wall_top = false;
+  d.periodic_x = false;  // two x walls instead
+  s.set_domain(d);
+  s.init();
+  s.run(2000);
+  EXPECT_NEAR(s.particles().y[0], y0, 1e-9);
+  EXPECT_NEAR(s.particles().x[0], 5 * d_p, 1e-9);
+  EXPECT_EQ(s.contacts(), 1u);
+}
