@@ -1,0 +1,93 @@
+// Particle snapshots read back exactly, the last one is found by number, and `sandflow analyze
+// repose RUN_DIR` measures a synthetic heap of known slope from its snapshot.
+#include "analysis/snapshot_reader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/particle_snapshot.hpp"
+
+using namespace sandflow;
+
+namespace {
+constexpr real d = 0.5e-3;
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / ("sandflow_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "snapshots");
+  return dir;
+}
+
+// A heap against the left wall with a 25-degree flank: random grains (overlaps allowed) under
+// the surface, tops at most on it, over a fixed floor.
+dem::Particles wedge(std::uint64_t seed) {
+  dem::Particles p;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<real> ux(0, 60e-3), uz(0, 4e-3), u01(0, 1);
+  const real t = std::tan(25 * pi / 180);
+  std::int64_t id = 0;
+  for (real x = 0.5 * d; x < 60e-3; x += d)
+    for (real z = 0.5 * d; z < 4e-3; z += d)
+      p.add(id++, dem::Kind::fixed, 0, 0.5 * d, 2500, {x, 0.5 * d, z});
+  for (int k = 0; k < 100000; ++k) {
+    const real x = ux(rng), top = std::max(d, 14e-3 - t * x);
+    if (top < 2 * d) continue;
+    p.add(id++, dem::Kind::mobile, 0, 0.5 * d, 2500,
+          {x, d + (top - 1.5 * d) * u01(rng), uz(rng)}, {1e-7 * u01(rng), 0, 0});
+  }
+  return p;
+}
+}  // namespace
+
+TEST(SnapshotReader, RoundTripIsExactAndLastIsFound) {
+  const auto dir = fresh_dir("snapshot_reader");
+  const auto p = wedge(1);
+  io::write_particle_snapshot(dir / "snapshots", 0, 0.0, p);
+  io::write_particle_snapshot(dir / "snapshots", 12, 0.25, p);
+  const auto last = analysis::last_particle_snapshot(dir);
+  EXPECT_EQ(last.filename(), "particles_000012.h5");
+  const auto s = analysis::read_particle_snapshot(last);
+  EXPECT_EQ(s.time, 0.25);
+  // HDF5 stores the doubles and integers as they are: equality, not a tolerance.
+  EXPECT_EQ(s.particles.id, p.id);
+  EXPECT_EQ(s.particles.kind, p.kind);
+  EXPECT_EQ(s.particles.radius, p.radius);
+  EXPECT_EQ(s.particles.x, p.x);
+  EXPECT_EQ(s.particles.y, p.y);
+  EXPECT_EQ(s.particles.z, p.z);
+  EXPECT_EQ(s.particles.vx, p.vx);
+  EXPECT_THROW(analysis::last_particle_snapshot(dir / "none"), InputError);
+  EXPECT_THROW(analysis::read_particle_snapshot(dir / "missing.h5"), InputError);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SnapshotReader, AnalyzeReposeCommandMeasuresTheHeap) {
+  const auto dir = fresh_dir("analyze_repose");
+  io::write_particle_snapshot(dir / "snapshots", 3, 1.0, wedge(2));
+  const std::string cmd = std::string(SANDFLOW_EXE) + " analyze repose " + dir.string() +
+                          " > " + (dir / "out.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream f(dir / "repose.json");
+  ASSERT_TRUE(f.good());
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string json = ss.str();
+  const auto k = json.find("\"repose_angle_deg\": ");
+  ASSERT_NE(k, std::string::npos) << json;
+  const double angle = std::stod(json.substr(k + 20));
+  // The surface of 100,000 random grains under a 25-degree plane: within 1 degree (as in
+  // repose_test).
+  EXPECT_NEAR(angle, 25.0, 1.0);
+  // A run directory that does not exist is bad input: exit code 2.
+  const std::string bad = std::string(SANDFLOW_EXE) + " analyze repose " +
+                          (dir / "nope").string() + " > /dev/null 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
+  std::filesystem::remove_all(dir);
+}
