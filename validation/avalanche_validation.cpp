@@ -13,6 +13,7 @@ TEST(AvalancheValidation, DemoHeapReposeAngle) {
   cfg.section("case").string("type", "granular");
   auto sim = cases::make_granular(cfg);
   cfg.finish();
+  sim->prepare();
   // The heap is at rest well before 1 s (the demo stops at |u| < 1e-4 m/s after ~0.25 s).
   while (!sim->finished() && sim->time() < 1.0) sim->advance();
   ASSERT_TRUE(sim->finished());

@@ -87,7 +87,7 @@ std::vector<std::pair<std::string, std::string>> GranularSimulation::derived() c
           {"dt_p", fmt::format("{:.4g} s", sys_.dt())},
           {"dt_p / t_c", fmt::format("{:.4g} (limit 1/50 = 0.02)", sys_.dt() / tc)},
           {"steps per contact", fmt::format("{:.1f}", tc / sys_.dt())},
-          {"memory estimate", fmt::format("{:.1f} MiB", grains * bytes_per_grain / 1048576.0)},
+          {"memory estimate", fmt::format("{:.1f} MiB", static_cast<double>(grains) * bytes_per_grain / 1048576.0)},
           {"stop criterion", fmt::format("every mobile |u| < {:.3g} m/s after t = {:.3g} s",
                                          rest_.stop_speed, rest_.min_time)}};
 }
