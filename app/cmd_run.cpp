@@ -57,6 +57,7 @@ int restart_run(const std::string& run_dir, const std::vector<std::string>& sets
   set_threads(threads);
   io::RunDir dir = io::RunDir::open(run_dir);
   Config cfg = Config::from_file(dir.config_file(), sets);
+  case_name(cfg, run_dir);
   const Schedule schedule = Schedule::from_config(cfg);
   auto sim = make_simulation(cfg);
   cfg.finish();

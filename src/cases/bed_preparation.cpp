@@ -86,6 +86,7 @@ BedReport prepare_bed(dem::System& sys, Config& cfg, bool run) {
   InsertParams ins;
   if (from.empty() || bed.has_sub("mobile")) ins = read_insert(bed.sub("mobile"), domain, region);
   rep.mobile_diameter = ins.d_max;
+  rep.min_diameter = fixed_prm ? std::min(ins.d_min, fixed_prm->diameter) : ins.d_min;
   if (!run) {
     rep.from = from;
     if (from.empty()) {

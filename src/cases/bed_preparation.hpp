@@ -21,6 +21,7 @@ namespace sandflow::cases {
 struct BedReport {
   long fixed = 0, mobile = 0;  // with run = false: the counts the stages will build
   real mobile_diameter = 0;    // largest mobile grain diameter [m]
+  real min_diameter = 0;       // smallest grain diameter, fixed or mobile (shortest t_c) [m]
   real bed_top = 0;                     // top of the fixed grains [m]
   std::optional<SettleResult> settled;  // when the settling stage ran
   std::filesystem::path from;           // the initial-condition file, when one was read

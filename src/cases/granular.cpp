@@ -15,6 +15,21 @@ GranularSimulation::GranularSimulation(Config& cfg) : cfg_(&cfg) {
   rest_.min_time = g.real("min_time", rest_.min_time, non_negative());
   rest_.check_every = g.integer("check_every", rest_.check_every, between(1, 1e9));
   plan_ = prepare_bed(sys_, cfg, false);
+  check_time_step(cfg);
+}
+
+void GranularSimulation::check_time_step(Config& cfg) const {
+  // The paper's criterion dt_p <= t_c / 50, for the lightest grain-grain pair, before anything
+  // is built (dem::System::init() applies it again to the grains it gets).
+  Section dem = cfg.section("dem");
+  if (dem.boolean("allow_large_dt", false) || plan_.min_diameter <= 0) return;
+  const dem::Material& m = sys_.materials()[0];
+  const real d = plan_.min_diameter;
+  const real tc = dem::contact_time(m, m.density * pi / 12 * d * d * d);
+  if (sys_.dt() > tc / 50)
+    dem.fail("dt", fmt::format("exceeds t_c / 50 = {:.4g} s (contact time t_c = {:.4g} s of two "
+                               "grains of {:.4g} m); lower dt or set [dem] allow_large_dt = true",
+                               tc / 50, tc, d));
 }
 
 void GranularSimulation::prepare() {
@@ -95,7 +110,7 @@ std::vector<std::pair<std::string, std::string>> GranularSimulation::derived() c
 std::vector<std::string> GranularSimulation::warnings() const {
   std::vector<std::string> w;
   const dem::Material& m = sys_.materials()[0];
-  const real d = plan_.mobile_diameter;
+  const real d = plan_.min_diameter;
   const real tc = dem::contact_time(m, m.density * pi / 12 * d * d * d);
   if (sys_.dt() > tc / 50)
     w.push_back(fmt::format("dt_p = {:.3g} s exceeds t_c / 50 = {:.3g} s ([dem] allow_large_dt "

@@ -44,6 +44,7 @@ class GranularSimulation final : public Simulation {
 
  private:
   void check_rest();
+  void check_time_step(Config& cfg) const;
   Config* cfg_;
   dem::System sys_;
   BedReport plan_;  // what the preparation stages will build (counts), from the config

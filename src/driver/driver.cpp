@@ -34,8 +34,11 @@ Driver::Driver(Simulation& sim, Schedule schedule, io::RunDir& dir)
     : sim_(sim), sched_(schedule), dir_(dir) {}
 
 void Driver::write_checkpoint() {
+  if (sim_.step_count() == last_checkpoint_step_) return;
+  last_checkpoint_step_ = sim_.step_count();
   io::CheckpointWriter w;
   w.put("driver/snapshot_index", snapshot_index_);
+  w.put("driver/step", sim_.step_count());
   sim_.save(w);
   w.write(dir_.checkpoint_file(sim_.step_count()));
   dir_.prune_checkpoints(static_cast<std::size_t>(sched_.checkpoint_keep));
@@ -43,9 +46,15 @@ void Driver::write_checkpoint() {
 
 void Driver::load(const io::CheckpointReader& r) {
   snapshot_index_ = r.get<int>("driver/snapshot_index");
+  // Nothing is written again for the checkpoint's own step.
+  last_snapshot_step_ = last_checkpoint_step_ = r.get<long>("driver/step");
 }
 
-void Driver::write_snapshot() { sim_.write_snapshot(dir_.snapshot_dir(), snapshot_index_++); }
+void Driver::write_snapshot() {
+  if (sim_.step_count() == last_snapshot_step_) return;
+  last_snapshot_step_ = sim_.step_count();
+  sim_.write_snapshot(dir_.snapshot_dir(), snapshot_index_++);
+}
 
 void Driver::record_diagnostics() {
   auto cols = sim_.diagnostics();

@@ -28,6 +28,7 @@ class Driver {
   io::RunDir& dir_;
   io::TimeSeries series_;
   int snapshot_index_ = 0;
+  long last_snapshot_step_ = -1, last_checkpoint_step_ = -1;  // no duplicates at the end
 };
 
 /// Installs SIGINT/SIGTERM handlers that ask the running driver to checkpoint and stop.
