@@ -103,3 +103,25 @@ TEST(SpectralSolver, PoissonSecondOrderOnStretchedGrid) {
     EXPECT_LE(order, 2.1) << "errors " << errs[r - 1] << " -> " << errs[r];
   }
 }
+
+// An implicit diffusion step (I - dt D Laplacian) x = f with zero-flux walls conserves the
+// volume integral: the fluxes telescope, so sum(dV x) = sum(dV f) to round-off (1e-13
+// relative), as the particle-to-fluid averaging requires.
+TEST(SpectralSolver, HelmholtzConservesTheIntegral) {
+  grid::Grid g(12, 16, 10, 1.0, 0.5, 0.8, grid::Stretch::tanh_bottom, 2.0);
+  Field f(g.nx, g.ny, g.nz, Loc::cell);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<real> U(0, 1);
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) f(i, j, k) = U(rng) < 0.05 ? 1.0 : 0.0;  // deposits
+  const real before = mean(f, g);
+  fluid::SpectralSolver s(g, {1.0, -0.04, -0.01, -0.04});
+  s.solve(f);
+  EXPECT_NEAR(mean(f, g), before, 1e-13 * before);
+  real lo = 1;
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) lo = std::min(lo, f(i, j, k));
+  EXPECT_GT(lo, -1e-12);  // the inverse of an M-matrix keeps the deposit non-negative
+}
