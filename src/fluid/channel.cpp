@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -38,8 +39,9 @@ std::vector<std::pair<std::string, std::string>> ChannelFlow::derived() const {
   const real h = half_height(), U = spec_.initial.velocity;
   std::vector<std::pair<std::string, std::string>> d;
   d.emplace_back("cells", fmt::format("{} x {} x {} = {}", grid_.nx, grid_.ny, grid_.nz, grid_.cells()));
-  d.emplace_back("dy_min, dy_max",
-                 fmt::format("{:.4g} m, {:.4g} m", grid_.dy_min(), grid_.dyf(grid_.ny / 2)));
+  real dy_max = 0;
+  for (int j = 0; j < grid_.ny; ++j) dy_max = std::max(dy_max, grid_.dyf(j));
+  d.emplace_back("dy_min, dy_max", fmt::format("{:.4g} m, {:.4g} m", grid_.dy_min(), dy_max));
   if (!f.walls.periodic() && U > 0) {
     const real re_b = 2 * U * h / f.nu;  // on the height of the equivalent closed channel
     // Dean's correlation C_f = 0.073 Re_b^-0.25 estimates the friction velocity.
