@@ -213,11 +213,48 @@ void Config::finish() const {
   walk(*input_, "");
 }
 
+namespace {
+// One value as TOML text. Floats in the shortest form that reads back to the same double
+// (0.3, 1e-06, 57.142857142857146): `restart` reads the resolved config back, so a rounded
+// value would make the continued run differ from the uninterrupted one.
+std::string toml_text(const toml::node& v) {
+  if (auto f = v.as_floating_point()) {
+    std::string t = fmt::format("{}", f->get());
+    if (t.find_first_of(".eEn") == std::string::npos) t += ".0";  // 200 -> 200.0 (a float)
+    return t;
+  }
+  if (auto a = v.as_array()) {
+    std::string t = "[";
+    for (std::size_t i = 0; i < a->size(); ++i) t += (i ? ", " : " ") + toml_text(*a->get(i));
+    return t + (a->empty() ? "]" : " ]");
+  }
+  std::ostringstream ss;
+  ss << toml::toml_formatter(v);
+  return ss.str();
+}
+
+std::string toml_key(std::string_view k) {
+  const bool bare = !k.empty() && std::all_of(k.begin(), k.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  });
+  return bare ? std::string(k) : toml_text(toml::value<std::string>(std::string(k)));
+}
+
+// A table's values under its [header], then its sub-tables (keys in order, as toml++ keeps them).
+void write_table(std::ostream& os, const toml::table& t, const std::string& path) {
+  const bool values = std::any_of(t.begin(), t.end(), [](auto&& kv) { return !kv.second.is_table(); });
+  if (values && !path.empty()) os << (os.tellp() > 0 ? "\n[" : "[") << path << "]\n";
+  for (auto&& [k, v] : t)
+    if (!v.is_table()) os << toml_key(k.str()) << " = " << toml_text(v) << '\n';
+  for (auto&& [k, v] : t)
+    if (auto sub = v.as_table())
+      write_table(os, *sub, path.empty() ? toml_key(k.str()) : path + "." + toml_key(k.str()));
+}
+}  // namespace
+
 std::string Config::resolved_toml() const {
   std::ostringstream ss;
-  ss << toml::toml_formatter(*resolved_, toml::toml_formatter::default_flags |
-                                             toml::format_flags::relaxed_float_precision)
-     << '\n';
+  write_table(ss, *resolved_, "");
   return ss.str();
 }
 
