@@ -103,3 +103,23 @@ TEST(Config, ParseErrorNamesFileAndLine) {
   const auto msg = error_of([] { Config::from_string("[dem\n", "bad.toml"); });
   EXPECT_NE(msg.find("bad.toml:1"), std::string::npos) << msg;
 }
+
+TEST(Config, ResolvedConfigReadsBackEveryValueExactly) {
+  // `restart` reads the resolved config back: a default computed from other values (2/7 k_n),
+  // a sum with round-off (0.1 + 0.2), extremes and whole numbers must come back bit for bit,
+  // and short decimals stay short for the reader of the file.
+  const std::vector<double> values = {2.0 / 7.0 * 200, 0.1 + 0.2, 1e-300, 1.7976931348623157e308,
+                                      -123456789.123456789, 200.0, 0.3};
+  auto c = Config::from_string("[m]\n");
+  auto s = c.section("m");
+  for (std::size_t i = 0; i < values.size(); ++i) s.real("v" + std::to_string(i), values[i]);
+  s.reals("list", values);
+  const std::string text = c.resolved_toml();
+  auto back = Config::from_string(text, "config.toml");
+  auto b = back.section("m");
+  for (std::size_t i = 0; i < values.size(); ++i)
+    EXPECT_EQ(b.real("v" + std::to_string(i), 0), values[i]) << text;
+  EXPECT_EQ(b.reals("list", {}), values) << text;
+  EXPECT_NE(text.find("v6 = 0.3\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("v5 = 200.0\n"), std::string::npos) << text;  // still a float
+}

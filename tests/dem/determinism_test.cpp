@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <random>
 
+#include "config/config.hpp"
 #include "dem_fixtures.hpp"
 #include "io/checkpoint.hpp"
 
@@ -13,16 +14,26 @@ using namespace sandflow::dem::testing;
 
 namespace {
 
+// The falling bed's [dem], [material] and [domain], read as the application reads them. k_t is
+// left to its default 2/7 k_n, a value that no short decimal holds.
+const char* const falling_bed_config = R"([dem]
+dt = 1e-6
+sort_interval = 50
+[material]
+k_n = 200.0
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [0.005, 0.015, 0.005]
+periodic_x = true
+periodic_z = true
+)";
+
 // 1200 grains dropped from a jittered lattice onto a fixed layer and a bottom wall, periodic in
-// x and z: collisions, contacts with fixed grains and the wall, rebuilds and re-sorts.
-void falling_bed(System& s) {
-  setup(s, paper_material(), {0, 0, 0}, {10 * d_p, 30 * d_p, 10 * d_p}, true, true, true, false,
-        {0, -9.81, 0});
-  s.set_dt(1e-6);
-  s.set_sort_interval(50);
+// x and z (10 x 30 x 10 grain diameters): collisions, contacts with fixed grains and the wall,
+// rebuilds and re-sorts.
+void add_falling_bed_grains(Particles& p) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<real> u(-0.1, 0.1);
-  Particles& p = s.particles();
   long id = 0;
   for (int i = 0; i < 10; ++i)
     for (int k = 0; k < 10; ++k)
@@ -33,6 +44,16 @@ void falling_bed(System& s) {
         p.add(id++, Kind::mobile, 0, r_p, 2500,
               {(i + 0.5 + u(rng)) * d_p, (1.5 + 1.02 * j + u(rng)) * d_p, (k + 0.5 + u(rng)) * d_p},
               {2 * u(rng), 2 * u(rng), 2 * u(rng)});
+}
+
+void falling_bed(System& s, Config& cfg) {
+  s.set_from_config(cfg);
+  add_falling_bed_grains(s.particles());
+}
+
+void falling_bed(System& s) {
+  Config cfg = Config::from_string(falling_bed_config, "case.toml");
+  falling_bed(s, cfg);
 }
 
 // Every array of the grains, compared exactly.
@@ -72,7 +93,10 @@ TEST(DemDeterminism, OneAndTwoThreadsGiveIdenticalResults) {
 }
 
 TEST(DemDeterminism, RestartIsBitForBit) {
-  // 2N steps in one go versus N steps, save, load into a fresh System, N steps: identical.
+  // 2N steps in one go versus N steps, save, load into a fresh System, N steps: identical. The
+  // fresh System is set up as `sandflow restart` sets it up: from the resolved config that the
+  // first run wrote to its run directory (config.toml), not from the original text, so every
+  // value (defaults such as k_t = 2/7 k_n included) must survive that round trip exactly.
   const long N = 1500;
   System full;
   falling_bed(full);
@@ -80,7 +104,8 @@ TEST(DemDeterminism, RestartIsBitForBit) {
   full.run(2 * N);
 
   System first;
-  falling_bed(first);
+  Config cfg = Config::from_string(falling_bed_config, "case.toml");
+  falling_bed(first, cfg);
   first.init();
   first.run(N);
   const auto path = std::filesystem::temp_directory_path() /
@@ -90,11 +115,9 @@ TEST(DemDeterminism, RestartIsBitForBit) {
     first.save(w);
     w.write(path);
   }
+  Config resolved = Config::from_string(cfg.resolved_toml(), "config.toml");
   System second;
-  setup(second, paper_material(), {0, 0, 0}, {10 * d_p, 30 * d_p, 10 * d_p}, true, true, true,
-        false, {0, -9.81, 0});
-  second.set_dt(1e-6);
-  second.set_sort_interval(50);
+  second.set_from_config(resolved);
   second.load(io::CheckpointReader(path));
   std::filesystem::remove(path);
   EXPECT_EQ(second.step_count(), N);
