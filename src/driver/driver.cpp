@@ -50,10 +50,10 @@ void Driver::load(const io::CheckpointReader& r) {
   last_snapshot_step_ = last_checkpoint_step_ = r.get<long>("driver/step");
 }
 
-void Driver::write_snapshot() {
+void Driver::write_snapshot(bool provisional) {
   if (sim_.step_count() == last_snapshot_step_) return;
   last_snapshot_step_ = sim_.step_count();
-  sim_.write_snapshot(dir_.snapshot_dir(), snapshot_index_++);
+  sim_.write_snapshot(dir_.snapshot_dir(), provisional ? snapshot_index_ : snapshot_index_++);
 }
 
 void Driver::record_diagnostics() {
@@ -106,8 +106,13 @@ RunOutcome Driver::run(bool resumed) {
       break;
     }
   }
+  // The state at the last step is always recorded: a row of diagnostics.csv (a restart keeps
+  // it: the series is cut back to the checkpoint's time) and a snapshot. A stop before the end
+  // (max_steps, signal) writes its snapshot under the next number without taking that number:
+  // the continued run's next scheduled snapshot replaces it, so that the snapshots, and the
+  // numbering in the checkpoints, are those of the uninterrupted run.
   if (sim_.step_count() % sched_.diagnostics_every != 0) record_diagnostics();
-  write_snapshot();
+  write_snapshot(outcome == RunOutcome::max_steps || outcome == RunOutcome::interrupted);
   write_checkpoint();
   progress.finish(sim_.time(), sim_.step_count());
   log::info("run ended: {}", describe(outcome));

@@ -21,7 +21,8 @@ class Driver {
 
  private:
   void write_checkpoint();
-  void write_snapshot();
+  /// A provisional snapshot (at a stop) is written under the next number without taking it.
+  void write_snapshot(bool provisional = false);
   void record_diagnostics();
   Simulation& sim_;
   Schedule sched_;

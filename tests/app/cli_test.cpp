@@ -1,86 +1,14 @@
 // The command line end to end: every class of input error exits with code 2 and names the key;
-// a restarted run is bit for bit the uninterrupted one; the run directory has what users open.
+// the run directory has what users open (restart: restart_test.cpp).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
-namespace fs = std::filesystem;
+#include "cli_support.hpp"
+
+using namespace cli_support;
 
 namespace {
-
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr together
-};
-
-Result sandflow(const std::string& args) {
-  const std::string cmd = std::string(SANDFLOW_EXE) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sandflow_cli_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-// A small granular case: 200 grains falling onto one fixed layer in a 4 x 12 x 2 mm box.
-const char* tiny_case = R"(
-[case]
-type = "granular"
-name = "tiny"
-[domain]
-lo = [0.0, 0.0, 0.0]
-hi = [0.004, 0.012, 0.002]
-periodic_x = true
-periodic_z = true
-[dem]
-dt = 1e-6
-[material]
-density = 2500.0
-k_n = 200.0
-restitution = 0.3
-friction = 0.4
-[bed.fixed]
-layers = 1
-diameter = 0.5e-3
-[bed.mobile]
-count = 200
-diameter = 0.5e-3
-[bed.settle]
-t_max = 0.001
-[run]
-t_end = 0.004
-[output]
-checkpoint_interval = 0.001
-snapshot_interval = 0.002
-diagnostics_every = 250
-progress_interval = 100
-)";
-
-fs::path write_case(const fs::path& dir, const std::string& text = tiny_case) {
-  const fs::path f = dir / "case.toml";
-  std::ofstream(f) << text;
-  return f;
-}
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 void expect_input_error(const std::string& args, const std::string& must_contain) {
   const Result r = sandflow(args);
