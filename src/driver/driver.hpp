@@ -21,13 +21,15 @@ class Driver {
 
  private:
   void write_checkpoint();
-  void write_snapshot();
+  /// A provisional snapshot (at a stop) is written under the next number without taking it.
+  void write_snapshot(bool provisional = false);
   void record_diagnostics();
   Simulation& sim_;
   Schedule sched_;
   io::RunDir& dir_;
   io::TimeSeries series_;
   int snapshot_index_ = 0;
+  long last_snapshot_step_ = -1, last_checkpoint_step_ = -1;  // no duplicates at the end
 };
 
 /// Installs SIGINT/SIGTERM handlers that ask the running driver to checkpoint and stop.
