@@ -18,7 +18,8 @@
 # Knobs (environment): REPS (3), NSTEP (2000), SIZES ("20480 81920"), CORES ("1 2"),
 #   ENGINES ("lammps liggghts sandflow"), SANDFLOW (build/sandflow), FORCE (0),
 #   QUIET_WAIT_S (0; > 0: before each run wait up to that long for the machine to be quiet,
-#   QUIET_CORES (0.3) cores busy at most)
+#   QUIET_CORES (0.3) cores busy at most), MPI_BIND (core: mpirun --bind-to; none on a
+#   machine shared with other work)
 # Output: bench/results/dem_<date>.csv and dem_<date>/ (every engine's log)
 set -u -o pipefail
 source "$(dirname "$0")/lib.sh"
@@ -53,7 +54,7 @@ make_bed() {
   cd "$BEDS" || exit 1  # the engines drop log files in their working directory
   echo "[bed] settling $n grains ($nx x $ny x $nz lattice) with LAMMPS on 2 ranks -> $bed"
   timed "$BEDS/settle$n" $(mpi_prefix 2) lmp -nocite -in "$BENCH_DIR/dem/settle.lmp" \
-    -var GRAINS "$GRAINS" -var NX "$nx" -var NY "$ny" -var NZ "$nz" -var SEED 4711 \
+    -var GRAINS "$GRAINS" -var CONTACT "$BENCH_DIR/dem/contact.lmp" -var NX "$nx" -var NY "$ny" -var NZ "$nz" -var SEED 4711 \
     -var OUT "$bed.tmp" -log none || exit 1
   mv "$bed.tmp" "$bed"
   echo "[bed] done in ${WALL_S} s; last thermo line (step atoms ke ke_rot y_top):"
@@ -92,15 +93,16 @@ run_one() {  # engine grains cores rep
       fi ;;
     sandflow)
       [ $SANDFLOW_OK = 1 ] || return 0
+      # --relax-steps 0: start from the data file with empty contact history, as the peers do.
       OMP_NUM_THREADS=$np timed "$pre" "$SANDFLOW" bench dem --bed "$bed" --steps "$NSTEP" \
-        --threads "$np" || return 1
+        --threads "$np" --relax-steps 0 || return 1
       rate=$(grep -o '"particle_steps_per_s": *[0-9.eE+-]*' "$pre.log" | tail -1 | sed 's/.*: *//')
       [ -n "$rate" ] || { echo "  no particle_steps_per_s in $pre.log" >&2; return 1; }
-      loop=$(echo "$n * $NSTEP / $rate" | bc -l) ;;
+      loop=$(ratio $((n * NSTEP)) "$rate") ;;
   esac
   record "$CSV" dem "$engine" "bed$n" "$n" "$np" "$rep" "$NSTEP" "$loop" "$WALL_S" "$OTHER_CPU_S"
   printf '  %-8s bed%-6s cores=%d rep=%d  loop %8.3f s  %10.4g particle-steps/s  (other load %s cpu-s)\n' \
-    "$engine" "$n" "$np" "$rep" "$loop" "$(echo "$n * $NSTEP / $loop" | bc -l)" "$OTHER_CPU_S"
+    "$engine" "$n" "$np" "$rep" "$loop" "$(ratio $((n * NSTEP)) "$loop")" "$OTHER_CPU_S"
 }
 
 for n in $SIZES; do make_bed "$n"; done
@@ -113,7 +115,7 @@ echo "[check] restitution of a head-on impact at dt_run (e_n = 0.3 in grains.in)
        -var CONTACT "$BENCH_DIR/dem/contact.liggghts" -log none | grep RESTITUTION)"
 { machine_note; lmp -h | grep -m1 'Large-scale'; liggghts -h | grep -m1 Version; } | tee "$RUNS/machine.txt"
 echo "bench,engine,case,size,cores,rep,steps,loop_s,wall_s,other_cpu_s" > "$CSV"
-echo "[dem] REPS=$REPS NSTEP=$NSTEP SIZES=($SIZES) CORES=($CORES) ENGINES=($ENGINES) -> $CSV"
+echo "[dem] REPS=$REPS NSTEP=$NSTEP SIZES=($SIZES) CORES=($CORES) ENGINES=($ENGINES) MPI_BIND=${MPI_BIND:-core} -> $CSV"
 for rep in $(seq 1 "$REPS"); do
   for n in $SIZES; do
     for engine in $ENGINES; do

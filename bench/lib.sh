@@ -7,6 +7,7 @@
 #                               OTHER_CPU_S (CPU seconds the rest of the machine used meanwhile)
 #   wait_quiet                  with QUIET_WAIT_S > 0: wait (at most that long) until the rest
 #                               of the machine uses less than QUIET_CORES (0.3) cores
+#   ratio A B                   A / B (awk: the engines print exponents, which bc cannot read)
 #   record CSV FIELDS...        append one comma-separated row
 #   machine_note                one line on the machine and its load
 BENCH_DIR="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -27,8 +28,11 @@ need_packages() {
     || { echo "[setup] apt-get install ${missing[*]} failed" >&2; exit 1; }
 }
 
+# MPI_BIND (core): Open MPI's --bind-to. Pinning each rank to a core is the peers' best case on
+# a quiet machine; on a machine shared with other work, "none" lets the kernel move a rank off
+# a busy core instead of stalling its partner.
 mpi_prefix() {
-  [ "$1" -eq 1 ] || echo "mpirun --allow-run-as-root -np $1 --bind-to core"
+  [ "$1" -eq 1 ] || echo "mpirun --allow-run-as-root -np $1 --bind-to ${MPI_BIND:-core}"
 }
 
 # Busy CPU ticks of the whole machine (user+nice+system+irq+softirq over all cores).
@@ -65,6 +69,8 @@ timed() {
   return $rc
 }
 
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.9g", a / b }'; }
+
 record() {
   local csv=$1; shift
   local IFS=,
@@ -72,5 +78,8 @@ record() {
 }
 
 machine_note() {
-  echo "# $(date -u +%Y-%m-%dT%H:%M:%SZ) $(uname -n), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+  local cpu
+  cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')
+  echo "# $(date -u +%Y-%m-%dT%H:%M:%SZ) $(uname -n), $cpu, $(nproc) cores," \
+    "load average $(cut -d' ' -f1-3 /proc/loadavg)"
 }
