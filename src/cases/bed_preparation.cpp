@@ -59,10 +59,9 @@ BedReport prepare_bed(dem::System& sys, Config& cfg, bool run) {
   BedReport rep;
   const Box domain = box_of(sys.domain());
   const real density = sys.materials()[0].density;
-  std::filesystem::path from;
-  if (cfg.has_section("initial")) from = cfg.section("initial").string("from", "");
-
   Section bed = cfg.section("bed");
+  std::filesystem::path from;
+  if (bed.has_sub("initial")) from = bed.sub("initial").string("from", "");
   // Every key is read (and so checked) even when the stages do not run.
   std::optional<FixedBedParams> fixed_prm;
   if (bed.has_sub("fixed")) fixed_prm = read_fixed_bed(bed.sub("fixed"));
@@ -103,7 +102,7 @@ BedReport prepare_bed(dem::System& sys, Config& cfg, bool run) {
     load_initial_state(all, from, density);
     rep.from = from;
     for (std::size_t i = 0; i < all.size(); ++i) (all.is_fixed(i) ? rep.fixed : rep.mobile)++;
-    log::info("[initial] {} fixed and {} mobile grains from {}; the [bed] stages are skipped",
+    log::info("[bed.initial] {} fixed and {} mobile grains from {}; the [bed] stages are skipped",
               rep.fixed, rep.mobile, from.string());
     sys.particles() = all;
     sys.init();

@@ -6,7 +6,7 @@
 //   [bed.gate]    optional temporary walls in x that hold the grains while they settle
 //   [bed.settle]  settling under gravity, collisions only (settle.hpp)
 //   gate removal  the walls go, the grains are released into the whole domain at t = 0
-// or, instead of all of them, [initial] from = "particles_NNNNNN.h5": the grains of a particle
+// or, instead of all of them, [bed.initial] from = "particles_NNNNNN.h5": the grains of a particle
 // snapshot (e.g. a settled bed written by an earlier run).
 #include <filesystem>
 #include <optional>

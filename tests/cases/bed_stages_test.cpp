@@ -67,7 +67,7 @@ TEST(BedStages, InitialStateFromASnapshot) {
   src.add(7, dem::Kind::fixed, 0, 0.25e-3, 2500, {1e-3, 0.25e-3, 1e-3});
   src.add(9, dem::Kind::mobile, 0, 0.25e-3, 2500, {2e-3, 1e-3, 1e-3}, {0.1, 0, 0});
   io::write_particle_snapshot(dir, 0, 0.5, src);
-  auto cfg = Config::from_string(std::string(small_case) + "[initial]\nfrom = \"" +
+  auto cfg = Config::from_string(std::string(small_case) + "[bed.initial]\nfrom = \"" +
                                  (dir / "particles_000000.h5").string() + "\"\n");
   log::set_quiet(true);
   dem::System sys;
