@@ -21,19 +21,24 @@
 # mesh and fields) and the first step are left out and the rate counts NSTEP-1 steps. The
 # wall time of the same steps (log lines stamped as they appear) is printed beside it.
 #
-# Knobs (environment): REPS (3), NSTEP (50), MESH (120x140x40), DT (0.2/3, in the tutorial's
-#   units: channel half-height 1, bulk velocity 0.1335), CORES ("1 2"),
+# Knobs (environment): REPS (3), NSTEP (50), MESH (120x140x40), DT (0.03745, in the tutorial's
+#   units: channel half-height 1, bulk velocity 0.1335; see below), CORES ("1 2"),
 #   ENGINES ("openfoam sandflow"), FUNCTION_OBJECTS (0: -noFunctionObjects, the solver alone;
 #   1: keep the tutorial's fieldAverage), SANDFLOW (build/sandflow), FORCE (0),
 #   QUIET_WAIT_S (0; > 0: before each run wait up to that long for the machine to be quiet,
-#   QUIET_CORES (0.3) cores busy at most)
+#   QUIET_CORES (0.3) cores busy at most), MPI_BIND (core: mpirun --bind-to; none on a
+#   machine shared with other work)
 # Output: bench/results/fluid_<date>.csv and fluid_<date>/ (every run's log)
 set -u -o pipefail
 source "$(dirname "$0")/lib.sh"
 REPS=${REPS:-3}
 NSTEP=${NSTEP:-50}
 MESH=${MESH:-120x140x40}
-DT=${DT:-$(echo "0.2 / 3" | bc -l)}
+# The same time step as sandflow bench fluid: its step (5e-4 s at U_b = 0.39 m/s in a channel
+# 0.156 m long) advances the flow by the same fraction of a pass through the domain as DT does
+# here (U_b = 0.1335 in a channel 4 long): DT U_b / L_x equal, hence the same streamwise
+# Courant number on the same NX.
+DT=${DT:-$(echo "0.0005 * 0.39 / 0.156 * 4 / 0.1335" | bc -l)}
 CORES=${CORES:-"1 2"}
 ENGINES=${ENGINES:-"openfoam sandflow"}
 FUNCTION_OBJECTS=${FUNCTION_OBJECTS:-0}
@@ -53,7 +58,8 @@ if ! [[ "$NX" =~ ^[0-9]+$ && "$NY" =~ ^[0-9]+$ && "$NZ" =~ ^[0-9]+$ ]] || [ $((N
   exit 2
 fi
 DT=$(printf '%.8g' "$DT")
-END=$(printf '%.8g' "$(echo "$NSTEP * $DT" | bc -l)")
+awk -v dt="$DT" 'BEGIN { exit !(dt > 0) }' || { echo "DT must be positive, got '$DT'" >&2; exit 2; }
+END=$(awk -v n="$NSTEP" -v dt="$DT" 'BEGIN { printf "%.8g", n * dt }')
 CASES=$BENCH_DIR/work/fluid
 CASE=$CASES/channel_${MESH}_dt${DT}_n${NSTEP}
 
@@ -113,16 +119,20 @@ clean_run_output() {  # every time directory but 0, serial and per processor
   rm -rf "$CASE/postProcessing"
 }
 
-SANDFLOW_OK=0
-if [[ " $ENGINES " == *" sandflow "* ]]; then
-  if [ -x "$SANDFLOW" ] && "$SANDFLOW" bench fluid --help 2>&1 | grep -q -- '--mesh'; then
-    SANDFLOW_OK=1
-  else
-    echo "[sandflow] skipped: $SANDFLOW has no 'bench fluid --mesh' (build it with"
-    echo "           cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && make -C build sandflow);"
-    echo "           OpenFOAM runs alone and no ratio is printed"
+# sandflow takes part if its CLI has `bench fluid --mesh`; checked at its first run.
+SANDFLOW_OK=""
+sandflow_ready() {
+  if [ -z "$SANDFLOW_OK" ]; then
+    SANDFLOW_OK=0
+    if [ -x "$SANDFLOW" ] && "$SANDFLOW" bench fluid --help 2>&1 | grep -q -- '--mesh'; then
+      SANDFLOW_OK=1
+    else
+      echo "  [sandflow] skipped: $SANDFLOW has no 'bench fluid --mesh' (build it with"
+      echo "             cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && make -C build sandflow)"
+    fi
   fi
-fi
+  [ "$SANDFLOW_OK" = 1 ]
+}
 
 FOAM_ARGS=""
 [ "$FUNCTION_OBJECTS" = 1 ] || FOAM_ARGS="-noFunctionObjects"
@@ -153,17 +163,18 @@ run_one() {  # engine cores rep
         return 1
       fi
       steps=$((n - 1))
-      printf '  %-8s cores=%d rep=%d  %d steps: cpu %7.2f s (%.4g cell-steps/s), wall %7.2f s (%.4g), p iterations/step %s, Co max %s  (other load %s cpu-s)\n' \
-        "$engine" "$np" "$rep" "$steps" "$loop" "$(echo "$cells * $steps / $loop" | bc -l)" \
-        "$wall_loop" "$(echo "$cells * $steps / $wall_loop" | bc -l)" "$pit" "$co" "$OTHER_CPU_S" ;;
+      printf '  %-8s cores=%d rep=%d  %d steps: cpu %7.2f s (%.4g cell-steps/s), wall %7.2f s (%.4g),' \
+        "$engine" "$np" "$rep" "$steps" "$loop" "$(ratio $((cells * steps)) "$loop")" \
+        "$wall_loop" "$(ratio $((cells * steps)) "$wall_loop")"
+      printf ' p iterations/step %s, Co max %s  (other load %s cpu-s)\n' "$pit" "$co" "$OTHER_CPU_S" ;;
     sandflow)
-      [ $SANDFLOW_OK = 1 ] || return 0
+      sandflow_ready || return 0
       OMP_NUM_THREADS=$np timed "$pre" "$SANDFLOW" bench fluid --mesh "$MESH" --steps "$NSTEP" \
         --threads "$np" || return 1
       rate=$(grep -o '"cell_steps_per_s": *[0-9.eE+-]*' "$pre.log" | tail -1 | sed 's/.*: *//')
       [ -n "$rate" ] || { echo "  no cell_steps_per_s in $pre.log" >&2; return 1; }
       steps=$NSTEP
-      loop=$(echo "$cells * $steps / $rate" | bc -l)
+      loop=$(ratio $((cells * steps)) "$rate")
       printf '  %-8s cores=%d rep=%d  %.4g cell-steps/s  (other load %s cpu-s)\n' \
         "$engine" "$np" "$rep" "$rate" "$OTHER_CPU_S" ;;
   esac
@@ -175,7 +186,7 @@ mkdir -p "$RUNS"
 cd "$RUNS" || exit 1
 { machine_note; echo "# pimpleFoam: $(dpkg-query -W -f='${Package} ${Version}' openfoam)"; } | tee machine.txt
 echo "bench,engine,case,size,cores,rep,steps,loop_s,wall_s,other_cpu_s" > "$CSV"
-echo "[fluid] REPS=$REPS NSTEP=$NSTEP MESH=$MESH DT=$DT CORES=($CORES) ENGINES=($ENGINES) $FOAM_ARGS -> $CSV"
+echo "[fluid] REPS=$REPS NSTEP=$NSTEP MESH=$MESH DT=$DT CORES=($CORES) ENGINES=($ENGINES) MPI_BIND=${MPI_BIND:-core} $FOAM_ARGS -> $CSV"
 for rep in $(seq 1 "$REPS"); do
   for engine in $ENGINES; do
     for np in $CORES; do
