@@ -383,16 +383,15 @@ void System::forces(bool kick) {
       maxov = std::max(maxov, delta / (2 * ri));
     }
     const real m = p.mass[i];
-    p.fx[i] = f0 + m * gx + p.fex[i];
-    p.fy[i] = f1 + m * gy + p.fey[i];
-    p.fz[i] = f2 + m * gz + p.fez[i];
-    p.tx[i] = -ri * c0 + p.tex[i];
-    p.ty[i] = -ri * c1 + p.tey[i];
-    p.tz[i] = -ri * c2 + p.tez[i];
+    // Kept in registers: the arrays may alias as far as the compiler knows.
+    const real Fx = f0 + m * gx + p.fex[i], Fy = f1 + m * gy + p.fey[i], Fz = f2 + m * gz + p.fez[i];
+    const real Tx = -ri * c0 + p.tex[i], Ty = -ri * c1 + p.tey[i], Tz = -ri * c2 + p.tez[i];
+    p.fx[i] = Fx; p.fy[i] = Fy; p.fz[i] = Fz;
+    p.tx[i] = Tx; p.ty[i] = Ty; p.tz[i] = Tz;
     if (kick) {  // the closing half kick of velocity Verlet, while the grain is at hand
       const real a = hk * im[i], b = hk * ii[i];
-      p.vx[i] += a * p.fx[i]; p.vy[i] += a * p.fy[i]; p.vz[i] += a * p.fz[i];
-      p.wx[i] += b * p.tx[i]; p.wy[i] += b * p.ty[i]; p.wz[i] += b * p.tz[i];
+      p.vx[i] += a * Fx; p.vy[i] += a * Fy; p.vz[i] += a * Fz;
+      p.wx[i] += b * Tx; p.wy[i] += b * Ty; p.wz[i] += b * Tz;
     }
   }
   contacts_ = nc;
