@@ -414,11 +414,14 @@ bool System::kick_drift() {
 #pragma omp parallel for schedule(static) num_threads(threads()) reduction(max : maxd2)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.is_fixed(i)) continue;
+    // Through locals: the arrays may alias as far as the compiler knows.
     const real a = h * im[i], b = h * ii[i];
-    p.vx[i] += a * p.fx[i]; p.vy[i] += a * p.fy[i]; p.vz[i] += a * p.fz[i];
+    const real vx = p.vx[i] + a * p.fx[i], vy = p.vy[i] + a * p.fy[i], vz = p.vz[i] + a * p.fz[i];
+    p.vx[i] = vx; p.vy[i] = vy; p.vz[i] = vz;
     p.wx[i] += b * p.tx[i]; p.wy[i] += b * p.ty[i]; p.wz[i] += b * p.tz[i];
-    p.x[i] += dt * p.vx[i]; p.y[i] += dt * p.vy[i]; p.z[i] += dt * p.vz[i];
-    const real dx = p.x[i] - rx_[i], dy = p.y[i] - ry_[i], dz = p.z[i] - rz_[i];
+    const real x = p.x[i] + dt * vx, y = p.y[i] + dt * vy, z = p.z[i] + dt * vz;
+    p.x[i] = x; p.y[i] = y; p.z[i] = z;
+    const real dx = x - rx_[i], dy = y - ry_[i], dz = z - rz_[i];
     maxd2 = std::max(maxd2, dx * dx + dy * dy + dz * dz);
   }
   return 4 * maxd2 > skin_ * skin_;
