@@ -3,17 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include "../input_error.hpp"
+
 using namespace sandflow;
 
 namespace {
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+const auto& error_of = sandflow::test::input_error_of;
 }  // namespace
 
 TEST(Config, ReadsValuesAndDefaults) {

@@ -7,10 +7,12 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "../input_error.hpp"
 #include "io_test_support.hpp"
 
 using namespace sandflow;
 using namespace sandflow::io::test;
+using sandflow::test::input_error_of;
 namespace fs = std::filesystem;
 
 namespace {
@@ -19,15 +21,6 @@ void write_checkpoint(const io::RunDir& run, long step) {
   w.put("step", step);
   w.put("state", std::vector<double>(1000, static_cast<double>(step)));
   w.write(run.checkpoint_file(step));
-}
-
-std::string input_error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
 }
 }  // namespace
 
