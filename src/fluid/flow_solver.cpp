@@ -161,11 +161,22 @@ void FlowSolver::choose_dt() {
 void FlowSolver::project_initial() {
   fill_scalar_halo(eps_f, p_.walls, false);
   fill_velocity_halo(u, v, w, p_.walls);
+  us_ = u;
+  vs_ = v;
+  ws_ = w;
+  project(1.0, false);  // dt = 1 leaves the arithmetic of a plain projection, bit for bit
+  fill_velocity_halo(u, v, w, p_.walls);
+}
+
+void FlowSolver::project(real dt, bool update_pressure) {
+  // eps_f U = eps_f U* - dt grad phi with div(eps_f U) = 0 (model B: the pressure acts on the
+  // mixture volume); U* is (us_, vs_, ws_), phi the pressure increment.
   const int nx = g_.nx, ny = g_.ny, nz = g_.nz;
+  const real dti = 1 / dt;
 #pragma omp parallel for schedule(static)
   for (int kk = 0; kk < nz; ++kk)
     for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) phi_(i, j, kk) = divergence(u, v, w, i, j, kk);
+      for (int i = 0; i < nx; ++i) phi_(i, j, kk) = divergence(us_, vs_, ws_, i, j, kk) * dti;
   poisson_.solve(phi_);
   fill_scalar_halo(phi_, p_.walls, false);
   const int nyv = g_.periodic_y ? ny : ny - 1;
@@ -173,11 +184,12 @@ void FlowSolver::project_initial() {
   for (int kk = 0; kk < nz; ++kk)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
-        u(i, j, kk) -= (phi_(i + 1, j, kk) - phi_(i, j, kk)) * g_.dxi / ex(i, j, kk);
-        w(i, j, kk) -= (phi_(i, j, kk + 1) - phi_(i, j, kk)) * g_.dzi / ez(i, j, kk);
-        if (j < nyv) v(i, j, kk) -= (phi_(i, j + 1, kk) - phi_(i, j, kk)) * g_.dyci(j) / ey(i, j, kk);
+        u(i, j, kk) = us_(i, j, kk) - dt * (phi_(i + 1, j, kk) - phi_(i, j, kk)) * g_.dxi / ex(i, j, kk);
+        w(i, j, kk) = ws_(i, j, kk) - dt * (phi_(i, j, kk + 1) - phi_(i, j, kk)) * g_.dzi / ez(i, j, kk);
+        if (j < nyv)
+          v(i, j, kk) = vs_(i, j, kk) - dt * (phi_(i, j + 1, kk) - phi_(i, j, kk)) * g_.dyci(j) / ey(i, j, kk);
+        if (update_pressure) p(i, j, kk) += phi_(i, j, kk);
       }
-  fill_velocity_halo(u, v, w, p_.walls);
 }
 
 void FlowSolver::step() {
@@ -204,25 +216,8 @@ void FlowSolver::step() {
   if (implicit_y) implicit_diffusion_y(g_, p_.nu, nut, p_.walls, 0.5 * dt, us_, vs_, ws_, scratch_);
   fill_velocity_halo(us_, vs_, ws_, p_.walls);
   // 4. projection
+  project(dt, true);
   const real dti = 1 / dt;
-#pragma omp parallel for schedule(static)
-  for (int kk = 0; kk < nz; ++kk)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) phi_(i, j, kk) = divergence(us_, vs_, ws_, i, j, kk) * dti;
-  poisson_.solve(phi_);
-  fill_scalar_halo(phi_, p_.walls, false);
-  const int nyv = g_.periodic_y ? ny : ny - 1;
-#pragma omp parallel for schedule(static)
-  for (int kk = 0; kk < nz; ++kk)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        // eps_f U = eps_f U* - dt grad phi (model B: the pressure acts on the mixture volume)
-        u(i, j, kk) = us_(i, j, kk) - dt * (phi_(i + 1, j, kk) - phi_(i, j, kk)) * g_.dxi / ex(i, j, kk);
-        w(i, j, kk) = ws_(i, j, kk) - dt * (phi_(i, j, kk + 1) - phi_(i, j, kk)) * g_.dzi / ez(i, j, kk);
-        if (j < nyv)
-          v(i, j, kk) = vs_(i, j, kk) - dt * (phi_(i, j + 1, kk) - phi_(i, j, kk)) * g_.dyci(j) / ey(i, j, kk);
-        p(i, j, kk) += phi_(i, j, kk);
-      }
   // 5. constant discharge
   f_drive_ = f_in;
   if (p_.forcing == Forcing::bulk_velocity) {

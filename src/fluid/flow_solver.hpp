@@ -89,6 +89,8 @@ class FlowSolver {
   void load(const io::CheckpointReader& r, const std::string& prefix);
 
  private:
+  /// (u, v, w) from the predicted (us_, vs_, ws_): div(eps_f U) = 0, optionally p += phi.
+  void project(real dt, bool update_pressure);
   void update_viscosity();
   void choose_dt();
   real row_mean(const field::Field& f, int j) const;
