@@ -31,7 +31,7 @@ FlowSolver::FlowSolver(const grid::Grid& g, FlowParams prm)
     throw InputError("a periodic y direction needs periodic walls and a periodic grid");
   if (p_.forcing == Forcing::pressure_gradient) f_drive_ = p_.f_fixed;
   eps_f.fill(1.0);
-  scratch_.reserve(static_cast<std::size_t>(g.ny) * g.nx);
+  scratch_.reserve(column_scratch_size(g.ny, g.nx, g.periodic_y));
 }
 
 real FlowSolver::row_mean(const Field& f, int j) const {
@@ -106,9 +106,7 @@ real FlowSolver::diffusion_number(real dt) const {
   for (int kk = 0; kk < g_.nz; ++kk)
     for (int j = 0; j < g_.ny; ++j)
       for (int i = 0; i < g_.nx; ++i) m = std::max(m, nut(i, j, kk));
-  real inv2 = g_.dxi * g_.dxi + g_.dzi * g_.dzi;
-  if (g_.periodic_y) inv2 += 1 / (g_.dy_min() * g_.dy_min());
-  return dt * (p_.nu + 2 * m) * inv2;
+  return dt * (p_.nu + 2 * m) * (g_.dxi * g_.dxi + g_.dzi * g_.dzi);  // y diffusion implicit
 }
 
 real FlowSolver::wall_shear_bottom() const {
@@ -204,16 +202,15 @@ void FlowSolver::step() {
   if (p_.sgs.model != SgsModel::none) strain_rate_squared(g_, u, v, w, s2_);
   update_viscosity();
   if (p_.sgs.model == SgsModel::k_equation) {
-    k_equation_step(g_, p_.sgs, delta_, p_.nu, p_.walls, u, v, w, s2_, nut, dt, a1, a0, k, ek_, kstar_,
-                    scratch_);
+    k_equation_step(g_, p_.sgs, delta_, p_.nu, p_.walls, eps_f, u, v, w, s2_, nut, dt, a1, a0, k,
+                    ek_, kstar_, scratch_);
     fill_scalar_halo(k, p_.walls, true);
   }
   // 3. momentum predictor
-  const bool implicit_y = !g_.periodic_y;
   const real f_in = p_.forcing == Forcing::pressure_gradient ? p_.f_fixed : f_drive_;
   momentum_predictor(g_, p_.nu, eps_f, u, v, w, p, nut, fx, fy, fz, eu_, ev_, ew_, us_, vs_, ws_,
-                     {dt, a1, a0, implicit_y, f_in});
-  if (implicit_y) implicit_diffusion_y(g_, p_.nu, nut, p_.walls, 0.5 * dt, us_, vs_, ws_, scratch_);
+                     {dt, a1, a0, f_in});
+  implicit_diffusion_y(g_, p_.nu, nut, p_.walls, 0.5 * dt, us_, vs_, ws_, scratch_);
   fill_velocity_halo(us_, vs_, ws_, p_.walls);
   // 4. projection
   project(dt, true);

@@ -3,7 +3,8 @@
 // fractional step per call (the order of CaNS):
 //   1. time step from CFL and diffusion numbers (adapted, or checked: RunError when blown)
 //   2. subgrid viscosity nu_t (and the k-equation step)
-//   3. momentum predictor: AB2 explicit terms, Crank-Nicolson wall-normal diffusion
+//   3. momentum predictor: AB2 explicit terms, Crank-Nicolson wall-normal diffusion (walls or
+//      periodic y)
 //   4. projection: D G phi = (div U* + div(eps_s U_s)) / dt by the FFT-tridiagonal solver,
 //      U = U* - dt G phi, p += phi (incremental pressure correction)
 //   5. constant discharge: a uniform streamwise correction returns U_b to its target; the
@@ -13,8 +14,9 @@
 // rho_f on the faces (fx, fy, fz) and the divergence source div(eps_s U_s) at cell centres. The
 // transported variable is eps_f U (paper eq. 2, model B: the whole pressure gradient acts on
 // it), so the projection D G phi = (div(eps_f U*) + div(eps_s U_s)) / dt keeps a constant
-// coefficient and the direct solver is exact for any eps_f. eps_f is frozen within a step; its
-// face value is the mean of the two cells. U_b is the superficial bulk velocity mean(eps_f u).
+// coefficient and the direct solver is exact for any eps_f. The k equation transports eps_f k
+// likewise. eps_f is frozen within a step; its face value is the mean of the two cells. U_b is
+// the superficial bulk velocity mean(eps_f u).
 #include <limits>
 #include <vector>
 
@@ -44,7 +46,7 @@ struct FlowParams {
 };
 
 /// Explicit wall-parallel diffusion stays stable (AB2) below this diffusion number
-/// dt (nu + 2 nu_t) (1/dx^2 + 1/dz^2) (+ 1/dy^2 in periodic boxes).
+/// dt (nu + 2 nu_t) (1/dx^2 + 1/dz^2) (y diffusion is implicit, with walls and periodic).
 inline constexpr real diffusion_number_max = 0.25;
 
 class FlowSolver {

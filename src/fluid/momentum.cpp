@@ -23,8 +23,7 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& eps, const Fi
   const int nx = g.nx, ny = g.ny, nz = g.nz;
   const real dxi = g.dxi, dzi = g.dzi, dxi2 = dxi * dxi, dzi2 = dzi * dzi;
   const real dt = s.dt, a1 = s.a1, a0 = s.a0, fd = s.f_drive;
-  const real hy = s.implicit_y ? 0.5 * dt : 0.0;  // weight of Dy q^n on the right-hand side
-  const real ey = s.implicit_y ? 0.0 : 1.0;       // Dy in the explicit terms (periodic box)
+  const real hy = 0.5 * dt;  // weight of Dy q^n on the right-hand side (Crank-Nicolson)
   const int nyv = g.periodic_y ? ny : ny - 1;     // v unknowns: wall faces excluded
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < nz; ++k) {
@@ -64,7 +63,7 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& eps, const Fi
                             (nu + nxz_b) * (uc[i] - ub[i]) * dzi - nxz_b * (wb[i + 1] - wb[i]) * dxi) * dzi;
           const real dy = ((nu + nxy_n) * (un[i] - uc[i]) * dycn -
                            (nu + nxy_s) * (uc[i] - uS[i]) * dycs) * dyfi;
-          const real en = -conv + ef * (dfx + dfy_cross + dfz + ey * dy);
+          const real en = -conv + ef * (dfx + dfy_cross + dfz);
           o[i] = uc[i] + (dt * (a1 * en - a0 * e[i]) + dt * (-(pc[i + 1] - pc[i]) * dxi + fd + f[i])) / ef +
                  hy * dy;
           e[i] = en;
@@ -106,7 +105,7 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& eps, const Fi
           const real dfz = ((nu + 2 * Nt[i]) * (wt[i] - wc[i]) - (nu + 2 * N[i]) * (wc[i] - wb[i])) * dzi2;
           const real dy = ((nu + nyz_n) * (wn[i] - wc[i]) * dycn -
                            (nu + nyz_s) * (wc[i] - wS[i]) * dycs) * dyfi;
-          const real en = -conv + ef * (dfx + dfy_cross + dfz + ey * dy);
+          const real en = -conv + ef * (dfx + dfy_cross + dfz);
           o[i] = wc[i] + (dt * (a1 * en - a0 * e[i]) + dt * (-(pt[i] - pc[i]) * dzi + f[i])) / ef + hy * dy;
           e[i] = en;
         }
@@ -148,7 +147,7 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& eps, const Fi
                             (nu + nyz_b) * (vc[i] - vb[i]) * dzi - nyz_b * (wnb[i] - wb[i]) * dyc) * dzi;
           const real dy = ((nu + 2 * Nn[i]) * (vn[i] - vc[i]) * dyfn -
                            (nu + 2 * N[i]) * (vc[i] - vS[i]) * dyfi) * dyc;
-          const real en = -conv + ef * (dfx + dfz + ey * dy);
+          const real en = -conv + ef * (dfx + dfz);
           o[i] = vc[i] + (dt * (a1 * en - a0 * e[i]) + dt * (-(pn[i] - pc[i]) * dyc + f[i])) / ef + hy * dy;
           e[i] = en;
         }
@@ -160,6 +159,7 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& eps, const Fi
 void implicit_diffusion_y(const grid::Grid& g, real nu, const Field& nut, const Walls& walls,
                           real h, Field& us, Field& vs, Field& ws, ColumnScratch& scratch) {
   const int ny = g.ny;
+  const bool per = walls.periodic();
   const real sb = walls.bottom == Wall::no_slip ? -1.0 : 1.0;  // ghost = s * first row
   const real st = walls.top == Wall::no_slip ? -1.0 : 1.0;
   // u and w: rows j = 0..ny-1 at cell centres in y; nu_t on the x-y (resp. y-z) edges.
@@ -172,6 +172,7 @@ void implicit_diffusion_y(const grid::Grid& g, real nu, const Field& nut, const 
       a = -h * (nu + ns) * g.dyci(j - 1) * g.dyfi(j);
       c = -h * (nu + nn) * g.dyci(j) * g.dyfi(j);
       b = 1 - a - c;
+      if (per) return;
       if (j == 0) {
         b += sb * a;
         a = 0;
@@ -182,6 +183,17 @@ void implicit_diffusion_y(const grid::Grid& g, real nu, const Field& nut, const 
       }
     };
   };
+  if (per) {
+    solve_y_columns_cyclic(us, ny, scratch, centred(1, 0));
+    solve_y_columns_cyclic(ws, ny, scratch, centred(0, 1));
+    // v: every face j (between centres j and j + 1) is an unknown; nu_t at the centres.
+    solve_y_columns_cyclic(vs, ny, scratch, [&](int i, int j, int k, real& a, real& b, real& c) {
+      a = -h * (nu + 2 * nut(i, j, k)) * g.dyfi(j) * g.dyci(j);
+      c = -h * (nu + 2 * nut(i, j + 1, k)) * g.dyfi(j + 1) * g.dyci(j);
+      b = 1 - a - c;
+    });
+    return;
+  }
   solve_y_columns(us, ny, scratch, centred(1, 0));
   solve_y_columns(ws, ny, scratch, centred(0, 1));
   // v: rows j = 0..ny-2 on interior faces; the wall faces hold v = 0.

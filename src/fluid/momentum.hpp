@@ -3,7 +3,7 @@
 // the staggered grid, convection in divergence form with averaged transporting velocities
 // (energy-conserving for a divergence-free field), the stress div(2 (nu + nu_t) S) split into
 // an explicit part and the wall-normal part d/dy((nu + nu_t) dq/dy), which is Crank-Nicolson
-// implicit so the wall-refined cells do not limit the step (explicit in all-periodic boxes).
+// implicit so the wall-refined cells do not limit the step (cyclic columns in periodic boxes).
 // Time: Adams-Bashforth 2 for the explicit terms (variable-step coefficients a1, a0).
 #include "field/field.hpp"
 #include "fluid/boundary.hpp"
@@ -15,12 +15,11 @@ namespace sandflow::fluid {
 struct PredictorStep {
   real dt;           // this step
   real a1, a0;       // AB2 weights of E^n and E^{n-1}: 1 + r/2, r/2 with r = dt/dt_old
-  bool implicit_y;   // wall-normal diffusion Crank-Nicolson (walls) or explicit (periodic)
   real f_drive;      // uniform streamwise driving acceleration (mean pressure gradient / rho)
 };
 
 /// Volume-filtered form (paper eq. 2, model B) for m = eps_f U on the faces:
-/// m* = m + dt (a1 E - a0 E_old) + dt (-grad p + f) [+ eps_f dt/2 Dy U], with
+/// m* = m + dt (a1 E - a0 E_old) + dt (-grad p + f) + eps_f dt/2 Dy U, with
 /// E = -div(eps_f U U) + eps_f div(2 (nu + nu_t) S)_explicit; returns U* = m* / eps_f (face
 /// value of eps_f: mean of the two cells) in (us, vs, ws); E_old is replaced by E.
 /// p is the kinematic pressure (p / rho); f = (fx, fy, fz) = F / rho_f, F the force per unit
@@ -34,7 +33,8 @@ void momentum_predictor(const grid::Grid& g, real nu, const field::Field& eps,
 
 /// Solves (I - h Dy) q = q* for the three components in place (eps_f factors out: the
 /// implicit part of eps_f div(tau) is eps_f Dy U) (h = dt/2 for Crank-Nicolson),
-/// Dy the wall-normal stress operator with viscosity nu + nu_t and the walls' ghost rules.
+/// Dy the wall-normal stress operator with viscosity nu + nu_t and the walls' ghost rules, or
+/// periodic (cyclic columns: every v face is an unknown).
 void implicit_diffusion_y(const grid::Grid& g, real nu, const field::Field& nut,
                           const Walls& walls, real h, field::Field& us, field::Field& vs,
                           field::Field& ws, ColumnScratch& scratch);

@@ -95,64 +95,74 @@ void smagorinsky_viscosity(const grid::Grid& g, const SgsParams& p, real nu, con
 }
 
 void k_equation_step(const grid::Grid& g, const SgsParams& p, const std::vector<real>& delta,
-                     real nu, const Walls& walls, const Field& u, const Field& v, const Field& w, const Field& s2,
-                     const Field& nut, real dt, real a1, real a0, Field& k, Field& ek,
-                     Field& kstar, ColumnScratch& scratch) {
+                     real nu, const Walls& walls, const Field& eps, const Field& u, const Field& v,
+                     const Field& w, const Field& s2, const Field& nut, real dt, real a1, real a0,
+                     Field& k, Field& ek, Field& kstar, ColumnScratch& scratch) {
   const int nx = g.nx, ny = g.ny, nz = g.nz;
   const real dxi = g.dxi, dzi = g.dzi;
-  const bool per = walls.periodic();
+  // Explicit part for m = eps_f k: m* = m^n + dt (a1 E - a0 E_old), E = -div(eps_f U k) +
+  // div_xz(eps_f (nu + nu_t) grad k) + eps_f P; face values of eps_f are the mean of two cells.
 #pragma omp parallel for schedule(static)
   for (int kk = 0; kk < nz; ++kk)
     for (int j = 0; j < ny; ++j) {
-      const real dyfi = g.dyfi(j), dycn = g.dyci(j), dycs = g.dyci(j - 1);
+      const real dyfi = g.dyfi(j);
       const real *kc = &k(0, j, kk), *kn = &k(0, j + 1, kk), *ks = &k(0, j - 1, kk),
                  *kt = &k(0, j, kk + 1), *kb = &k(0, j, kk - 1);
-      const real *N = &nut(0, j, kk), *Nn = &nut(0, j + 1, kk), *Ns = &nut(0, j - 1, kk),
-                 *Nt = &nut(0, j, kk + 1), *Nb = &nut(0, j, kk - 1);
+      const real *N = &nut(0, j, kk), *Nt = &nut(0, j, kk + 1), *Nb = &nut(0, j, kk - 1);
+      const real *X = &eps(0, j, kk), *Xn = &eps(0, j + 1, kk), *Xs = &eps(0, j - 1, kk),
+                 *Xt = &eps(0, j, kk + 1), *Xb = &eps(0, j, kk - 1);
       const real *uc = &u(0, j, kk), *vc = &v(0, j, kk), *vs = &v(0, j - 1, kk),
                  *wc = &w(0, j, kk), *wb = &w(0, j, kk - 1), *S = &s2(0, j, kk);
       real* __restrict e = &ek(0, j, kk);
       real* __restrict o = &kstar(0, j, kk);
 #pragma omp simd
       for (int i = 0; i < nx; ++i) {
+        const real xe = 0.5 * (X[i] + X[i + 1]), xw = 0.5 * (X[i - 1] + X[i]);
+        const real xn = 0.5 * (X[i] + Xn[i]), xs = 0.5 * (Xs[i] + X[i]);
+        const real xt = 0.5 * (X[i] + Xt[i]), xb = 0.5 * (Xb[i] + X[i]);
         const real conv =
-            (uc[i] * (kc[i] + kc[i + 1]) - uc[i - 1] * (kc[i - 1] + kc[i])) * 0.5 * dxi +
-            (vc[i] * (kc[i] + kn[i]) - vs[i] * (ks[i] + kc[i])) * 0.5 * dyfi +
-            (wc[i] * (kc[i] + kt[i]) - wb[i] * (kb[i] + kc[i])) * 0.5 * dzi;
-        const real dfx = ((nu + 0.5 * (N[i] + N[i + 1])) * (kc[i + 1] - kc[i]) -
-                          (nu + 0.5 * (N[i - 1] + N[i])) * (kc[i] - kc[i - 1])) * dxi * dxi;
-        const real dfz = ((nu + 0.5 * (N[i] + Nt[i])) * (kt[i] - kc[i]) -
-                          (nu + 0.5 * (N[i] + Nb[i])) * (kc[i] - kb[i])) * dzi * dzi;
-        real en = -conv + dfx + dfz + sgs_production(N[i], S[i]);
-        if (per)
-          en += ((nu + 0.5 * (N[i] + Nn[i])) * (kn[i] - kc[i]) * dycn -
-                 (nu + 0.5 * (N[i] + Ns[i])) * (kc[i] - ks[i]) * dycs) * dyfi;
-        o[i] = kc[i] + dt * (a1 * en - a0 * e[i]);
+            (xe * uc[i] * (kc[i] + kc[i + 1]) - xw * uc[i - 1] * (kc[i - 1] + kc[i])) * 0.5 * dxi +
+            (xn * vc[i] * (kc[i] + kn[i]) - xs * vs[i] * (ks[i] + kc[i])) * 0.5 * dyfi +
+            (xt * wc[i] * (kc[i] + kt[i]) - xb * wb[i] * (kb[i] + kc[i])) * 0.5 * dzi;
+        const real dfx = (xe * (nu + 0.5 * (N[i] + N[i + 1])) * (kc[i + 1] - kc[i]) -
+                          xw * (nu + 0.5 * (N[i - 1] + N[i])) * (kc[i] - kc[i - 1])) * dxi * dxi;
+        const real dfz = (xt * (nu + 0.5 * (N[i] + Nt[i])) * (kt[i] - kc[i]) -
+                          xb * (nu + 0.5 * (N[i] + Nb[i])) * (kc[i] - kb[i])) * dzi * dzi;
+        // eps_f P and k* = m* / eps_f, written so that eps_f = 1 leaves the arithmetic (and the
+        // contraction into fused multiply-adds) of the unfiltered equation bit for bit.
+        const real en = -conv + dfx + dfz + sgs_production(X[i] * N[i], S[i]);
+        o[i] = kc[i] + dt / X[i] * (a1 * en - a0 * e[i]);
         e[i] = en;
       }
     }
-  // Ghost k = s * first row: zero at no-slip walls, zero gradient at free-slip walls.
-  const real sb = walls.bottom == Wall::no_slip ? -1.0 : 1.0;
-  const real st = walls.top == Wall::no_slip ? -1.0 : 1.0;
-  solve_y_columns(kstar, ny, scratch, [&](int i, int j, int kk, real& a, real& b, real& c) {
+  // Implicit part, row j divided by eps_f(j): (1 + dt C_e sqrt(k^n)/Delta) k - dt / eps_f(j)
+  // d/dy(eps_f (nu + nu_t) dk/dy) = k*, backward Euler.
+  auto row = [&](int i, int j, int kk, real& a, real& b, real& c) {
     const real diss = dt * p.ce * std::sqrt(k(i, j, kk)) / delta[j];
-    if (per) {
-      a = c = 0;
-      b = 1 + diss;
-      return;
-    }
-    a = -dt * (nu + 0.5 * (nut(i, j, kk) + nut(i, j - 1, kk))) * g.dyci(j - 1) * g.dyfi(j);
-    c = -dt * (nu + 0.5 * (nut(i, j, kk) + nut(i, j + 1, kk))) * g.dyci(j) * g.dyfi(j);
+    const real ec = eps(i, j, kk);
+    const real rs = 0.5 * (eps(i, j - 1, kk) + ec) / ec, rn = 0.5 * (ec + eps(i, j + 1, kk)) / ec;
+    a = -dt * (nu + 0.5 * (nut(i, j, kk) + nut(i, j - 1, kk))) * rs * g.dyci(j - 1) * g.dyfi(j);
+    c = -dt * (nu + 0.5 * (nut(i, j, kk) + nut(i, j + 1, kk))) * rn * g.dyci(j) * g.dyfi(j);
     b = 1 + diss - a - c;
-    if (j == 0) {
-      b += sb * a;
-      a = 0;
-    }
-    if (j == ny - 1) {
-      b += st * c;
-      c = 0;
-    }
-  });
+  };
+  if (walls.periodic()) {
+    solve_y_columns_cyclic(kstar, ny, scratch, row);
+  } else {
+    // Ghost k = s * first row: zero at no-slip walls, zero gradient at free-slip walls.
+    const real sb = walls.bottom == Wall::no_slip ? -1.0 : 1.0;
+    const real st = walls.top == Wall::no_slip ? -1.0 : 1.0;
+    solve_y_columns(kstar, ny, scratch, [&](int i, int j, int kk, real& a, real& b, real& c) {
+      row(i, j, kk, a, b, c);
+      if (j == 0) {
+        b += sb * a;
+        a = 0;
+      }
+      if (j == ny - 1) {
+        b += st * c;
+        c = 0;
+      }
+    });
+  }
 #pragma omp parallel for schedule(static)
   for (int kk = 0; kk < nz; ++kk)
     for (int j = 0; j < ny; ++j)

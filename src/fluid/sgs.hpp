@@ -3,7 +3,9 @@
 // laminar). The model is chosen once from the config; each kernel is a flat loop specialised
 // for its model (no per-cell dispatch).
 //  - k_equation (Yoshizawa 1985; the paper's model, OpenFOAM kEqn constants): transport of the
-//    subgrid kinetic energy k,  dk/dt + div(U k) = div((nu + nu_t) grad k) + P - eps, with
+//    subgrid kinetic energy k, volume-filtered with the fluid fraction eps_f as the momentum
+//    equation (paper eq. 2; the form of OpenFOAM-based CFD-DEM kEqn models with alpha):
+//    d(eps_f k)/dt + div(eps_f U k) = div(eps_f (nu + nu_t) grad k) + eps_f (P - eps), with
 //    P = 2 nu_t S:S, eps = C_e k^1.5 / Delta, nu_t = C_k sqrt(k) Delta, Delta = (dx dy dz)^(1/3)
 //    or, near no-slip walls, the van Driest-damped width of OpenFOAM's vanDriest delta,
 //    min((dx dy dz)^(1/3), (kappa / C_delta) y (1 - exp(-y+/A+))), kappa = 0.41, C_delta = 0.158.
@@ -60,14 +62,17 @@ void smagorinsky_viscosity(const grid::Grid& g, const SgsParams& p, real nu, con
                            real utau_bottom, real utau_top, const field::Field& s2,
                            field::Field& nut);
 
-/// One step of the k equation: convection and x/z diffusion AB2 (history in ek), production
+/// One step of the volume-filtered k equation for eps_f k (eps_f frozen within the step, face
+/// values the mean of two cells): convection and x/z diffusion AB2 (history in ek), production
 /// explicit, dissipation linearised (C_e sqrt(k^n)/Delta k^{n+1}) and wall-normal diffusion
-/// backward-Euler implicit; k is clipped at zero afterwards (central convection can undershoot).
-/// k holds k^n on entry (ghosts filled) and k^{n+1} on exit; kstar is scratch.
+/// backward-Euler implicit (cyclic columns in periodic boxes); k is clipped at zero afterwards
+/// (central convection can undershoot). k holds k^n on entry (ghosts filled) and k^{n+1} on
+/// exit; eps is the fluid fraction at cell centres (ghosts filled, 1 in pure fluid); kstar is
+/// scratch.
 void k_equation_step(const grid::Grid& g, const SgsParams& p, const std::vector<real>& delta,
-                     real nu, const Walls& walls, const field::Field& u, const field::Field& v, const field::Field& w,
-                     const field::Field& s2, const field::Field& nut, real dt, real a1, real a0,
-                     field::Field& k, field::Field& ek, field::Field& kstar,
-                     ColumnScratch& scratch);
+                     real nu, const Walls& walls, const field::Field& eps, const field::Field& u,
+                     const field::Field& v, const field::Field& w, const field::Field& s2,
+                     const field::Field& nut, real dt, real a1, real a0, field::Field& k,
+                     field::Field& ek, field::Field& kstar, ColumnScratch& scratch);
 
 }  // namespace sandflow::fluid

@@ -185,3 +185,85 @@ TEST(Laminar, TaylorGreenDecaySecondOrderInSpace) {
   EXPECT_LE(order, 2.2) << e16 << " -> " << e32;
   EXPECT_LT(e32, 0.02 * 4 * 0.01 * 10);
 }
+
+namespace {
+// All-periodic box 2 pi on each side, 32 x 128 x 1 cells: dy = dx / 4, so a step at the x
+// diffusion number nu dt / dx^2 = 0.125 (inside the AB2 limit that step() checks) has
+// nu dt / dy^2 = 2, eight times the 0.25 an explicit y diffusion could take: its Nyquist mode
+// (decay rate 4 nu / dy^2, amplification of AB2 ~ -7 per step) would blow up within a few
+// steps. Crank-Nicolson damps it (factor (1 - 4) / (1 + 4) = -0.6 per step).
+struct AnisotropicPeriodicBox {
+  static constexpr real nu = 0.1;
+  grid::Grid g{32, 128, 1, 2 * pi, 2 * pi, 2 * pi, grid::Stretch::uniform, 0.0, true};
+  FlowSolver s{g, params()};
+  const real dt = 2 * g.dyf(0) * g.dyf(0) / nu;
+  static FlowParams params() {
+    FlowParams p;
+    p.nu = nu;
+    p.walls = {Wall::periodic, Wall::periodic};
+    p.sgs.model = fluid::SgsModel::none;
+    p.forcing = fluid::Forcing::pressure_gradient;
+    p.f_fixed = 0;
+    return p;
+  }
+  // Steps to time T (an integer number of steps of about dt).
+  void run(real T) {
+    const int steps = static_cast<int>(std::lround(T / dt));
+    s.set_dt(T / steps);
+    for (int m = 0; m < steps; ++m) s.step();
+  }
+};
+}  // namespace
+
+// Taylor-Green u = A sin x cos y, v = -A cos x sin y (plus a y-Nyquist mode of u of 1 % of A)
+// decays as exp(-2 nu t) in velocity, exp(-4 nu t) in energy, over T = 5 (4 nu T = 2). The
+// spatial error of the discrete Laplacian is (dx^2 + dy^2)/24 of the decay rate (0.17 %), the
+// time error O((nu dt)^2) and the Nyquist mode is damped to 1e-23: ln KE within 1 % of the
+// decay (observed 0.17 %), and u, v within 1 % of the amplitude A exp(-2 nu T) pointwise
+// (observed 0.25 %). Then a shear wave w = A sin y (the w equation's cyclic solve) decays as
+// exp(-nu t), also within 1 % (observed 0.01 %).
+TEST(Laminar, PeriodicBoxWallNormalDiffusionIsImplicit) {
+  const real A = 0.05, T = 5, nu = AnisotropicPeriodicBox::nu;
+  {
+    AnisotropicPeriodicBox b;
+    const grid::Grid& g = b.g;
+    ASSERT_NEAR(nu * b.dt / (g.dyf(0) * g.dyf(0)), 2.0, 1e-12);
+    ASSERT_LT(b.s.diffusion_number(b.dt), fluid::diffusion_number_max);
+    auto tg_u = [&](int i, int j) { return A * std::sin(g.xf(i + 1)) * std::cos(g.yc(j)); };
+    auto tg_v = [&](int i, int j) { return -A * std::cos(g.xc(i)) * std::sin(g.yf(j + 1)); };
+    real ke0 = 0;
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        b.s.u(i, j, 0) = tg_u(i, j) + 0.01 * A * (j % 2 ? -1 : 1);
+        b.s.v(i, j, 0) = tg_v(i, j);
+        ke0 += tg_u(i, j) * tg_u(i, j) + tg_v(i, j) * tg_v(i, j);
+      }
+    b.s.project_initial();
+    b.run(T);
+    const real f = std::exp(-2 * nu * b.s.time());
+    real ke = 0, err = 0;
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        ke += b.s.u(i, j, 0) * b.s.u(i, j, 0) + b.s.v(i, j, 0) * b.s.v(i, j, 0);
+        err = std::max({err, std::abs(b.s.u(i, j, 0) - f * tg_u(i, j)),
+                        std::abs(b.s.v(i, j, 0) - f * tg_v(i, j))});
+      }
+    EXPECT_NEAR(std::log(ke / ke0), -4 * nu * b.s.time(), 0.01 * 4 * nu * b.s.time());
+    EXPECT_LT(err, 0.01 * A * f);
+  }
+  {
+    AnisotropicPeriodicBox b;
+    const grid::Grid& g = b.g;
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i)
+        b.s.w(i, j, 0) = A * std::sin(g.yc(j)) + 0.01 * A * (j % 2 ? -1 : 1);
+    b.s.project_initial();
+    b.run(T);
+    const real f = std::exp(-nu * b.s.time());
+    real err = 0;
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i)
+        err = std::max(err, std::abs(b.s.w(i, j, 0) - f * A * std::sin(g.yc(j))));
+    EXPECT_LT(err, 0.01 * A * f);
+  }
+}

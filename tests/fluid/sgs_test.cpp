@@ -84,13 +84,19 @@ struct Homogeneous {
   SgsParams prm;
   Field u{4, 4, 4, Loc::face_x}, v{4, 4, 4, Loc::face_y}, w{4, 4, 4, Loc::face_z};
   Field s2{4, 4, 4, Loc::cell}, nut{4, 4, 4, Loc::cell}, k{4, 4, 4, Loc::cell};
-  Field ek{4, 4, 4, Loc::cell}, ks{4, 4, 4, Loc::cell};
+  Field ek{4, 4, 4, Loc::cell}, ks{4, 4, 4, Loc::cell}, eps = ones();
   fluid::ColumnScratch scratch;
   std::vector<real> delta = std::vector<real>(4, 0.01);
+  static Field ones() {
+    Field f(4, 4, 4, Loc::cell);
+    f.fill(1.0);
+    return f;
+  }
   void step(real dt) {
     fluid::k_equation_viscosity(g, prm, delta, k, nut);
     fluid::fill_scalar_halo(nut, walls, true);
-    fluid::k_equation_step(g, prm, delta, 1e-6, walls, u, v, w, s2, nut, dt, 1, 0, k, ek, ks, scratch);
+    fluid::k_equation_step(g, prm, delta, 1e-6, walls, eps, u, v, w, s2, nut, dt, 1, 0, k, ek, ks,
+                           scratch);
     fluid::fill_scalar_halo(k, walls, true);
   }
 };
