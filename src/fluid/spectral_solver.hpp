@@ -5,8 +5,9 @@
 // tridiagonal system in y per wavenumber pair, factorised once (the approach of CaNS). Exact to
 // round-off. The pressure Poisson equation is c0 = 0, c = 1; an implicit diffusion step
 // (I - dt D Laplacian) is c0 = 1, c = -dt D (direction-wise D allowed), which is what the
-// particle-to-fluid averaging needs. A variable-coefficient operator can use solve() as its
-// preconditioner.
+// particle-to-fluid averaging needs. The variable-coefficient operator c0 - div(a grad)
+// (implicit drag) is fluid::VariablePoisson (fluid/variable_poisson.hpp), which uses solve() as
+// its preconditioner.
 //
 // FFTW plans are made once with FFTW_ESTIMATE: the plan, and hence the round-off, is then the
 // same in every process, which keeps restarts bit for bit (FFTW_MEASURE may choose differently).
