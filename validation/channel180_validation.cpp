@@ -5,6 +5,7 @@
 // channel180_profiles.csv in the working directory (validation/plot_channel.py plots them).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -28,10 +29,24 @@ TEST(ChannelValidation, ReTau180OneEquationLes) {
                                  overrides);
   const double t_end = cfg.section("run").require_real("t_end", positive());
   fluid::ChannelFlow sim(fluid::read_channel_spec(cfg));
+  const double t_stat = sim.spec().statistics.start;
   sim.prepare();
+  // The driving force of every step after t_stat, dt-weighted, in kBatches equal time windows:
+  // the scatter of the windows' C_f gives the standard error of the mean (batch means; the
+  // windows are several correlation times of the box-averaged wall shear long).
+  constexpr int kBatches = 8;
+  std::vector<double> batch_f(kBatches, 0.0), batch_t(kBatches, 0.0);
   double next_report = 0;
   while (sim.time() < t_end) {
+    const double t0 = sim.time();
     sim.advance();
+    const double dt = sim.time() - t0;
+    if (sim.time() > t_stat) {
+      const auto b = std::min<int>(kBatches - 1, static_cast<int>(kBatches * (sim.time() - t_stat) /
+                                                                   (t_end - t_stat)));
+      batch_f[b] += sim.flow().driving() * dt;
+      batch_t[b] += dt;
+    }
     if (sim.time() >= next_report) {
       std::printf("t = %6.3f s  step %6ld  dt %.3g  U_b %.5f  u_tau(wall) %.5f  u_tau(force) %.5f\n",
                   sim.time(), sim.step_count(), sim.dt(), sim.flow().bulk_velocity(),
@@ -52,9 +67,19 @@ TEST(ChannelValidation, ReTau180OneEquationLes) {
   const double re_b = 2 * h * ub / nu, re_tau = utau_force * h / nu;
   const double cf = 2 * utau_force * utau_force / (ub * ub);
   const double cf_dean = 0.073 * std::pow(re_b, -0.25);
-  std::printf("Re_b %.0f  Re_tau %.1f (force), %.1f (wall)  C_f %.5f  Dean %.5f (%+.1f %%)  "
-              "MKM 0.00814\n",
-              re_b, re_tau, utau_wall * h / nu, cf, cf_dean, 100 * (cf / cf_dean - 1));
+  double cf_sum = 0, cf_sq = 0;
+  for (int b = 0; b < kBatches; ++b) {
+    const double cfb = 2 * batch_f[b] / batch_t[b] * h / (ub * ub);
+    cf_sum += cfb;
+    cf_sq += cfb * cfb;
+  }
+  const double cf_mean = cf_sum / kBatches;
+  const double cf_err =
+      std::sqrt(std::max(0.0, cf_sq / kBatches - cf_mean * cf_mean) / (kBatches - 1));
+  std::printf("Re_b %.0f  Re_tau %.1f (force), %.1f (wall)  C_f %.5f +- %.5f (standard error, "
+              "%d batch means)  Dean %.5f (%+.1f %% +- %.1f %%)  MKM 0.00814\n",
+              re_b, re_tau, utau_wall * h / nu, cf, cf_err, kBatches, cf_dean,
+              100 * (cf / cf_dean - 1), 100 * cf_err / cf_dean);
   // Mean profile in wall units against MKM (U+ at y+ ~ 10, 30, 100, 178) and the log law.
   const auto& g = sim.flow().grid();
   const double mkm_yp[] = {10.41, 30.02, 98.04, 178.1}, mkm_up[] = {8.774, 13.87, 17.09, 18.30};
