@@ -169,9 +169,10 @@ TEST(VariablePoisson, ConstantCoefficientIsOneIterationAndMatchesSpectralSolver)
 // (b) Manufactured solution on a tanh-stretched grid, c0 = 0, zero-flux walls:
 //   phi = cos(kx x) cos(ky y) cos(kz z) + cos(2 ky y),  a = 1 + 0.5 sin(kx x) cos(ky y) cos(kz z),
 // ky = pi/ly so dphi/dy = 0 at both walls; rhs = -div(a grad phi) sampled at the centres, its
-// O(h^2) discrete mean removed (the continuous one is zero). Solved to 1e-11, far below the
-// discretisation error (~1e-3), the max-norm error (free constant removed) must fall at second
-// order: observed order in [1.8, 2.2] over two refinements.
+// O(h^2) discrete mean removed (the continuous one is zero). Solved to 1e-8: the algebraic
+// error is at most ~tol ||rhs|| / lambda_min ~ 1e-8 * 40 / 5 ~ 1e-7, far below the
+// discretisation error (>= 5e-3 here). The max-norm error (free constant removed) must fall at
+// second order: observed order in [1.8, 2.2] over two refinements.
 TEST(VariablePoisson, SmoothCoefficientSecondOrderOnStretchedGrid) {
   const real lx = 2, ly = 1, lz = 1;
   const real kx = 2 * pi / lx, ky = pi / ly, kz = 2 * pi / lz;
@@ -205,7 +206,7 @@ TEST(VariablePoisson, SmoothCoefficientSecondOrderOnStretchedGrid) {
     fluid::VariablePoisson pcg(g, 0.0, fluid::VariablePoisson::mean_coefficients(g, a.x, a.y, a.z));
     pcg.set_coefficients(a.x, a.y, a.z);
     Field phi(g.nx, g.ny, g.nz, Loc::cell);
-    const fluid::PcgResult res = pcg.solve(b, phi, 1e-11, 100);
+    const fluid::PcgResult res = pcg.solve(b, phi, 1e-8, 100);
     const real shift = volume_mean(phi, g) - volume_mean(ex, g);
     real err = 0;
     for (int k = 0; k < g.nz; ++k)
