@@ -67,8 +67,6 @@ if [ "$FORCE" = 1 ] || [ ! -f "$CASE/ready" ]; then
   set_entry constant/transportProperties nu "$NU"
   set_entry constant/turbulenceProperties LES/LESModel kEqn
   set_entry constant/turbulenceProperties LES/delta vanDriest
-  set_entry system/controlDict deltaT "$DT"
-  set_entry system/controlDict endTime "$END"
   set_entry system/controlDict writeInterval 1000000000
   blockMesh > log.blockMesh 2>&1 || { echo "blockMesh failed, see $CASE/log.blockMesh" >&2; exit 1; }
   rm -rf 0 && cp -r 0.orig 0
@@ -77,6 +75,8 @@ if [ "$FORCE" = 1 ] || [ ! -f "$CASE/ready" ]; then
   touch ready
 fi
 cd "$CASE" || exit 1
+set_entry system/controlDict deltaT "$DT"
+set_entry system/controlDict endTime "$END"
 find . -maxdepth 1 -mindepth 1 -type d ! -name 0 ! -name 0.orig ! -name constant ! -name system \
   -exec rm -rf {} +
 echo "[openfoam] pimpleFoam, $MESH, dt $DT, to t = $END (log: $CASE/log.pimpleFoam)"
@@ -88,6 +88,7 @@ awk -v t0="$START" -v ub="$UB" -v re="$RE_B" '
   /Pressure gradient source/ { for (i = 1; i <= NF; i++) if ($i == "gradient") g = $(i + 2); have = 1 }
   END {
     if (have && t >= t0) { s += g; n++ }
+    if (n == 0 || s <= 0) { print "[openfoam] no positive mean pressure gradient after START"; exit 1 }
     utau = sqrt(s / n); cf = 2 * utau * utau / (ub * ub); dean = 0.073 * re ^ -0.25
     printf "[openfoam] kEqn %s steps averaged: Re_tau %.1f  C_f %.5f  Dean %.5f (%+.1f %%)\n",
            n, utau / (2 * ub / re), cf, dean, 100 * (cf / dean - 1)
