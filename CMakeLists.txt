@@ -49,7 +49,11 @@ target_link_libraries(sandflow_tests PRIVATE sandflow_lib GTest::gtest_main)
 target_compile_definitions(sandflow_tests PRIVATE
   SANDFLOW_EXE="$<TARGET_FILE:sandflow>" SANDFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(sandflow_tests sandflow)
-gtest_discover_tests(sandflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# ctest -j runs several multi-threaded tests on the same cores: OpenMP threads that spin at
+# barriers then starve each other (two such tests on 2 cores took 100 s instead of 1.5 s), so
+# waiting threads sleep instead.
+gtest_discover_tests(sandflow_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS unit ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 
 # Long validation runs: label "validation", not run in CI (docs/validation.md).
 file(GLOB_RECURSE SANDFLOW_VALIDATION_SOURCES CONFIGURE_DEPENDS
