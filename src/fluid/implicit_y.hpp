@@ -23,6 +23,19 @@ inline std::size_t column_scratch_size(int n, int nx, bool cyclic) {
   return cyclic ? 2 * rows + 2 * static_cast<std::size_t>(nx) : rows;
 }
 
+/// Folds the wall ghosts q(-1) = sb q(0) and q(n) = st q(n-1) of row j into its diagonal
+/// (sb, st = -1: zero at the wall face, +1: zero gradient), as solve_y_columns requires.
+inline void fold_wall_ghosts(int j, int n, real sb, real st, real& a, real& b, real& c) {
+  if (j == 0) {
+    b += sb * a;
+    a = 0;
+  }
+  if (j == n - 1) {
+    b += st * c;
+    c = 0;
+  }
+}
+
 /// Per-thread scratch (size threads * column_scratch_size).
 class ColumnScratch {
  public:

@@ -173,14 +173,7 @@ void implicit_diffusion_y(const grid::Grid& g, real nu, const Field& nut, const 
       c = -h * (nu + nn) * g.dyci(j) * g.dyfi(j);
       b = 1 - a - c;
       if (per) return;
-      if (j == 0) {
-        b += sb * a;
-        a = 0;
-      }
-      if (j == ny - 1) {
-        b += st * c;
-        c = 0;
-      }
+      fold_wall_ghosts(j, ny, sb, st, a, b, c);
     };
   };
   if (per) {

@@ -153,14 +153,7 @@ void k_equation_step(const grid::Grid& g, const SgsParams& p, const std::vector<
     const real st = walls.top == Wall::no_slip ? -1.0 : 1.0;
     solve_y_columns(kstar, ny, scratch, [&](int i, int j, int kk, real& a, real& b, real& c) {
       row(i, j, kk, a, b, c);
-      if (j == 0) {
-        b += sb * a;
-        a = 0;
-      }
-      if (j == ny - 1) {
-        b += st * c;
-        c = 0;
-      }
+      fold_wall_ghosts(j, ny, sb, st, a, b, c);
     });
   }
 #pragma omp parallel for schedule(static)

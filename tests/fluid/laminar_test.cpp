@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 
+#include "../convergence.hpp"
 #include "fluid/flow_solver.hpp"
 
 using namespace sandflow;
@@ -76,13 +77,7 @@ real steady_profile_error(int ny, Wall top, grid::Stretch law, real beta,
   return err / scale;
 }
 
-void expect_second_order(const std::vector<real>& e) {
-  for (std::size_t r = 1; r < e.size(); ++r) {
-    const real order = std::log2(e[r - 1] / e[r]);
-    EXPECT_GE(order, 1.9) << e[r - 1] << " -> " << e[r];
-    EXPECT_LE(order, 2.1) << e[r - 1] << " -> " << e[r];
-  }
-}
+void expect_second_order(const std::vector<real>& e) { test::expect_order(e, 1.9, 2.1); }
 
 }  // namespace
 

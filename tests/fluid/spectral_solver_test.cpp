@@ -1,5 +1,6 @@
 // The FFT + tridiagonal direct solver: exact inverse of the discrete operator (round-off), and
 // second-order convergence to a smooth manufactured solution on a stretched grid.
+#include "../convergence.hpp"
 #include "fluid/spectral_solver.hpp"
 
 #include <gtest/gtest.h>
@@ -97,11 +98,7 @@ TEST(SpectralSolver, PoissonSecondOrderOnStretchedGrid) {
           err = std::max(err, std::abs(f(i, j, k) - shift - ex(i, j, k)));
     errs.push_back(err);
   }
-  for (std::size_t r = 1; r < errs.size(); ++r) {
-    const real order = std::log2(errs[r - 1] / errs[r]);
-    EXPECT_GE(order, 1.9) << "errors " << errs[r - 1] << " -> " << errs[r];
-    EXPECT_LE(order, 2.1) << "errors " << errs[r - 1] << " -> " << errs[r];
-  }
+  test::expect_order(errs, 1.9, 2.1);
 }
 
 // An implicit diffusion step (I - dt D Laplacian) x = f with zero-flux walls conserves the

@@ -2,6 +2,7 @@
 // coefficient, second order for a smooth one, converged residual for a packed-bed contrast
 // (checked with an operator written out face by face here), thread-count independence, and the
 // singular case's compatibility check.
+#include "../convergence.hpp"
 #include "fluid/variable_poisson.hpp"
 
 #include <gtest/gtest.h>
@@ -216,11 +217,7 @@ TEST(VariablePoisson, SmoothCoefficientSecondOrderOnStretchedGrid) {
     std::printf("smooth a, n = %d: %d iterations, max error %.3e\n", n, res.iterations, err);
     errs.push_back(err);
   }
-  for (std::size_t r = 1; r < errs.size(); ++r) {
-    const real order = std::log2(errs[r - 1] / errs[r]);
-    EXPECT_GE(order, 1.8) << "errors " << errs[r - 1] << " -> " << errs[r];
-    EXPECT_LE(order, 2.2) << "errors " << errs[r - 1] << " -> " << errs[r];
-  }
+  test::expect_order(errs, 1.8, 2.2);
 }
 
 // (c) Packed bed under clear fluid, a = 0.2..1: the preconditioned spectrum lies in
