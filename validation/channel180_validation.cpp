@@ -1,7 +1,8 @@
 // Closed turbulent channel at Re_tau ~ 180 (cases/channel180.toml): one-equation LES on a
 // 32 x 48 x 32 grid, compared with Dean's correlation, the log law and a few values of the
 // DNS of Moser, Kim & Mansour (1999, Re_tau = 178) transcribed here. Runs the case's t_end
-// (30 s of flow, ~16,000 steps; ~10 minutes on one core). Writes the profiles to
+// (30 s of flow, ~16,000 steps; 5-10 minutes on one core). Results of grid and model sweeps:
+// docs/fluid.md, Validation. Writes the profiles to
 // channel180_profiles.csv in the working directory (validation/plot_channel.py plots them).
 #include <gtest/gtest.h>
 

@@ -14,8 +14,12 @@ namespace sandflow {
 
 namespace {
 std::filesystem::path temporary_name(const std::filesystem::path& final_path) {
-  return final_path.parent_path() /
-         ("." + final_path.filename().string() + ".tmp." + std::to_string(::getpid()));
+  // Appended piece by piece: "." + std::string trips a false -Wrestrict in g++ 12.
+  std::string name = ".";
+  name += final_path.filename().string();
+  name += ".tmp.";
+  name += std::to_string(::getpid());
+  return final_path.parent_path() / name;
 }
 
 void fsync_path(const std::filesystem::path& p) {
