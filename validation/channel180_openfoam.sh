@@ -67,7 +67,6 @@ if [ "$FORCE" = 1 ] || [ ! -f "$CASE/ready" ]; then
   set_entry constant/transportProperties nu "$NU"
   set_entry constant/turbulenceProperties LES/LESModel kEqn
   set_entry constant/turbulenceProperties LES/delta vanDriest
-  set_entry system/controlDict writeInterval 1000000000
   blockMesh > log.blockMesh 2>&1 || { echo "blockMesh failed, see $CASE/log.blockMesh" >&2; exit 1; }
   rm -rf 0 && cp -r 0.orig 0
   mapFields "$coarse" -consistent -sourceTime 0 > log.mapFields 2>&1 \
@@ -77,22 +76,51 @@ fi
 cd "$CASE" || exit 1
 set_entry system/controlDict deltaT "$DT"
 set_entry system/controlDict endTime "$END"
+# Written once, at the end: the final nu_t field for the profile below.
+set_entry system/controlDict writeInterval "$(awk -v e="$END" -v d="$DT" 'BEGIN { printf "%d", e / d + 0.5 }')"
 find . -maxdepth 1 -mindepth 1 -type d ! -name 0 ! -name 0.orig ! -name constant ! -name system \
   -exec rm -rf {} +
 echo "[openfoam] pimpleFoam, $MESH, dt $DT, to t = $END (log: $CASE/log.pimpleFoam)"
 GLIBC_TUNABLES=glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=4294967296 \
   pimpleFoam -noFunctionObjects > log.pimpleFoam 2>&1 || { echo "pimpleFoam failed, see log" >&2; exit 1; }
-# "Time = t" starts a step; the step's last "pressure gradient = g" is its driving force.
-awk -v t0="$START" -v ub="$UB" -v re="$RE_B" '
-  /^Time = / { if (have && t >= t0) { s += g; n++ } t = $3; have = 0 }
-  /Pressure gradient source/ { for (i = 1; i <= NF; i++) if ($i == "gradient") g = $(i + 2); have = 1 }
-  END {
-    if (have && t >= t0) { s += g; n++ }
-    if (n == 0 || s <= 0) { print "[openfoam] no positive mean pressure gradient after START"; exit 1 }
-    utau = sqrt(s / n); cf = 2 * utau * utau / (ub * ub); dean = 0.073 * re ^ -0.25
-    printf "[openfoam] kEqn %s steps averaged: Re_tau %.1f  C_f %.5f  Dean %.5f (%+.1f %%)\n",
-           n, utau / (2 * ub / re), cf, dean, 100 * (cf / dean - 1)
-  }' log.pimpleFoam
+# "Time = t" starts a step; the step's last "pressure gradient = g" is its driving force. The
+# standard error comes from 8 batch means (equal time windows), as in ChannelValidation.
+foam_cf() {  # log
+  awk -v t0="$START" -v ub="$UB" -v re="$RE_B" '
+    function keep() { if (have && t >= t0) { n++; ts[n] = t; gs[n] = g } }
+    /^Time = / { keep(); t = $3; have = 0 }
+    /Pressure gradient source/ { for (i = 1; i <= NF; i++) if ($i == "gradient") g = $(i + 2); have = 1 }
+    END {
+      keep()
+      if (n == 0) { print "[openfoam] no steps after START"; exit 1 }
+      nb = 8
+      for (i = 1; i <= n; i++) {
+        b = int(nb * (ts[i] - ts[1]) / (ts[n] - ts[1] + 1e-12)); if (b >= nb) b = nb - 1
+        bs[b] += gs[i]; bn[b]++; s += gs[i]
+      }
+      if (s <= 0) { print "[openfoam] no positive mean pressure gradient after START"; exit 1 }
+      for (b = 0; b < nb; b++) { c = 2 * bs[b] / bn[b] / (ub * ub); m += c / nb; q += c * c / nb }
+      err = sqrt((q - m * m > 0 ? q - m * m : 0) / (nb - 1))
+      utau = sqrt(s / n); cf = 2 * utau * utau / (ub * ub); dean = 0.073 * re ^ -0.25
+      printf "[openfoam] kEqn, t = %s..%s (%d steps): Re_tau %.1f  C_f %.5f +- %.5f  Dean %.5f (%+.1f %% +- %.1f %%)\n",
+             ts[1], ts[n], n, utau / (2 * ub / re), cf, err, dean, 100 * (cf / dean - 1), 100 * err / dean
+    }' "$1"
+}
+foam_cf log.pimpleFoam
+# nu_t / nu of the final field, x-z mean per cell row, both halves folded onto the bottom one.
+last=$(foamListTimes -latestTime 2>/dev/null | tail -1)
+/usr/bin/python3 - "$last/nut" "$NX" "$((NY / 2))" "$NZ" "$NU" <<'PY'
+import re, sys
+import numpy as np
+path, nx, nyh, nz, nu = sys.argv[1], *map(int, sys.argv[2:5]), float(sys.argv[5])
+text = open(path).read()
+m = re.search(r"internalField\s+nonuniform\s+List<scalar>\s*(\d+)\s*\(", text)
+v = np.array(text[m.end():].split(")")[0].split(), float)
+half = nx * nyh * nz
+prof = 0.5 * (v[:half].reshape(nz, nyh, nx).mean(axis=(0, 2)) +
+              v[half:].reshape(nz, nyh, nx)[:, ::-1, :].mean(axis=(0, 2)))
+print("[openfoam] nu_t/nu by cell row from the wall:", " ".join(f"{x:.3f}" for x in prof / nu))
+PY
 
 if [ "$SANDFLOW_RUN" = 1 ]; then
   # The same box (4h x 2h x 2h), cells, Re_b and window; time unit h/U_b = 0.01 / 0.28 s.
