@@ -15,15 +15,19 @@
 #   4. with SANDFLOW_RUN=1 (default), sandflow_validation on the same box, cell counts, Re_b and
 #      averaging window (in its units: h = 0.01 m, U_b = 0.28 m/s).
 #
-# Knobs: MESH (32x48x32), GRADING (19.5: last/first cell of each half, near sandflow's tanh_both
-#   beta 2.2 at ny 48), DT (0.2), END (3000), START (1000), SANDFLOW_RUN (1), FORCE (0)
+# Knobs: MODEL (kEqn; laminar: no subgrid model, for the numerics alone), MESH (32x48x32),
+#   GRADING (19.5: last/first cell of each half, near sandflow's tanh_both beta 2.2 at ny 48),
+#   DT (0.25), END (4200), START (800), SANDFLOW_RUN (1), FORCE (0). The defaults are the run of
+#   docs/fluid.md (about 1 h of pimpleFoam on one core, then a few minutes of sandflow).
 set -u -o pipefail
 source "$(dirname "$0")/../bench/lib.sh"
+MODEL=${MODEL:-kEqn}
+case $MODEL in kEqn|laminar) ;; *) echo "MODEL must be kEqn or laminar, got '$MODEL'" >&2; exit 2 ;; esac
 MESH=${MESH:-32x48x32}
 GRADING=${GRADING:-19.5}
-DT=${DT:-0.2}
-END=${END:-3000}
-START=${START:-1000}
+DT=${DT:-0.25}
+END=${END:-4200}
+START=${START:-800}
 SANDFLOW_RUN=${SANDFLOW_RUN:-1}
 FORCE=${FORCE:-0}
 RE_B=5600
@@ -38,7 +42,7 @@ if ! [[ "$NX" =~ ^[0-9]+$ && "$NY" =~ ^[0-9]+$ && "$NZ" =~ ^[0-9]+$ ]] || [ $((N
 fi
 NU=$(awk -v u="$UB" -v r="$RE_B" 'BEGIN { printf "%.8g", 2 * u / r }')
 WORK=$REPO_DIR/validation/work
-CASE=$WORK/openfoam_channel180_${MESH}_g${GRADING}
+CASE=$WORK/openfoam_channel180_${MODEL}_${MESH}_g${GRADING}
 TUTORIAL=$(find /usr/share/doc/openfoam-examples /usr/share/openfoam -type d \
   -path '*incompressible/pimpleFoam/LES/channel395' 2>/dev/null | head -1)
 [ -n "$TUTORIAL" ] || { echo "channel395 tutorial not found (package openfoam-examples)" >&2; exit 1; }
@@ -67,6 +71,7 @@ if [ "$FORCE" = 1 ] || [ ! -f "$CASE/ready" ]; then
   set_entry constant/transportProperties nu "$NU"
   set_entry constant/turbulenceProperties LES/LESModel kEqn
   set_entry constant/turbulenceProperties LES/delta vanDriest
+  [ "$MODEL" = laminar ] && set_entry constant/turbulenceProperties simulationType laminar
   blockMesh > log.blockMesh 2>&1 || { echo "blockMesh failed, see $CASE/log.blockMesh" >&2; exit 1; }
   rm -rf 0 && cp -r 0.orig 0
   mapFields "$coarse" -consistent -sourceTime 0 > log.mapFields 2>&1 \
@@ -86,7 +91,7 @@ GLIBC_TUNABLES=glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=4294967296 \
 # "Time = t" starts a step; the step's last "pressure gradient = g" is its driving force. The
 # standard error comes from 8 batch means (equal time windows), as in ChannelValidation.
 foam_cf() {  # log
-  awk -v t0="$START" -v ub="$UB" -v re="$RE_B" '
+  awk -v t0="$START" -v ub="$UB" -v re="$RE_B" -v model="$MODEL" '
     function keep() { if (have && t >= t0) { n++; ts[n] = t; gs[n] = g } }
     /^Time = / { keep(); t = $3; have = 0 }
     /Pressure gradient source/ { for (i = 1; i <= NF; i++) if ($i == "gradient") g = $(i + 2); have = 1 }
@@ -102,11 +107,12 @@ foam_cf() {  # log
       for (b = 0; b < nb; b++) { c = 2 * bs[b] / bn[b] / (ub * ub); m += c / nb; q += c * c / nb }
       err = sqrt((q - m * m > 0 ? q - m * m : 0) / (nb - 1))
       utau = sqrt(s / n); cf = 2 * utau * utau / (ub * ub); dean = 0.073 * re ^ -0.25
-      printf "[openfoam] kEqn, t = %s..%s (%d steps): Re_tau %.1f  C_f %.5f +- %.5f  Dean %.5f (%+.1f %% +- %.1f %%)\n",
-             ts[1], ts[n], n, utau / (2 * ub / re), cf, err, dean, 100 * (cf / dean - 1), 100 * err / dean
+      printf "[openfoam] %s, t = %s..%s (%d steps): Re_tau %.1f  C_f %.5f +- %.5f  Dean %.5f (%+.1f %% +- %.1f %%)\n",
+             model, ts[1], ts[n], n, utau / (2 * ub / re), cf, err, dean, 100 * (cf / dean - 1), 100 * err / dean
     }' "$1"
 }
 foam_cf log.pimpleFoam
+[ "$MODEL" = laminar ] || {
 # nu_t / nu of the final field, x-z mean per cell row, both halves folded onto the bottom one.
 last=$(foamListTimes -latestTime 2>/dev/null | tail -1)
 /usr/bin/python3 - "$last/nut" "$NX" "$((NY / 2))" "$NZ" "$NU" <<'PY'
@@ -121,6 +127,7 @@ prof = 0.5 * (v[:half].reshape(nz, nyh, nx).mean(axis=(0, 2)) +
               v[half:].reshape(nz, nyh, nx)[:, ::-1, :].mean(axis=(0, 2)))
 print("[openfoam] nu_t/nu by cell row from the wall:", " ".join(f"{x:.3f}" for x in prof / nu))
 PY
+}
 
 if [ "$SANDFLOW_RUN" = 1 ]; then
   # The same box (4h x 2h x 2h), cells, Re_b and window; time unit h/U_b = 0.01 / 0.28 s.
@@ -130,7 +137,7 @@ if [ "$SANDFLOW_RUN" = 1 ]; then
   echo "[sandflow] same box and cells: t_end $t_end s, statistics from $t_start s"
   mkdir -p "$WORK/sandflow_$MESH" && cd "$WORK/sandflow_$MESH" || exit 1
   OMP_NUM_THREADS=1 CHANNEL180_OVERRIDES="grid.nx=$NX grid.ny=$NY grid.nz=$NZ grid.lx=0.04 grid.lz=0.02 \
-    run.t_end=$t_end statistics.start=$t_start" \
+    run.t_end=$t_end statistics.start=$t_start $([ "$MODEL" = laminar ] && echo fluid.sgs=none)" \
     "$REPO_DIR/build/sandflow_validation" --gtest_filter=ChannelValidation.* > log.txt 2>&1
   grep -E "^Re_b|^y\+" log.txt | sed 's/^/[sandflow] /'
 fi
