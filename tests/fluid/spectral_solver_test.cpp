@@ -1,6 +1,7 @@
 // The FFT + tridiagonal direct solver: exact inverse of the discrete operator (round-off), and
 // second-order convergence to a smooth manufactured solution on a stretched grid.
 #include "../convergence.hpp"
+#include "volume_mean.hpp"
 #include "fluid/spectral_solver.hpp"
 
 #include <gtest/gtest.h>
@@ -16,17 +17,6 @@ using field::Loc;
 
 namespace {
 
-real mean(const Field& f, const grid::Grid& g) {
-  real s = 0, vol = 0;
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) {
-        s += f(i, j, k) * g.dyf(j);
-        vol += g.dyf(j);
-      }
-  return s / vol;
-}
-
 // Random x -> apply operator -> solve -> compare with x (up to a constant for Poisson).
 real roundtrip_error(const grid::Grid& g, fluid::HelmholtzCoeffs c) {
   fluid::Walls walls{g.periodic_y ? fluid::Wall::periodic : fluid::Wall::no_slip,
@@ -41,7 +31,7 @@ real roundtrip_error(const grid::Grid& g, fluid::HelmholtzCoeffs c) {
   fluid::SpectralSolver s(g, c);
   s.apply(x, b);
   s.solve(b);
-  const real shift = (c.c0 == 0) ? mean(b, g) - mean(x, g) : 0.0;
+  const real shift = (c.c0 == 0) ? test::volume_mean(b, g) - test::volume_mean(x, g) : 0.0;
   real err = 0;
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
@@ -90,7 +80,7 @@ TEST(SpectralSolver, PoissonSecondOrderOnStretchedGrid) {
         }
     fluid::SpectralSolver s(g, {0, 1, 1, 1});
     s.solve(f);
-    const real shift = mean(f, g) - mean(ex, g);
+    const real shift = test::volume_mean(f, g) - test::volume_mean(ex, g);
     real err = 0;
     for (int k = 0; k < g.nz; ++k)
       for (int j = 0; j < g.ny; ++j)
@@ -112,10 +102,10 @@ TEST(SpectralSolver, HelmholtzConservesTheIntegral) {
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) f(i, j, k) = U(rng) < 0.05 ? 1.0 : 0.0;  // deposits
-  const real before = mean(f, g);
+  const real before = test::volume_mean(f, g);
   fluid::SpectralSolver s(g, {1.0, -0.04, -0.01, -0.04});
   s.solve(f);
-  EXPECT_NEAR(mean(f, g), before, 1e-13 * before);
+  EXPECT_NEAR(test::volume_mean(f, g), before, 1e-13 * before);
   real lo = 1;
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)

@@ -3,6 +3,7 @@
 // (checked with an operator written out face by face here), thread-count independence, and the
 // singular case's compatibility check.
 #include "../convergence.hpp"
+#include "volume_mean.hpp"
 #include "fluid/variable_poisson.hpp"
 
 #include <gtest/gtest.h>
@@ -42,17 +43,6 @@ Faces sample(const grid::Grid& g, const std::function<real(real, real, real)>& a
   return f;
 }
 
-real volume_mean(const Field& f, const grid::Grid& g) {
-  real s = 0, vol = 0;
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) {
-        s += f(i, j, k) * g.dyf(j);
-        vol += g.dyf(j);
-      }
-  return s / vol;
-}
-
 real volume_norm(const Field& f, const grid::Grid& g) {
   real s = 0;
   for (int k = 0; k < g.nz; ++k)
@@ -70,7 +60,7 @@ Field random_rhs(const grid::Grid& g, bool zero_mean, unsigned seed) {
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) b(i, j, k) = U(rng);
   if (zero_mean) {
-    const real m = volume_mean(b, g);
+    const real m = test::volume_mean(b, g);
     for (int k = 0; k < g.nz; ++k)
       for (int j = 0; j < g.ny; ++j)
         for (int i = 0; i < g.nx; ++i) b(i, j, k) -= m;
@@ -201,14 +191,14 @@ TEST(VariablePoisson, SmoothCoefficientSecondOrderOnStretchedGrid) {
                      az = -0.5 * kz * sx * cy * sz;
           b(i, j, k) = -(coef(x, y, z) * lap + ax * px + ay * py + az * pz);
         }
-    const real m = volume_mean(b, g);
+    const real m = test::volume_mean(b, g);
     for (auto& v : b.values()) v -= m;  // ghosts are not read
     const Faces a = sample(g, coef);
     fluid::VariablePoisson pcg(g, 0.0, fluid::VariablePoisson::mean_coefficients(g, a.x, a.y, a.z));
     pcg.set_coefficients(a.x, a.y, a.z);
     Field phi(g.nx, g.ny, g.nz, Loc::cell);
     const fluid::PcgResult res = pcg.solve(b, phi, 1e-8, 100);
-    const real shift = volume_mean(phi, g) - volume_mean(ex, g);
+    const real shift = test::volume_mean(phi, g) - test::volume_mean(ex, g);
     real err = 0;
     for (int k = 0; k < g.nz; ++k)
       for (int j = 0; j < g.ny; ++j)
