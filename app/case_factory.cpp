@@ -1,14 +1,14 @@
 #include "case_factory.hpp"
 
 #include "cases/granular.hpp"
-#include "fluid/channel.hpp"
+#include "cases/channel.hpp"
 
 namespace sandflow::app {
 
 std::unique_ptr<Simulation> make_simulation(Config& cfg) {
   auto c = cfg.section("case");
   const std::string type = c.choice("type", "granular", {"granular", "channel"});
-  if (type == "channel") return fluid::make_channel(cfg);
+  if (type == "channel") return cases::make_channel(cfg);
   return cases::make_granular(cfg);
 }
 

@@ -13,7 +13,7 @@
 #include "command.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
-#include "fluid/channel.hpp"
+#include "cases/channel.hpp"
 
 namespace sandflow::app {
 
@@ -33,7 +33,7 @@ void run_bench_fluid(const BenchFluidOptions& o) {
   if (o.steps < 1) throw InputError("--steps must be >= 1");
   if (o.threads < 0) throw InputError("--threads must be >= 1");
   if (o.threads > 0) omp_set_num_threads(o.threads);
-  fluid::ChannelSpec spec;
+  cases::ChannelSpec spec;
   spec.grid.nx = std::stoi(m[1]);
   spec.grid.ny = std::stoi(m[2]);
   spec.grid.nz = std::stoi(m[3]);
@@ -53,7 +53,7 @@ void run_bench_fluid(const BenchFluidOptions& o) {
   spec.flow.cfl_max = 2.0;
   spec.initial.velocity = 0.39;
   spec.initial.amplitude = 0.1;
-  fluid::ChannelFlow sim(spec);
+  cases::ChannelFlow sim(spec);
   sim.prepare();
   for (int n = 0; n < 2; ++n) sim.advance();  // first steps: Euler start, pages touched
   const auto t0 = std::chrono::steady_clock::now();

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "config/config.hpp"
-#include "fluid/channel.hpp"
+#include "cases/channel.hpp"
 
 using namespace sandflow;
 
@@ -29,7 +29,7 @@ TEST(ChannelValidation, ReTau180OneEquationLes) {
   Config cfg = Config::from_file(std::string(SANDFLOW_SOURCE_DIR) + "/cases/channel180.toml",
                                  overrides);
   const double t_end = cfg.section("run").require_real("t_end", positive());
-  fluid::ChannelFlow sim(fluid::read_channel_spec(cfg));
+  cases::ChannelFlow sim(cases::read_channel_spec(cfg));
   const double t_stat = sim.spec().statistics.start;
   sim.prepare();
   // The driving force of every step after t_stat, dt-weighted, in kBatches equal time windows:
@@ -90,8 +90,8 @@ TEST(ChannelValidation, ReTau180OneEquationLes) {
     int j = 0;
     while (j + 1 < g.ny / 2 && g.yc(j + 1) < y) ++j;
     const double a = (y - g.yc(j)) / (g.yc(j + 1) - g.yc(j));
-    const double up = ((1 - a) * st.mean(fluid::ChannelStatistics::U, j) +
-                       a * st.mean(fluid::ChannelStatistics::U, j + 1)) / utau_force;
+    const double up = ((1 - a) * st.mean(cases::ChannelStatistics::U, j) +
+                       a * st.mean(cases::ChannelStatistics::U, j + 1)) / utau_force;
     const double loglaw = std::log(mkm_yp[m]) / 0.41 + 5.2;
     std::printf("y+ %6.1f  U+ LES %.2f  MKM %.2f  log law %.2f\n", mkm_yp[m], up, mkm_up[m],
                 mkm_yp[m] > 30 ? loglaw : NAN);

@@ -1,8 +1,8 @@
-#include "fluid/channel_config.hpp"
+#include "cases/channel_config.hpp"
 
 #include <cmath>
 
-namespace sandflow::fluid {
+namespace sandflow::cases {
 
 ChannelSpec read_channel_spec(Config& cfg) {
   ChannelSpec c;
@@ -33,7 +33,7 @@ ChannelSpec read_channel_spec(Config& cfg) {
     f.sgs.a_plus = s.real("a_plus", 26, positive());
     f.sgs.van_driest_delta = s.choice("delta", "van_driest", {"van_driest", "cube_root"}) == "van_driest";
     const std::string top = s.choice("top", "free_slip", {"free_slip", "no_slip", "periodic"});
-    f.walls.top = wall_from_string(top);
+    f.walls.top = fluid::wall_from_string(top);
     f.walls.bottom = top == "periodic" ? Wall::periodic : Wall::no_slip;
     c.grid.periodic_y = top == "periodic";
     if (c.grid.periodic_y && c.grid.law != grid::Stretch::uniform)
@@ -76,4 +76,4 @@ ChannelSpec read_channel_spec(Config& cfg) {
   return c;
 }
 
-}  // namespace sandflow::fluid
+}  // namespace sandflow::cases

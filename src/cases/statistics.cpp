@@ -1,4 +1,4 @@
-#include "fluid/statistics.hpp"
+#include "cases/statistics.hpp"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 
-namespace sandflow::fluid {
+namespace sandflow::cases {
 
 ChannelStatistics::ChannelStatistics(int ny) : ny_(ny), sums_(static_cast<std::size_t>(ncolumns) * ny, 0.0) {}
 
@@ -37,7 +37,7 @@ void ChannelStatistics::sample(const FlowSolver& s) {
     for (int c = 0; c < ncolumns; ++c) sums_[static_cast<std::size_t>(c) * ny_ + j] += a[c] * inv;
   }
   // Closed channel: both walls (the top wall's shear is the same statistic by symmetry).
-  tau_ += s.params().walls.top == Wall::no_slip
+  tau_ += s.params().walls.top == fluid::Wall::no_slip
               ? 0.5 * (s.wall_shear_bottom() + s.wall_shear_top())
               : s.wall_shear_bottom();
   drive_ += s.driving();
@@ -82,4 +82,4 @@ void ChannelStatistics::load(const io::CheckpointReader& r, const std::string& p
   n_ = r.get<long>(pre + "n");
 }
 
-}  // namespace sandflow::fluid
+}  // namespace sandflow::cases

@@ -1,4 +1,4 @@
-#include "fluid/channel.hpp"
+#include "cases/channel.hpp"
 
 #include <fmt/format.h>
 
@@ -6,10 +6,10 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "fluid/initial_condition.hpp"
+#include "cases/initial_condition.hpp"
 #include "io/field_snapshot.hpp"
 
-namespace sandflow::fluid {
+namespace sandflow::cases {
 
 ChannelFlow::ChannelFlow(ChannelSpec spec) : spec_(std::move(spec)), grid_(spec_.grid.make()) {}
 
@@ -135,4 +135,4 @@ std::unique_ptr<Simulation> make_channel(Config& cfg) {
   return std::make_unique<ChannelFlow>(read_channel_spec(cfg));
 }
 
-}  // namespace sandflow::fluid
+}  // namespace sandflow::cases

@@ -1,10 +1,10 @@
-#include "fluid/initial_condition.hpp"
+#include "cases/initial_condition.hpp"
 
 #include <cmath>
 #include <random>
 #include <vector>
 
-namespace sandflow::fluid {
+namespace sandflow::cases {
 
 using field::Field;
 
@@ -91,4 +91,4 @@ void set_initial_condition(FlowSolver& s, const InitialSpec& spec) {
   fill_velocity_halo(s.u, s.v, s.w, walls);
 }
 
-}  // namespace sandflow::fluid
+}  // namespace sandflow::cases

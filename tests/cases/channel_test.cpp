@@ -1,6 +1,6 @@
 // The channel case end to end on small grids: divergence after every projection, restart bit
 // for bit, reproducible initial conditions, config errors, blown-run detection.
-#include "fluid/channel.hpp"
+#include "cases/channel.hpp"
 
 #include <gtest/gtest.h>
 
@@ -42,18 +42,18 @@ start = 0
 interval = 2
 )";
 
-std::unique_ptr<fluid::ChannelFlow> make(const std::string& text,
+std::unique_ptr<cases::ChannelFlow> make(const std::string& text,
                                          const std::vector<std::string>& overrides = {}) {
   Config cfg = Config::from_string(text, "test.toml", overrides);
-  auto spec = fluid::read_channel_spec(cfg);
+  auto spec = cases::read_channel_spec(cfg);
   cfg.finish();
-  return std::make_unique<fluid::ChannelFlow>(spec);
+  return std::make_unique<cases::ChannelFlow>(spec);
 }
 
 std::string input_error(const std::string& text, const std::vector<std::string>& ov) {
   try {
     Config cfg = Config::from_string(text, "test.toml", ov);
-    fluid::read_channel_spec(cfg);
+    cases::read_channel_spec(cfg);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -136,8 +136,8 @@ TEST(Channel, RestartBitForBit) {
   EXPECT_EQ(a->step_count(), c->step_count());
   EXPECT_EQ(a->statistics().samples(), c->statistics().samples());
   for (int j = 0; j < 20; ++j)
-    EXPECT_EQ(a->statistics().mean(fluid::ChannelStatistics::UV, j),
-              c->statistics().mean(fluid::ChannelStatistics::UV, j));
+    EXPECT_EQ(a->statistics().mean(cases::ChannelStatistics::UV, j),
+              c->statistics().mean(cases::ChannelStatistics::UV, j));
   EXPECT_EQ(a->diagnostics(), c->diagnostics());
 }
 
@@ -164,7 +164,7 @@ TEST(Channel, ConfigErrorsNameTheKey) {
   EXPECT_NE(input_error("[grid]\nny = 4\n", {}).find("nx"), std::string::npos);
   // An unknown key in a fluid section is rejected by finish() with the key's name.
   Config cfg = Config::from_string(small_channel, "t.toml", {"fluid.viscosity=1e-6"});
-  fluid::read_channel_spec(cfg);
+  cases::read_channel_spec(cfg);
   try {
     cfg.finish();
     ADD_FAILURE() << "unknown key accepted";

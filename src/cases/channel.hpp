@@ -7,11 +7,11 @@
 
 #include "config/config.hpp"
 #include "driver/simulation.hpp"
-#include "fluid/channel_config.hpp"
+#include "cases/channel_config.hpp"
 #include "fluid/flow_solver.hpp"
-#include "fluid/statistics.hpp"
+#include "cases/statistics.hpp"
 
-namespace sandflow::fluid {
+namespace sandflow::cases {
 
 class ChannelFlow : public Simulation {
  public:
@@ -54,4 +54,4 @@ class ChannelFlow : public Simulation {
 /// Reads [grid], [fluid], [initial], [statistics] (the driver reads [case], [run], [output]).
 std::unique_ptr<Simulation> make_channel(Config& cfg);
 
-}  // namespace sandflow::fluid
+}  // namespace sandflow::cases

@@ -7,7 +7,15 @@
 #include "fluid/flow_solver.hpp"
 #include "grid/grid.hpp"
 
-namespace sandflow::fluid {
+namespace sandflow::cases {
+
+// The channel case drives the fluid engine; its types are used here by their short names.
+using fluid::FlowParams;
+using fluid::FlowSolver;
+using fluid::Forcing;
+using fluid::SgsModel;
+using fluid::Wall;
+using fluid::Walls;
 
 struct GridSpec {
   int nx = 0, ny = 0, nz = 0;
@@ -43,4 +51,4 @@ struct ChannelSpec {
 /// Reads and validates the four sections; every error is an InputError naming the key.
 ChannelSpec read_channel_spec(Config& cfg);
 
-}  // namespace sandflow::fluid
+}  // namespace sandflow::cases

@@ -5,10 +5,10 @@
 // our own mapping to [-1, 1)), smoothed by box filters so that it lives on scales of a few
 // cells, shaped to vanish at no-slip walls, scaled to rms amplitude * U and finally projected
 // onto divergence-free fields.
-#include "fluid/channel_config.hpp"
+#include "cases/channel_config.hpp"
 #include "fluid/flow_solver.hpp"
 
-namespace sandflow::fluid {
+namespace sandflow::cases {
 
 /// Mean profile at height y: laminar (parabola, half-parabola with a free-slip top, uniform in
 /// a periodic box) or turbulent (1/7 power law in the distance to the nearest no-slip wall).
@@ -18,4 +18,4 @@ real mean_profile(InitialProfile prof, const Walls& walls, real ly, real y, real
 /// Sets u, v, w, p (zero) and k (1e-4 U^2, so that the k equation can start) at t = 0.
 void set_initial_condition(FlowSolver& s, const InitialSpec& spec);
 
-}  // namespace sandflow::fluid
+}  // namespace sandflow::cases

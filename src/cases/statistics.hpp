@@ -9,7 +9,9 @@
 #include "fluid/flow_solver.hpp"
 #include "io/checkpoint.hpp"
 
-namespace sandflow::fluid {
+namespace sandflow::cases {
+
+using fluid::FlowSolver;
 
 class ChannelStatistics {
  public:
@@ -37,4 +39,4 @@ class ChannelStatistics {
   long n_ = 0;
 };
 
-}  // namespace sandflow::fluid
+}  // namespace sandflow::cases
