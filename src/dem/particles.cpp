@@ -2,19 +2,8 @@
 
 namespace sandflow::dem {
 
-namespace {
-template <class F>
-void for_each_array(Particles& p, F&& f) {
-  f(p.id); f(p.kind); f(p.material);
-  f(p.radius); f(p.mass); f(p.inertia);
-  f(p.x); f(p.y); f(p.z); f(p.vx); f(p.vy); f(p.vz); f(p.wx); f(p.wy); f(p.wz);
-  f(p.fx); f(p.fy); f(p.fz); f(p.tx); f(p.ty); f(p.tz);
-  f(p.fex); f(p.fey); f(p.fez); f(p.tex); f(p.tey); f(p.tez);
-}
-}  // namespace
-
 void Particles::resize(std::size_t n) {
-  for_each_array(*this, [n](auto& a) { a.resize(n); });
+  for_each_array(*this, [n](const char*, auto& a) { a.resize(n); });
 }
 
 void Particles::add(std::int64_t gid, Kind k, std::uint16_t mat, real r, real density, Vec3 pos,
@@ -32,7 +21,7 @@ void Particles::add(std::int64_t gid, Kind k, std::uint16_t mat, real r, real de
 }
 
 void Particles::permute(const std::vector<std::uint32_t>& order) {
-  for_each_array(*this, [&order](auto& a) {
+  for_each_array(*this, [&order](const char*, auto& a) {
     auto b = a;
     for (std::size_t i = 0; i < order.size(); ++i) b[i] = a[order[i]];
     a.swap(b);

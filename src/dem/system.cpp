@@ -32,7 +32,7 @@ void System::setup_derived() {
                                    mat_.size()));
     rmax = std::max(rmax, p_.radius[i]);
   }
-  skin_ = skin_rel_ * 2 * rmax;
+  skin_ = prm_.skin * 2 * rmax;
   // Minimum image needs each periodic length to be at least twice the list cut-off.
   const real cut = 2 * rmax + skin_;
   if ((dom_.periodic_x && L.x < 2 * cut) || (dom_.periodic_z && L.z < 2 * cut))
@@ -69,18 +69,18 @@ real System::min_contact_time() const {
 
 void System::check_time_step() const {
   const real tc = min_contact_time();
-  if (tc > 0 && dt_ > tc / 50 && !allow_large_dt_)
+  if (tc > 0 && prm_.dt > tc / 50 && !prm_.allow_large_dt)
     throw InputError(fmt::format(
         "[dem] dt = {:g} s exceeds t_c/50 = {:g} s (t_c = {:g} s, the grain-grain contact time of "
         "the lightest grains); reduce it or set [dem] allow_large_dt = true",
-        dt_, tc / 50, tc));
+        prm_.dt, tc / 50, tc));
 }
 
 void System::init() {
-  if (!(dt_ > 0)) throw InputError("[dem] dt must be > 0");
+  if (!(prm_.dt > 0)) throw InputError("[dem] dt must be > 0");
   setup_derived();
   check_time_step();
-  rebuild(sort_interval_ > 0);
+  rebuild(prm_.sort_interval > 0);
   compute_forces(false, false);
 }
 
@@ -241,7 +241,7 @@ void System::forces(bool kick) {
   const Vec3 L = dom_.length();
   const real Lx = dom_.periodic_x ? L.x : 0, iLx = dom_.periodic_x ? 1 / L.x : 0;
   const real Lz = dom_.periodic_z ? L.z : 0, iLz = dom_.periodic_z ? 1 / L.z : 0;
-  const real dt = dt_;
+  const real dt = prm_.dt;
   std::size_t nc = 0;
   real maxov = 0;
 
@@ -334,9 +334,9 @@ void System::forces(bool kick) {
   const std::size_t nw = walls_.size();
   const Wall* walls = walls_.data();
   real* __restrict whist = wall_hist_.data();
-  const real gx = g_.x, gy = g_.y, gz = g_.z;
+  const real gx = prm_.gravity.x, gy = prm_.gravity.y, gz = prm_.gravity.z;
   const std::size_t nmat = mat_.size();
-  const real hk = 0.5 * dt_;
+  const real hk = 0.5 * prm_.dt;
   const real* __restrict im = inv_m_.data();
   const real* __restrict ii = inv_i_.data();
 #pragma omp parallel for schedule(static) num_threads(threads()) reduction(+ : nc) reduction(max : maxov)
@@ -406,7 +406,7 @@ void System::compute_forces(bool update, bool kick) {
 
 bool System::kick_drift() {
   const std::size_t n = p_.size();
-  const real dt = dt_, h = 0.5 * dt_;
+  const real dt = prm_.dt, h = 0.5 * prm_.dt;
   Particles& p = p_;
   const real* __restrict im = inv_m_.data();
   const real* __restrict ii = inv_i_.data();
@@ -428,10 +428,10 @@ bool System::kick_drift() {
 }
 
 void System::step() {
-  if (kick_drift()) rebuild(sort_interval_ > 0 && step_ + 1 - last_sort_ >= sort_interval_);
+  if (kick_drift()) rebuild(prm_.sort_interval > 0 && step_ + 1 - last_sort_ >= prm_.sort_interval);
   compute_forces(true, true);
   ++step_;
-  time_ += dt_;
+  time_ += prm_.dt;
 }
 
 Diagnostics System::diagnostics() const {
@@ -442,7 +442,7 @@ Diagnostics System::diagnostics() const {
     const real w2 = p_.wx[i] * p_.wx[i] + p_.wy[i] * p_.wy[i] + p_.wz[i] * p_.wz[i];
     d.kinetic_translational += 0.5 * p_.mass[i] * v2;
     d.kinetic_rotational += 0.5 * p_.inertia[i] * w2;
-    d.potential_gravity -= p_.mass[i] * (g_.x * p_.x[i] + g_.y * p_.y[i] + g_.z * p_.z[i]);
+    d.potential_gravity -= p_.mass[i] * (prm_.gravity.x * p_.x[i] + prm_.gravity.y * p_.y[i] + prm_.gravity.z * p_.z[i]);
     d.max_speed = std::max(d.max_speed, std::sqrt(v2));
     ++d.mobile;
   }

@@ -15,6 +15,7 @@
 #include "dem/domain.hpp"
 #include "dem/material.hpp"
 #include "dem/neighbour_list.hpp"
+#include "dem/params.hpp"
 #include "dem/particles.hpp"
 
 namespace sandflow::io {
@@ -41,6 +42,10 @@ class System {
   /// and [domain]; see docs/dem.md. The time-step guard is applied by init(), once the grains
   /// (and so the contact time) are known.
   void set_from_config(Config& cfg);
+  /// The same from settings already read (read_dem_setup).
+  void configure(const DemSetup& setup);
+  void set_params(const DemParams& p) { prm_ = p; }
+  const DemParams& params() const { return prm_; }
 
   // --- set-up (before init) ---
   Particles& particles() { return p_; }
@@ -49,14 +54,14 @@ class System {
   const MaterialTable& materials() const { return mat_; }
   void set_domain(const Domain& d) { dom_ = d; }
   const Domain& domain() const { return dom_; }
-  void set_dt(real dt) { dt_ = dt; }
-  void set_gravity(Vec3 g) { g_ = g; }
-  Vec3 gravity() const { return g_; }
+  void set_dt(real dt) { prm_.dt = dt; }
+  void set_gravity(Vec3 g) { prm_.gravity = g; }
+  Vec3 gravity() const { return prm_.gravity; }
   /// Skin of the neighbour list, relative to the largest grain diameter.
-  void set_skin(real relative) { skin_rel_ = relative; }
+  void set_skin(real relative) { prm_.skin = relative; }
   /// Steps between re-sorts of the grains by cell (done at a list rebuild); 0 = never.
-  void set_sort_interval(long steps) { sort_interval_ = steps; }
-  void set_allow_large_dt(bool b) { allow_large_dt_ = b; }
+  void set_sort_interval(long steps) { prm_.sort_interval = steps; }
+  void set_allow_large_dt(bool b) { prm_.allow_large_dt = b; }
   /// OpenMP threads for the DEM loops; 0 = the OpenMP default. Results are identical for any
   /// thread count (forces are gathered per grain in a fixed order).
   void set_threads(int n) { threads_ = n; }
@@ -74,7 +79,7 @@ class System {
   real time() const { return time_; }
   void set_time(real t) { time_ = t; }
   long step_count() const { return step_; }
-  real dt() const { return dt_; }
+  real dt() const { return prm_.dt; }
   std::size_t contacts() const { return contacts_; }
   long rebuilds() const { return rebuilds_; }
   const NeighbourList& neighbours() const { return nl_; }
@@ -111,11 +116,7 @@ class System {
   MaterialTable mat_;
   Domain dom_;
   std::vector<Wall> walls_;
-  real dt_ = 1e-6;
-  Vec3 g_{0, -9.81, 0};
-  real skin_rel_ = 0.2;
-  long sort_interval_ = 1000;
-  bool allow_large_dt_ = false;
+  DemParams prm_;
   int threads_ = 0;
 
   real time_ = 0;

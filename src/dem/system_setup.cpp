@@ -7,25 +7,25 @@
 
 namespace sandflow::dem {
 
-void System::set_from_config(Config& cfg) {
+DemSetup read_dem_setup(Config& cfg) {
+  DemSetup out;
+  DemParams& prm = out.params;
   Section d = cfg.section("dem");
-  dt_ = d.real("dt", 1e-6, positive());
-  skin_rel_ = d.real("skin", 0.2, positive());
-  sort_interval_ = d.integer("sort_interval", 1000, non_negative());
-  const auto g = d.vec3("gravity", {0, -9.81, 0});
-  g_ = {g[0], g[1], g[2]};
-  allow_large_dt_ = d.boolean("allow_large_dt", false);
+  prm.dt = d.real("dt", prm.dt, positive());
+  prm.skin = d.real("skin", prm.skin, positive());
+  prm.sort_interval = d.integer("sort_interval", prm.sort_interval, non_negative());
+  const auto g = d.vec3("gravity", {prm.gravity.x, prm.gravity.y, prm.gravity.z});
+  prm.gravity = {g[0], g[1], g[2]};
+  prm.allow_large_dt = d.boolean("allow_large_dt", false);
 
   Section m = cfg.section("material");
-  Material mat;
+  Material& mat = out.material;
   mat.density = m.real("density", 2500.0, positive());
   mat.k_n = m.real("k_n", 200.0, positive());
   mat.k_t = m.real("k_t", 2.0 / 7.0 * mat.k_n, positive());
   mat.restitution = m.real("restitution", 0.3, between(min_restitution, 1.0));
   mat.friction = m.real("friction", 0.4, non_negative());
   mat.tangential_damping = m.real("tangential_damping", 0.5, non_negative());
-  mat_.clear();
-  mat_.add(mat);
 
   Section s = cfg.section("domain");
   const auto lo = s.require_vec3("lo");
@@ -33,32 +33,27 @@ void System::set_from_config(Config& cfg) {
   for (int a = 0; a < 3; ++a)
     if (!(hi[a] > lo[a]))
       s.fail("hi", fmt::format("hi[{}] = {} must exceed lo[{}] = {}", a, hi[a], a, lo[a]));
-  dom_.lo = {lo[0], lo[1], lo[2]};
-  dom_.hi = {hi[0], hi[1], hi[2]};
-  dom_.periodic_x = s.boolean("periodic_x", true);
-  dom_.periodic_z = s.boolean("periodic_z", true);
-  dom_.wall_bottom = s.boolean("wall_bottom", true);
-  dom_.wall_top = s.boolean("wall_top", false);
+  Domain& dom = out.domain;
+  dom.lo = {lo[0], lo[1], lo[2]};
+  dom.hi = {hi[0], hi[1], hi[2]};
+  dom.periodic_x = s.boolean("periodic_x", true);
+  dom.periodic_z = s.boolean("periodic_z", true);
+  dom.wall_bottom = s.boolean("wall_bottom", true);
+  dom.wall_top = s.boolean("wall_top", false);
+  return out;
 }
 
-namespace {
-template <class F>
-void for_each_particle_array(Particles& p, F&& f) {
-  f("id", p.id); f("kind", p.kind); f("material", p.material);
-  f("radius", p.radius); f("mass", p.mass); f("inertia", p.inertia);
-  f("x", p.x); f("y", p.y); f("z", p.z);
-  f("vx", p.vx); f("vy", p.vy); f("vz", p.vz);
-  f("wx", p.wx); f("wy", p.wy); f("wz", p.wz);
-  f("fx", p.fx); f("fy", p.fy); f("fz", p.fz);
-  f("tx", p.tx); f("ty", p.ty); f("tz", p.tz);
-  f("fex", p.fex); f("fey", p.fey); f("fez", p.fez);
-  f("tex", p.tex); f("tey", p.tey); f("tez", p.tez);
+void System::configure(const DemSetup& setup) {
+  set_params(setup.params);
+  mat_.clear();
+  mat_.add(setup.material);
+  dom_ = setup.domain;
 }
-}  // namespace
+
+void System::set_from_config(Config& cfg) { configure(read_dem_setup(cfg)); }
 
 void System::save(io::CheckpointWriter& w) const {
-  auto& p = const_cast<Particles&>(p_);  // read only: the helper visits mutable arrays
-  for_each_particle_array(p, [&w](const char* name, const auto& a) {
+  Particles::for_each_array(p_, [&w](const char* name, const auto& a) {
     w.put(std::string("dem/p/") + name, a);
   });
   w.put("dem/time", time_);
@@ -77,7 +72,7 @@ void System::save(io::CheckpointWriter& w) const {
 }
 
 void System::load(const io::CheckpointReader& r) {
-  for_each_particle_array(p_, [&r](const char* name, auto& a) {
+  Particles::for_each_array(p_, [&r](const char* name, auto& a) {
     r.get(std::string("dem/p/") + name, a);
   });
   time_ = r.get<real>("dem/time");

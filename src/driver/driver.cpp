@@ -39,6 +39,9 @@ void Driver::write_checkpoint() {
   io::CheckpointWriter w;
   w.put("driver/snapshot_index", snapshot_index_);
   w.put("driver/step", sim_.step_count());
+  w.put("driver/stage", stage_);
+  w.put("driver/stage_t0", stage_t0_);
+  w.put("driver/stage_started", static_cast<int>(stage_started_));
   sim_.save(w);
   w.write(dir_.checkpoint_file(sim_.step_count()));
   dir_.prune_checkpoints(static_cast<std::size_t>(sched_.checkpoint_keep));
@@ -48,6 +51,9 @@ void Driver::load(const io::CheckpointReader& r) {
   snapshot_index_ = r.get<int>("driver/snapshot_index");
   // Nothing is written again for the checkpoint's own step.
   last_snapshot_step_ = last_checkpoint_step_ = r.get<long>("driver/step");
+  stage_ = r.get<int>("driver/stage");
+  stage_t0_ = r.get<double>("driver/stage_t0");
+  stage_started_ = r.get<int>("driver/stage_started") != 0;
 }
 
 void Driver::write_snapshot(bool provisional) {
@@ -64,45 +70,92 @@ void Driver::record_diagnostics() {
                                  "checkpoint is kept in {}",
                                  name, v, sim_.time(), sim_.step_count(),
                                  dir_.checkpoint_dir().string()));
+  cols.insert(cols.begin(), {"stage", static_cast<double>(stage_)});
   cols.insert(cols.begin(), {"step", static_cast<double>(sim_.step_count())});
   series_.append(sim_.time(), cols);
 }
 
-RunOutcome Driver::run(bool resumed) {
-  if (resumed)
-    series_.open(dir_.diagnostics_file(), sim_.time());
-  else
-    series_.create(dir_.diagnostics_file());
-  if (resumed) {
-    log::info("resuming at t = {:.9g} s, step {}", sim_.time(), sim_.step_count());
-  } else {
-    record_diagnostics();
-    write_snapshot();
+void Driver::record_stage_start() {
+  stages_.append(sim_.time(), {{"stage", static_cast<double>(stage_)},
+                               {"step", static_cast<double>(sim_.step_count())}});
+}
+
+bool Driver::run_stage(RunOutcome& outcome) {
+  const auto specs = sim_.stages();
+  const StageSpec& spec = specs[stage_];
+  const bool last = stage_ + 1 == static_cast<int>(specs.size());
+  if (!stage_started_) {
+    sim_.begin_stage(stage_);
+    stage_t0_ = sim_.time();
+    stage_started_ = true;
+    record_stage_start();
+    log::info("stage {} of {}: {} (from t = {:.6g} s)", stage_ + 1, specs.size(), spec.name,
+              stage_t0_);
+    if (stage_ > 0) write_checkpoint();  // a restart resumes at the stage boundary at least
   }
-  Progress progress("run", sim_.time(), sched_.t_end, sched_.progress_interval);
+  // The last stage runs for t_end, an earlier one until its criterion or its time limit.
+  const double limit = last ? sched_.t_end : spec.max_duration;
+  const double t0 = stage_t0_;
+  const bool timed = last || limit > 0;
+  Progress progress(spec.name, sim_.time(), t0 + (timed ? limit : 0), sched_.progress_interval);
   const long step0 = sim_.step_count();
-  RunOutcome outcome = RunOutcome::reached_end;
-  // Stop at the step closest to t_end: half a step of slack avoids one extra step from rounding.
-  while (sim_.time() + 0.5 * sim_.dt() < sched_.t_end) {
+  // Stop at the step closest to the limit: half a step of slack avoids one extra step from
+  // rounding.
+  while (!timed || sim_.time() - t0 + 0.5 * sim_.dt() < limit) {
+    if (!last && sim_.stage_done(stage_)) break;
     const double t_prev = sim_.time();
     sim_.advance();
     const double t = sim_.time();
     if (sim_.step_count() % sched_.diagnostics_every == 0) record_diagnostics();
-    if (sched_.snapshot_interval > 0 && crossed(t_prev, t, sched_.snapshot_interval))
+    if (sched_.snapshot_interval > 0 && crossed(t_prev - t0, t - t0, sched_.snapshot_interval))
       write_snapshot();
-    if (sched_.checkpoint_interval > 0 && crossed(t_prev, t, sched_.checkpoint_interval))
+    if (sched_.checkpoint_interval > 0 && crossed(t_prev - t0, t - t0, sched_.checkpoint_interval))
       write_checkpoint();
     progress.update(t, sim_.step_count(), sim_.status());
-    if (sim_.finished()) {
-      outcome = RunOutcome::finished;
-      break;
-    }
-    if (sched_.max_steps > 0 && sim_.step_count() - step0 >= sched_.max_steps) {
+    bool stop = true;
+    if (last && sim_.finished()) outcome = RunOutcome::finished;
+    else if (sched_.max_steps > 0 && sim_.step_count() - run_step0_ >= sched_.max_steps)
       outcome = RunOutcome::max_steps;
-      break;
+    else if (stop_requested) outcome = RunOutcome::interrupted;
+    else stop = false;
+    if (stop) {
+      progress.finish(sim_.time(), sim_.step_count());
+      return true;
     }
-    if (stop_requested) {
-      outcome = RunOutcome::interrupted;
+  }
+  progress.finish(sim_.time(), sim_.step_count());
+  if (!last)
+    log::info("stage {} ({}) ended at t = {:.6g} s after {} steps{}", stage_ + 1, spec.name,
+              sim_.time(), sim_.step_count() - step0,
+              sim_.stage_done(stage_) ? "" : ": time limit reached before its criterion");
+  return last;
+}
+
+RunOutcome Driver::run(bool resumed) {
+  if (resumed) {
+    series_.open(dir_.diagnostics_file(), sim_.time());
+    stages_.open(dir_.stages_file(), sim_.time());
+  } else {
+    series_.create(dir_.diagnostics_file());
+    stages_.create(dir_.stages_file());
+  }
+  if (resumed) {
+    log::info("resuming at t = {:.9g} s, step {}, stage {}", sim_.time(), sim_.step_count(),
+              stage_ + 1);
+  } else {
+    record_diagnostics();
+    write_snapshot();
+  }
+  run_step0_ = sim_.step_count();
+  RunOutcome outcome = RunOutcome::reached_end;
+  const int n = static_cast<int>(sim_.stages().size());
+  while (!run_stage(outcome)) {
+    // Stage done: the next one starts, and a checkpoint marks the boundary.
+    if (stage_ + 1 >= n) break;
+    ++stage_;
+    stage_started_ = false;
+    if (sched_.max_steps > 0 && sim_.step_count() - run_step0_ >= sched_.max_steps) {
+      outcome = RunOutcome::max_steps;
       break;
     }
   }
@@ -114,7 +167,6 @@ RunOutcome Driver::run(bool resumed) {
   if (sim_.step_count() % sched_.diagnostics_every != 0) record_diagnostics();
   write_snapshot(outcome == RunOutcome::max_steps || outcome == RunOutcome::interrupted);
   write_checkpoint();
-  progress.finish(sim_.time(), sim_.step_count());
   log::info("run ended: {}", describe(outcome));
   return outcome;
 }

@@ -1,7 +1,10 @@
 #pragma once
-// The driver: runs a Simulation to its end on the Schedule, writing diagnostics, snapshots and
-// checkpoints, printing progress, and leaving a checkpoint behind whatever way the run ends
-// (its end, a stop criterion, a signal, or an error: then the last good checkpoint stays).
+// The driver: runs a Simulation's stages in order to the end of the last one on the Schedule,
+// writing diagnostics, snapshots and checkpoints, printing progress, and leaving a checkpoint
+// behind whatever way the run ends (its end, a stop criterion, a signal, or an error: then the
+// last good checkpoint stays). Simulated time runs on across the stages; the snapshot and
+// checkpoint intervals and t_end count from the start of the stage in progress, and
+// RUN/stages.csv records when each stage started (diagnostics.csv has a `stage` column).
 #include "driver/schedule.hpp"
 #include "driver/simulation.hpp"
 #include "io/run_dir.hpp"
@@ -24,11 +27,19 @@ class Driver {
   /// A provisional snapshot (at a stop) is written under the next number without taking it.
   void write_snapshot(bool provisional = false);
   void record_diagnostics();
+  /// Runs stage stage_ from the simulation's current state; true when the run must stop
+  /// (its outcome in `outcome`).
+  bool run_stage(RunOutcome& outcome);
+  void record_stage_start();
   Simulation& sim_;
   Schedule sched_;
   io::RunDir& dir_;
-  io::TimeSeries series_;
+  io::TimeSeries series_, stages_;
   int snapshot_index_ = 0;
+  int stage_ = 0;                  // the stage in progress
+  long run_step0_ = 0;             // step count when this process started running
+  double stage_t0_ = 0;            // its start time [s]
+  bool stage_started_ = false;     // begin_stage() done for stage_ (false: not yet)
   long last_snapshot_step_ = -1, last_checkpoint_step_ = -1;  // no duplicates at the end
 };
 

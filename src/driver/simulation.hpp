@@ -11,6 +11,14 @@
 
 namespace sandflow {
 
+/// One stage of a case (fixed layers, settling, frozen-bed flow, release ...): the driver runs
+/// the stages in order, each with its own checkpoints, snapshots and progress line, until the
+/// case says it is done or its time limit is reached. The last stage runs for [run] t_end.
+struct StageSpec {
+  std::string name;
+  double max_duration = 0;  // simulated time limit of a stage before the last [s]; 0: none
+};
+
 class Simulation {
  public:
   virtual ~Simulation() = default;
@@ -22,12 +30,19 @@ class Simulation {
   virtual std::vector<std::pair<std::string, std::string>> derived() const { return {}; }
   /// Warnings about the set-up (printed by `check` and logged by `run`).
   virtual std::vector<std::string> warnings() const { return {}; }
+  /// The stages, in order (the default: a single stage, "run").
+  virtual std::vector<StageSpec> stages() const { return {{"run", 0}}; }
+  /// Starts stage k (not called again when a run resumes inside it).
+  virtual void begin_stage(int /*k*/) {}
+  /// True when stage k has met its own end criterion (stages before the last).
+  virtual bool stage_done(int /*k*/) const { return false; }
   virtual double time() const = 0;
   virtual long step_count() const = 0;
   /// The step the driver advances by (the outer step: fluid step in coupled runs).
   virtual double dt() const = 0;
   virtual void advance() = 0;
-  /// A case's own stop criterion (e.g. every grain at rest); the driver also stops at t_end.
+  /// A case's own stop criterion in the last stage (e.g. every grain at rest); the driver also
+  /// stops at t_end.
   virtual bool finished() const { return false; }
   /// Global diagnostics for the CSV time series: (column, value), same columns every call.
   virtual std::vector<std::pair<std::string, double>> diagnostics() = 0;

@@ -20,7 +20,9 @@ FlowSolver::FlowSolver(const grid::Grid& g, FlowParams prm)
       k(g.nx, g.ny, g.nz, Loc::cell), nut(g.nx, g.ny, g.nz, Loc::cell),
       fx(g.nx, g.ny, g.nz, Loc::face_x), fy(g.nx, g.ny, g.nz, Loc::face_y),
       fz(g.nx, g.ny, g.nz, Loc::face_z), div_src(g.nx, g.ny, g.nz, Loc::cell),
-      eps_f(g.nx, g.ny, g.nz, Loc::cell), g_(g), p_(prm),
+      eps_f(g.nx, g.ny, g.nz, Loc::cell),
+      bx(g.nx, g.ny, g.nz, Loc::face_x), by(g.nx, g.ny, g.nz, Loc::face_y),
+      bz(g.nx, g.ny, g.nz, Loc::face_z), g_(g), p_(prm),
       us_(g.nx, g.ny, g.nz, Loc::face_x), vs_(g.nx, g.ny, g.nz, Loc::face_y),
       ws_(g.nx, g.ny, g.nz, Loc::face_z), eu_(g.nx, g.ny, g.nz, Loc::face_x),
       ev_(g.nx, g.ny, g.nz, Loc::face_y), ew_(g.nx, g.ny, g.nz, Loc::face_z),
@@ -190,49 +192,135 @@ void FlowSolver::project(real dt, bool update_pressure) {
       }
 }
 
-void FlowSolver::step() {
+void FlowSolver::project_variable(real dt) {
+  // With implicit drag U = U** - dt grad phi / (eps_f + dt B), so div(eps_f U) = 0 becomes
+  // div(a grad phi) = (div(eps_f U**) + div(eps_s U_s)) / dt with a = eps_f / (eps_f + dt B).
   const int nx = g_.nx, ny = g_.ny, nz = g_.nz;
+  if (!vpoisson_) {
+    vpoisson_ = std::make_unique<VariablePoisson>(g_, 0.0, Vec3{1, 1, 1});
+    ax_ = Field(nx, ny, nz, Loc::face_x);
+    ay_ = Field(nx, ny, nz, Loc::face_y);
+    az_ = Field(nx, ny, nz, Loc::face_z);
+    rhs_ = Field(nx, ny, nz, Loc::cell);
+  }
+  const int nyv = g_.periodic_y ? ny : ny - 1;
+  const real dti = 1 / dt;
+#pragma omp parallel for schedule(static)
+  for (int kk = 0; kk < nz; ++kk)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const real e = ex(i, j, kk), ez_ = ez(i, j, kk);
+        ax_(i, j, kk) = e / (e + dt * bx(i, j, kk));
+        az_(i, j, kk) = ez_ / (ez_ + dt * bz(i, j, kk));
+        if (j < nyv) {
+          const real ey_ = ey(i, j, kk);
+          ay_(i, j, kk) = ey_ / (ey_ + dt * by(i, j, kk));
+        }
+        rhs_(i, j, kk) = -divergence(us_, vs_, ws_, i, j, kk) * dti;
+      }
+  vpoisson_->set_coefficients(ax_, ay_, az_);
+  phi_.fill(0);
+  last_pcg_ = vpoisson_->solve(rhs_, phi_, p_.pcg_tol, p_.pcg_max_iter);
+#pragma omp parallel for schedule(static)
+  for (int kk = 0; kk < nz; ++kk)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const real cx = dt * bx(i, j, kk), cz = dt * bz(i, j, kk);
+        u(i, j, kk) = us_(i, j, kk) - dt * (phi_(i + 1, j, kk) - phi_(i, j, kk)) * g_.dxi / (ex(i, j, kk) + cx);
+        w(i, j, kk) = ws_(i, j, kk) - dt * (phi_(i, j, kk + 1) - phi_(i, j, kk)) * g_.dzi / (ez(i, j, kk) + cz);
+        if (j < nyv)
+          v(i, j, kk) = vs_(i, j, kk) - dt * (phi_(i, j + 1, kk) - phi_(i, j, kk)) * g_.dyci(j) /
+                                         (ey(i, j, kk) + dt * by(i, j, kk));
+        p(i, j, kk) += phi_(i, j, kk);
+      }
+}
+
+void FlowSolver::begin_step() {
   // 1. time step
   fill_scalar_halo(eps_f, p_.walls, false);
   choose_dt();
-  const real dt = dt_;
-  const real r = history_ ? dt / dt_old_ : 0.0;
-  const real a1 = 1 + 0.5 * r, a0 = 0.5 * r;  // AB2 (Euler on the first step)
+  const real r = history_ ? dt_ / dt_old_ : 0.0;
+  a1_ = 1 + 0.5 * r;  // AB2 (Euler on the first step)
+  a0_ = 0.5 * r;
   // 2. subgrid model
   if (p_.sgs.model != SgsModel::none) strain_rate_squared(g_, u, v, w, s2_);
   update_viscosity();
   if (p_.sgs.model == SgsModel::k_equation) {
-    k_equation_step(g_, p_.sgs, delta_, p_.nu, p_.walls, eps_f, u, v, w, s2_, nut, dt, a1, a0, k,
-                    ek_, kstar_, scratch_);
+    k_equation_step(g_, p_.sgs, delta_, p_.nu, p_.walls, eps_f, u, v, w, s2_, nut, dt_, a1_, a0_,
+                    k, ek_, kstar_, scratch_);
     fill_scalar_halo(k, p_.walls, true);
   }
-  // 3. momentum predictor
-  const real f_in = p_.forcing == Forcing::pressure_gradient ? p_.f_fixed : f_drive_;
+}
+
+void FlowSolver::predict() {
+  f_in_ = p_.forcing == Forcing::pressure_gradient ? p_.f_fixed : f_drive_;
   momentum_predictor(g_, p_.nu, eps_f, u, v, w, p, nut, fx, fy, fz, eu_, ev_, ew_, us_, vs_, ws_,
-                     {dt, a1, a0, f_in});
-  implicit_diffusion_y(g_, p_.nu, nut, p_.walls, 0.5 * dt, us_, vs_, ws_, scratch_);
+                     {dt_, a1_, a0_, f_in_});
+  implicit_diffusion_y(g_, p_.nu, nut, p_.walls, 0.5 * dt_, us_, vs_, ws_, scratch_);
   fill_velocity_halo(us_, vs_, ws_, p_.walls);
-  // 4. projection
-  project(dt, true);
-  const real dti = 1 / dt;
-  // 5. constant discharge
-  f_drive_ = f_in;
+}
+
+void FlowSolver::implicit_drag() {
+  // (eps_f + dt B) U** = eps_f U* + dt B U^n: the drag B (U_s - U_f) with U_f at the new time
+  // level, face by face (B U_s is in fx, fy, fz). The projection then keeps the same factor.
+  drag_active_ = true;
+  const real dt = dt_;
+  const int nx = g_.nx, ny = g_.ny, nz = g_.nz;
+  const int nyv = g_.periodic_y ? ny : ny - 1;
+#pragma omp parallel for schedule(static)
+  for (int kk = 0; kk < nz; ++kk)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const real e = ex(i, j, kk), c = dt * bx(i, j, kk);
+        us_(i, j, kk) = (e * us_(i, j, kk) + c * u(i, j, kk)) / (e + c);
+        const real ez_ = ez(i, j, kk), cz = dt * bz(i, j, kk);
+        ws_(i, j, kk) = (ez_ * ws_(i, j, kk) + cz * w(i, j, kk)) / (ez_ + cz);
+        if (j < nyv) {
+          const real ey_ = ey(i, j, kk), cy = dt * by(i, j, kk);
+          vs_(i, j, kk) = (ey_ * vs_(i, j, kk) + cy * v(i, j, kk)) / (ey_ + cy);
+        }
+      }
+  fill_velocity_halo(us_, vs_, ws_, p_.walls);
+}
+
+void FlowSolver::project_step() {
+  if (drag_active_) project_variable(dt_);
+  else project(dt_, true);
+}
+
+void FlowSolver::control_discharge() {
+  // 5. constant discharge: a uniform correction of eps_f u returns U_b to its target.
+  f_drive_ = f_in_;
   if (p_.forcing == Forcing::bulk_velocity) {
+    const int nx = g_.nx, ny = g_.ny, nz = g_.nz;
     const real du = p_.u_bulk - bulk_velocity();
 #pragma omp parallel for schedule(static)
     for (int kk = 0; kk < nz; ++kk)
       for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) u(i, j, kk) += du / ex(i, j, kk);  // uniform in eps_f U
-    f_drive_ = f_in + du * dti;
+        for (int i = 0; i < nx; ++i) u(i, j, kk) += du / ex(i, j, kk);
+    const real dti = 1 / dt_;
+    f_drive_ = f_in_ + du * dti;
   }
+}
+
+void FlowSolver::end_step() {
   fill_velocity_halo(u, v, w, p_.walls);
   fill_scalar_halo(p, p_.walls, false);
-  dt_old_ = dt;
+  dt_old_ = dt_;
   history_ = true;
-  time_ += dt;
+  time_ += dt_;
   ++steps_;
+  drag_active_ = false;
   if (!std::isfinite(bulk_velocity()) || !std::isfinite(f_drive_))
     throw RunError(fmt::format("fluid: non-finite velocity after step {} (t = {:.6g} s)", steps_, time_));
+}
+
+void FlowSolver::step() {
+  begin_step();
+  predict();
+  project_step();
+  control_discharge();
+  end_step();
 }
 
 void FlowSolver::save(io::CheckpointWriter& wr, const std::string& pre) const {

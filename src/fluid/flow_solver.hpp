@@ -18,6 +18,7 @@
 // likewise. eps_f is frozen within a step; its face value is the mean of the two cells. U_b is
 // the superficial bulk velocity mean(eps_f u).
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "field/field.hpp"
@@ -25,6 +26,7 @@
 #include "fluid/implicit_y.hpp"
 #include "fluid/sgs.hpp"
 #include "fluid/spectral_solver.hpp"
+#include "fluid/variable_poisson.hpp"
 #include "grid/grid.hpp"
 #include "io/checkpoint.hpp"
 
@@ -43,6 +45,9 @@ struct FlowParams {
   bool adapt_dt = false;
   real cfl = 0.5;      // target CFL number when adapting
   real cfl_max = 1.0;  // a larger CFL number (or diffusion number) is a blown run
+  // Projection with implicit drag (variable coefficient, PCG): relative tolerance, iterations.
+  real pcg_tol = 1e-10;
+  int pcg_max_iter = 200;
 };
 
 /// Explicit wall-parallel diffusion stays stable (AB2) below this diffusion number
@@ -60,11 +65,33 @@ class FlowSolver {
   field::Field u, v, w, p, k, nut;
   // Coupling inputs.
   field::Field fx, fy, fz, div_src, eps_f;
+  // Implicit drag coefficient B / rho_f on the faces [1/s]: the force on the fluid per unit
+  // volume is rho_f B (U_s - U_f) with U_f at the new time level; B U_s goes into fx, fy, fz.
+  // Read only by implicit_drag().
+  field::Field bx, by, bz;
 
   /// Makes (u, v, w) discretely divergence-free (initial conditions); fills the ghosts.
   void project_initial();
   /// One fractional step (see above). Throws RunError on a non-finite field or blown CFL.
   void step();
+
+  // The phases of step(), in order, for a coupled stepper that acts between them:
+  //   begin_step, predict, [implicit_drag], project_step, control_discharge, end_step.
+  /// 1-2: the time step, the AB2 weights, the subgrid viscosity and the k-equation step.
+  void begin_step();
+  /// 3: the momentum predictor U* with the forces fx, fy, fz and implicit y diffusion.
+  void predict();
+  /// 3b: the drag B (U_s - U_f^{n+1}) made implicit face by face (coupled runs, dense beds);
+  /// the next project_step() then solves the variable-coefficient projection.
+  void implicit_drag();
+  /// 4: the projection: div(eps_f U) + div(eps_s U_s) = 0, p += phi.
+  void project_step();
+  /// 5: constant discharge (bulk_velocity forcing): a uniform correction of eps_f u.
+  void control_discharge();
+  /// Halos, the clock, and the finite check.
+  void end_step();
+  /// The PCG result of the last variable-coefficient projection.
+  const PcgResult& last_pcg() const { return last_pcg_; }
 
   real time() const { return time_; }
   long steps() const { return steps_; }
@@ -93,6 +120,7 @@ class FlowSolver {
  private:
   /// (u, v, w) from the predicted (us_, vs_, ws_): div(eps_f U) = 0, optionally p += phi.
   void project(real dt, bool update_pressure);
+  void project_variable(real dt);
   void update_viscosity();
   void choose_dt();
   real row_mean(const field::Field& f, int j) const;
@@ -109,9 +137,14 @@ class FlowSolver {
   SpectralSolver poisson_;
   ColumnScratch scratch_;
   std::vector<real> delta_;  // filter width per cell row (k_equation)
+  std::unique_ptr<VariablePoisson> vpoisson_;  // built at the first implicit-drag step
+  field::Field ax_, ay_, az_, rhs_;
+  PcgResult last_pcg_;
   real time_ = 0, dt_, dt_old_ = 0, f_drive_ = 0;
+  real a1_ = 1, a0_ = 0, f_in_ = 0;  // AB2 weights and driving of the step in progress
   long steps_ = 0;
   bool history_ = false;  // AB2 history present (false before the first step)
+  bool drag_active_ = false;  // implicit_drag() ran in this step
 };
 
 }  // namespace sandflow::fluid

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/atomic_file.hpp"
@@ -41,42 +42,56 @@ void ParticleSnapshotWriter::write(int index, double time, const dem::Particles&
   std::vector<std::int32_t> connectivity(n);
   for (std::size_t i = 0; i < n; ++i) connectivity[i] = static_cast<std::int32_t>(i);
 
-  struct Vector {
-    const char* name;
-    const char* units;
-    std::vector<double> data;
+  // The component table says what a snapshot holds: vectors interleaved N x 3 (the layout of
+  // XDMF's XYZ and Vector), scalars as they are.
+  using xdmf::Number;
+  struct Item {
+    std::string name;
+    int width;
+    Number number;
   };
-  const Vector vectors[] = {
-      {"position", "m", interleave(p.x, p.y, p.z)},
-      {"velocity", "m/s", interleave(p.vx, p.vy, p.vz)},
-      {"angular_velocity", "rad/s", interleave(p.wx, p.wy, p.wz)},
-      {"force", "N", interleave(p.fx, p.fy, p.fz)},
-  };
-
+  std::vector<Item> items;
   AtomicPath file(series_.dir() / h5);
   {
     Hdf5Writer w(file.tmp());
     w.attribute("time", time);
-    w.write("id", p.id.data(), {n});
-    w.write("kind", p.kind.data(), {n});
-    w.write("radius", p.radius.data(), {n}, "m");
-    for (const auto& v : vectors) w.write(v.name, v.data.data(), {n, 3}, v.units);
+    dem::Particles::for_each_component(p, [&](const dem::Component& c, const char* const*,
+                                              const auto&... a) {
+      if (!c.snapshot) return;
+      if constexpr (sizeof...(a) == 3) {
+        const auto v = interleave(a...);
+        w.write(c.name, v.data(), {n, 3}, c.units);
+        items.push_back({c.name, 3, Number::float64});
+      } else {
+        const auto& arr = (a, ...);
+        using T = typename std::decay_t<decltype(arr)>::value_type;
+        if constexpr (std::is_same_v<T, double> || std::is_same_v<T, std::int64_t> ||
+                      std::is_same_v<T, std::uint8_t>) {
+          w.write(c.name, arr.data(), {n}, c.units);
+          items.push_back({c.name, 1,
+                           std::is_same_v<T, double>         ? Number::float64
+                           : std::is_same_v<T, std::int64_t> ? Number::int64
+                                                             : Number::uint8});
+        } else {
+          throw RunError(fmt::format("particle snapshot: no HDF5 type for component '{}'", c.name));
+        }
+      }
+    });
     w.write("connectivity", connectivity.data(), {n});
     w.close();
   }
   file.commit();
 
-  using xdmf::Number;
   std::string body = "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" +
                      std::to_string(n) + "\" NodesPerElement=\"1\">\n  " +
                      xdmf::data_item(h5, "connectivity", {n}, Number::int32) +
                      "</Topology>\n<Geometry GeometryType=\"XYZ\">\n  " +
                      xdmf::data_item(h5, "position", {n, 3}, Number::float64) + "</Geometry>\n";
-  body += xdmf::attribute("id", "Node", 1, h5, {n}, Number::int64);
-  body += xdmf::attribute("kind", "Node", 1, h5, {n}, Number::uint8);
-  body += xdmf::attribute("radius", "Node", 1, h5, {n}, Number::float64);
-  for (const auto& v : vectors)
-    body += xdmf::attribute(v.name, "Node", 3, h5, {n, 3}, Number::float64);
+  for (const auto& it : items) {
+    const std::vector<std::size_t> dims =
+        it.width == 3 ? std::vector<std::size_t>{n, 3} : std::vector<std::size_t>{n};
+    body += xdmf::attribute(it.name, "Node", it.width, h5, dims, it.number);
+  }
   series_.add(index, time, body);
 }
 

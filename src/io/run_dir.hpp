@@ -28,6 +28,8 @@ class RunDir {
   std::filesystem::path config_file() const { return root_ / "config.toml"; }
   std::filesystem::path log_file() const { return root_ / "log.txt"; }
   std::filesystem::path diagnostics_file() const { return root_ / "diagnostics.csv"; }
+  /// When each stage started: time, stage index, step.
+  std::filesystem::path stages_file() const { return root_ / "stages.csv"; }
   std::filesystem::path snapshot_dir() const { return root_ / "snapshots"; }
   std::filesystem::path checkpoint_dir() const { return root_ / "checkpoints"; }
   /// checkpoints/checkpoint_NNNNNNNNN.bin for `step` (>= 0).

@@ -22,6 +22,7 @@ dem::Particles three_grains() {
     const double s = static_cast<double>(i + 1);
     p.wx[i] = 10 * s; p.wy[i] = 20 * s; p.wz[i] = 30 * s;
     p.fx[i] = -0.1 * s; p.fy[i] = -0.2 * s; p.fz[i] = -0.3 * s;
+    p.fex[i] = 0.4 * s; p.fey[i] = -0.5 * s; p.fez[i] = 0.6 * s;
   }
   return p;
 }
@@ -48,7 +49,7 @@ TEST(ParticleSnapshot, DatasetsReadBackExactly) {
   };
   for (const V& v : {V{"position", &p.x, &p.y, &p.z}, V{"velocity", &p.vx, &p.vy, &p.vz},
                      V{"angular_velocity", &p.wx, &p.wy, &p.wz},
-                     V{"force", &p.fx, &p.fy, &p.fz}}) {
+                     V{"force", &p.fx, &p.fy, &p.fz}, V{"fluid_force", &p.fex, &p.fey, &p.fez}}) {
     EXPECT_EQ(dataset_dims(h5, v.name), (std::vector<hsize_t>{3, 3})) << v.name;
     const auto got = read_dataset<double>(h5, v.name, H5T_NATIVE_DOUBLE);
     for (std::size_t i = 0; i < 3; ++i) {
@@ -76,11 +77,11 @@ TEST(ParticleSnapshot, XdmfDescribesTheDatasets) {
   for (const char* scalar : {"id", "kind", "radius"})
     EXPECT_NE(text.find(fmt::format("Name=\"{}\" AttributeType=\"Scalar\"", scalar)),
               std::string::npos) << scalar;
-  for (const char* vec : {"velocity", "angular_velocity", "force"})
+  for (const char* vec : {"velocity", "angular_velocity", "force", "fluid_force"})
     EXPECT_NE(text.find(fmt::format("Name=\"{}\" AttributeType=\"Vector\"", vec)),
               std::string::npos) << vec;
-  // connectivity, geometry, 7 attributes: every one names a dataset of the stated shape.
-  EXPECT_EQ(check_xdmf_references(xmf), 9);
+  // connectivity, geometry, 8 attributes: every one names a dataset of the stated shape.
+  EXPECT_EQ(check_xdmf_references(xmf), 10);
 }
 
 TEST(ParticleSnapshot, EmptySetWritesEmptyDatasets) {
@@ -88,7 +89,7 @@ TEST(ParticleSnapshot, EmptySetWritesEmptyDatasets) {
   io::write_particle_snapshot(dir.path(), 0, 0.0, dem::Particles{});
   const auto h5 = dir.path() / "particles_000000.h5";
   EXPECT_EQ(dataset_dims(h5, "position"), (std::vector<hsize_t>{0, 3}));
-  EXPECT_EQ(check_xdmf_references(dir.path() / "particles_000000.xmf"), 9);
+  EXPECT_EQ(check_xdmf_references(dir.path() / "particles_000000.xmf"), 10);
 }
 
 TEST(ParticleSnapshot, TemporalCollectionListsEverySnapshotAndSurvivesRestart) {
@@ -108,7 +109,7 @@ TEST(ParticleSnapshot, TemporalCollectionListsEverySnapshotAndSurvivesRestart) {
     EXPECT_EQ(files[k].filename(), fmt::format("particles_{:06d}.xmf", k));
     EXPECT_NE(slurp(files[k]).find(fmt::format("<Time Value=\"{}\"/>", 0.1 * k)),
               std::string::npos);
-    EXPECT_EQ(check_xdmf_references(files[k]), 9);
+    EXPECT_EQ(check_xdmf_references(files[k]), 10);
   }
 
   // A restart from a checkpoint taken after snapshot 1: the list is rebuilt from the files,
@@ -155,7 +156,7 @@ for g in grids:
     assert g.find("Topology").get("TopologyType") == "Polyvertex"
     assert g.find("Geometry/DataItem").text.endswith(":/position")
     names = [a.get("Name") for a in g.findall("Attribute")]
-    assert names == ["id", "kind", "radius", "position", "velocity", "angular_velocity", "force"], names
+    assert names == ["id", "kind", "radius", "position", "velocity", "angular_velocity", "force", "fluid_force"], names
 single = ET.parse("{0}/particles_000001.xmf").getroot()
 assert single.find("Domain/Grid/Time").get("Value") == "0.5"
 )py",
