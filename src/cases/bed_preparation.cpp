@@ -55,100 +55,161 @@ void load_initial_state(dem::Particles& p, const std::filesystem::path& file, re
   }
 }
 
-BedReport prepare_bed(dem::System& sys, Config& cfg, bool run) {
-  BedReport rep;
-  const Box domain = box_of(sys.domain());
-  const real density = sys.materials()[0].density;
-  Section bed = cfg.section("bed");
-  std::filesystem::path from;
-  if (bed.has_sub("initial")) from = bed.sub("initial").string("from", "");
-  // Every key is read (and so checked) even when the stages do not run.
-  std::optional<FixedBedParams> fixed_prm;
-  if (bed.has_sub("fixed")) fixed_prm = read_fixed_bed(bed.sub("fixed"));
-  const auto gate = read_gate(bed, domain);
-  const SettleParams settle_prm = read_settle(bed.sub("settle"));
+namespace {
 
-  dem::Particles all;
-  FixedBedInfo fixed_info;
-  if (fixed_prm && run && from.empty())
-    fixed_info = build_fixed_bed(all, *fixed_prm, domain, density, 0);
-  rep.fixed = fixed_info.count;
-  rep.bed_top = fixed_prm && run ? fixed_info.top : domain.lo.y;
+// Reads and checks every key of the [bed] stages; with `build`, builds the grains too.
+struct BedPlan {
+  std::filesystem::path from;
+  std::optional<FixedBedParams> fixed;
+  std::optional<Gate> gate;
+  SettleParams settle;
+  InsertParams insert;
+};
+
+BedPlan read_plan(const dem::System& sys, Config& cfg, BedReport& rep) {
+  BedPlan plan;
+  const Box domain = box_of(sys.domain());
+  Section bed = cfg.section("bed");
+  if (bed.has_sub("initial")) plan.from = bed.sub("initial").string("from", "");
+  // Every key is read (and so checked) even when the stages do not run.
+  if (bed.has_sub("fixed")) plan.fixed = read_fixed_bed(bed.sub("fixed"));
+  plan.gate = read_gate(bed, domain);
+  plan.settle = read_settle(bed.sub("settle"));
   // The default insertion region: above the fixed bed, inside the gate, up to the domain top.
+  const real density = sys.materials()[0].density;
+  rep.bed_top = domain.lo.y;
+  if (plan.fixed) {
+    dem::Particles scratch;  // geometry only: cheap, and the count is exact
+    const FixedBedInfo info = build_fixed_bed(scratch, *plan.fixed, domain, density, 0);
+    rep.bed_top = info.top;
+    if (plan.from.empty()) rep.fixed = info.count;
+  }
   Box region = domain;
   region.lo.y = rep.bed_top;
-  if (gate) {
-    region.lo.x = gate->lo;
-    region.hi.x = gate->hi;
+  if (plan.gate) {
+    region.lo.x = plan.gate->lo;
+    region.hi.x = plan.gate->hi;
   }
   // With an initial-condition file the insertion keys may be left out.
-  InsertParams ins;
-  if (from.empty() || bed.has_sub("mobile")) ins = read_insert(bed.sub("mobile"), domain, region);
-  rep.mobile_diameter = ins.d_max;
-  rep.min_diameter = fixed_prm ? std::min(ins.d_min, fixed_prm->diameter) : ins.d_min;
-  if (!run) {
-    rep.from = from;
-    if (from.empty()) {
-      rep.mobile = ins.count;
-      if (fixed_prm) {
-        dem::Particles scratch;  // geometry only: cheap, and the count is exact
-        rep.fixed = build_fixed_bed(scratch, *fixed_prm, domain, density, 0).count;
-      }
-    }
-    return rep;
-  }
+  if (plan.from.empty() || bed.has_sub("mobile"))
+    plan.insert = read_insert(bed.sub("mobile"), domain, region);
+  rep.mobile_diameter = plan.insert.d_max;
+  rep.min_diameter =
+      plan.fixed ? std::min(plan.insert.d_min, plan.fixed->diameter) : plan.insert.d_min;
+  rep.from = plan.from;
+  if (plan.from.empty()) rep.mobile = plan.insert.count;
+  return plan;
+}
 
-  if (!from.empty()) {
-    load_initial_state(all, from, density);
-    rep.from = from;
+}  // namespace
+
+void BedBuild::save(io::CheckpointWriter& w, const std::string& pre) const {
+  w.put(pre + "gated", static_cast<int>(gated));
+  const dem::Domain& d = settle_domain;
+  w.put(pre + "settle_lo", std::vector<real>{d.lo.x, d.lo.y, d.lo.z});
+  w.put(pre + "settle_hi", std::vector<real>{d.hi.x, d.hi.y, d.hi.z});
+  w.put(pre + "settle_periodic", std::vector<int>{d.periodic_x, d.periodic_z, d.wall_bottom, d.wall_top});
+  dem::Particles::for_each_array(outside, [&](const char* name, const auto& a) {
+    w.put(pre + "outside/" + name, a);
+  });
+}
+
+void BedBuild::load(const io::CheckpointReader& r, const std::string& pre) {
+  gated = r.get<int>(pre + "gated") != 0;
+  const auto lo = r.get_vector<real>(pre + "settle_lo"), hi = r.get_vector<real>(pre + "settle_hi");
+  const auto f = r.get_vector<int>(pre + "settle_periodic");
+  if (lo.size() != 3 || hi.size() != 3 || f.size() != 4)
+    throw RunError(r.path().string() + ": malformed settling domain");
+  settle_domain.lo = {lo[0], lo[1], lo[2]};
+  settle_domain.hi = {hi[0], hi[1], hi[2]};
+  settle_domain.periodic_x = f[0] != 0;
+  settle_domain.periodic_z = f[1] != 0;
+  settle_domain.wall_bottom = f[2] != 0;
+  settle_domain.wall_top = f[3] != 0;
+  dem::Particles::for_each_array(outside, [&](const char* name, auto& a) {
+    r.get(pre + "outside/" + name, a);
+  });
+}
+
+BedBuild build_bed(dem::System& sys, Config& cfg) {
+  BedBuild b;
+  BedPlan plan = read_plan(sys, cfg, b.report);
+  BedReport& rep = b.report;
+  b.settle = plan.settle;
+  b.full = sys.domain();
+  const Box domain = box_of(sys.domain());
+  const real density = sys.materials()[0].density;
+  dem::Particles all;
+  if (!plan.from.empty()) {
+    load_initial_state(all, plan.from, density);
+    rep.fixed = rep.mobile = 0;
     for (std::size_t i = 0; i < all.size(); ++i) (all.is_fixed(i) ? rep.fixed : rep.mobile)++;
     log::info("[bed.initial] {} fixed and {} mobile grains from {}; the [bed] stages are skipped",
-              rep.fixed, rep.mobile, from.string());
+              rep.fixed, rep.mobile, plan.from.string());
     sys.particles() = all;
     sys.init();
     sys.set_time(0);
-    return rep;
+    return b;
   }
-  if (fixed_prm)
+  b.needs_settling = true;
+  if (plan.fixed) {
+    const FixedBedInfo info = build_fixed_bed(all, *plan.fixed, domain, density, 0);
     log::info("[bed.fixed] {} fixed grains in {} layer(s) of {}, top at y = {:.4g} m "
               "(rows along {}, spacing {:.4g} x {:.4g} m)",
-              fixed_info.count, fixed_prm->layers, fixed_info.per_layer, fixed_info.top,
-              fixed_info.row_axis == 0 ? "x" : "z", fixed_info.along_spacing,
-              fixed_info.row_spacing);
-  insert_random(all, ins, domain, density, static_cast<std::int64_t>(all.size()));
-  rep.mobile = ins.count;
+              info.count, plan.fixed->layers, info.per_layer, info.top,
+              info.row_axis == 0 ? "x" : "z", info.along_spacing, info.row_spacing);
+  }
+  insert_random(all, plan.insert, domain, density, static_cast<std::int64_t>(all.size()));
 
-  // Settle: inside the gate (a narrower box with walls in x) when there is one.
+  // Settle inside the gate (a narrower box with walls in x) when there is one.
   dem::Domain settle_dom = sys.domain();
-  dem::Particles outside;
   dem::Particles& held = sys.particles();
   held.clear();
-  if (gate) {
-    settle_dom.lo.x = gate->lo;
-    settle_dom.hi.x = gate->hi;
+  if (plan.gate) {
+    b.gated = true;
+    settle_dom.lo.x = plan.gate->lo;
+    settle_dom.hi.x = plan.gate->hi;
     settle_dom.periodic_x = false;
     for (std::size_t i = 0; i < all.size(); ++i) {
-      const bool in = all.x[i] >= gate->lo && all.x[i] <= gate->hi;
-      append(in ? held : outside, all, i);
+      const bool in = all.x[i] >= plan.gate->lo && all.x[i] <= plan.gate->hi;
+      append(in ? held : b.outside, all, i);
     }
     log::info("[bed.gate] walls at x = {:.4g} and {:.4g} m hold the grains while they settle",
-              gate->lo, gate->hi);
+              plan.gate->lo, plan.gate->hi);
   } else {
     held = all;
   }
-  const dem::Domain full = sys.domain();
+  b.settle_domain = settle_dom;
   sys.set_domain(settle_dom);
   sys.init();
-  rep.settled = settle(sys, settle_prm, "bed.settle");
+  sys.set_time(0);
+  return b;
+}
 
-  if (gate) {
-    for (std::size_t i = 0; i < outside.size(); ++i) append(sys.particles(), outside, i);
-    sys.set_domain(full);
-    sys.init();
-    log::info("[bed.gate] gate removed: {} grains released into the whole domain", rep.mobile);
+void release_bed(dem::System& sys, BedBuild& b) {
+  if (!b.gated) return;
+  for (std::size_t i = 0; i < b.outside.size(); ++i) append(sys.particles(), b.outside, i);
+  b.outside.clear();
+  sys.set_domain(b.full);
+  sys.init();
+  b.gated = false;
+  log::info("[bed.gate] gate removed: {} mobile grains released into the whole domain",
+            b.report.mobile);
+}
+
+BedReport prepare_bed(dem::System& sys, Config& cfg, bool run) {
+  if (!run) {
+    BedReport rep;
+    read_plan(sys, cfg, rep);
+    return rep;
+  }
+  BedBuild b = build_bed(sys, cfg);
+  if (b.needs_settling) {
+    b.report.settled = settle(sys, b.settle, "bed.settle");
+    release_bed(sys, b);
   }
   sys.set_time(0);
-  return rep;
+  return b.report;
 }
 
 }  // namespace sandflow::cases

@@ -30,6 +30,27 @@ struct BedReport {
 /// The DEM domain as a Box (y is never periodic).
 Box box_of(const dem::Domain& d);
 
+/// What the stages before settling leave for the settling stage and the release after it.
+struct BedBuild {
+  BedReport report;
+  SettleParams settle;
+  bool needs_settling = false;  // false: the grains came from [bed.initial] from
+  bool gated = false;
+  dem::Domain full;             // the whole domain (restored at the release)
+  dem::Domain settle_domain;    // the gated box while settling
+  dem::Particles outside;       // grains outside the gate, held out while the others settle
+  void save(io::CheckpointWriter& w, const std::string& prefix) const;
+  void load(const io::CheckpointReader& r, const std::string& prefix);
+};
+
+/// The stages up to settling: fixed grains, insertion, the gate (or the initial-condition
+/// file). Leaves `sys` init()ed with the grains to settle, in the gated box if there is one.
+BedBuild build_bed(dem::System& sys, Config& cfg);
+
+/// After settling: removes the gate (the held grains join, the whole domain returns) and
+/// re-initialises `sys`, keeping its time.
+void release_bed(dem::System& sys, BedBuild& b);
+
 /// Runs the stages above on `sys`, whose [dem], [material] and [domain] are already set
 /// (dem::System::set_from_config). Leaves `sys` init()ed, at time 0, ready to step. With
 /// `run = false` only the keys are read and checked and the counts planned (for `check`, and a

@@ -15,6 +15,8 @@ GranularSimulation::GranularSimulation(Config& cfg) : cfg_(&cfg) {
   rest_.min_time = g.real("min_time", rest_.min_time, non_negative());
   rest_.check_every = g.integer("check_every", rest_.check_every, between(1, 1e9));
   plan_ = prepare_bed(sys_, cfg, false);
+  settle_stage_ = plan_.from.empty();
+  bed_.settle = read_settle(cfg.section("bed").sub("settle"));
   check_time_step(cfg);
 }
 
@@ -33,22 +35,51 @@ void GranularSimulation::check_time_step(Config& cfg) const {
 }
 
 void GranularSimulation::prepare() {
-  const BedReport rep = prepare_bed(sys_, *cfg_, true);
-  step0_ = sys_.step_count();
+  bed_ = build_bed(sys_, *cfg_);
   log::info("[granular] {} fixed and {} mobile grains; finished when every mobile grain has "
-              "|u| < {:.3g} m/s (checked every {} steps, after t = {:.3g} s)",
-              rep.fixed, rep.mobile, rest_.stop_speed, rest_.check_every, rest_.min_time);
+            "|u| < {:.3g} m/s (checked every {} steps, after {:.3g} s of release)",
+            bed_.report.fixed, bed_.report.mobile, rest_.stop_speed, rest_.check_every,
+            rest_.min_time);
 }
+
+std::vector<StageSpec> GranularSimulation::stages() const {
+  if (!settle_stage_) return {{"release", 0}};
+  return {{"settle", bed_.settle.t_max}, {"release", 0}};
+}
+
+void GranularSimulation::begin_stage(int k) {
+  stage_ = k;
+  if (settling()) {
+    monitor_ = SettleMonitor(sys_, bed_.settle);
+    log::info("[bed.settle] settling {} grains until KE per grain < {:.3g} J or {:.3g} s",
+              monitor_.mobile(), monitor_.threshold(), bed_.settle.t_max);
+    return;
+  }
+  if (settle_stage_) {
+    log::info("[bed.settle] {} at t = {:.4g} s: KE per grain {:.3g} J (target {:.3g} J)",
+              monitor_.settled() ? "settled" : "not settled within t_max, going on", sys_.time(),
+              monitor_.ke_per_grain(), monitor_.threshold());
+    release_bed(sys_, bed_);
+  }
+  release_time_ = sys_.time();
+  release_step_ = sys_.step_count();
+}
+
+bool GranularSimulation::stage_done(int k) const { return k == 0 && monitor_.settled(); }
 
 void GranularSimulation::advance() {
   sys_.step();
-  if (step_count() % rest_.check_every == 0) check_rest();
+  if (settling()) {
+    monitor_.after_step(sys_, "bed.settle");
+    return;
+  }
+  if ((sys_.step_count() - release_step_) % rest_.check_every == 0) check_rest();
 }
 
 void GranularSimulation::check_rest() {
   const auto d = sys_.diagnostics();
   max_speed_ = d.max_speed;
-  finished_ = sys_.time() >= rest_.min_time && d.max_speed < rest_.stop_speed;
+  finished_ = sys_.time() - release_time_ >= rest_.min_time && d.max_speed < rest_.stop_speed;
 }
 
 std::vector<std::pair<std::string, double>> GranularSimulation::diagnostics() {
@@ -67,14 +98,24 @@ void GranularSimulation::write_snapshot(const std::filesystem::path& dir, int in
 }
 
 void GranularSimulation::save(io::CheckpointWriter& w) const {
+  w.put("granular/stage", stage_);
+  w.put("granular/release_time", release_time_);
+  w.put("granular/release_step", release_step_);
+  monitor_.save(w, "granular/settle/");
+  bed_.save(w, "granular/bed/");
   sys_.save(w);
-  w.put("granular/step0", step0_);
 }
 
 void GranularSimulation::load(const io::CheckpointReader& r) {
+  stage_ = r.get<int>("granular/stage");
+  release_time_ = r.get<real>("granular/release_time");
+  release_step_ = r.get<long>("granular/release_step");
+  monitor_.load(r, "granular/settle/");
+  bed_.load(r, "granular/bed/");
+  bed_.full = sys_.domain();
+  if (bed_.gated) sys_.set_domain(bed_.settle_domain);  // a checkpoint inside the gate
   sys_.load(r);
-  step0_ = r.get<long>("granular/step0");
-  check_rest();
+  if (!settling()) check_rest();
 }
 
 std::string GranularSimulation::status() {

@@ -24,12 +24,17 @@ class GranularSimulation final : public Simulation {
   /// preparation sections; `cfg` must outlive the simulation until prepare().
   explicit GranularSimulation(Config& cfg);
 
-  /// Runs the bed preparation stages (prepare_bed): fresh runs only; a restart calls load().
+  /// Builds the bed up to settling (build_bed): fresh runs only; a restart calls load().
   void prepare() override;
+  /// "settle" (collisions only, until the settling criterion or [bed.settle] t_max; the gate,
+  /// if any, is removed at its end), then "release"; only "release" for a bed read from a file.
+  std::vector<StageSpec> stages() const override;
+  void begin_stage(int k) override;
+  bool stage_done(int k) const override;
   std::vector<std::pair<std::string, std::string>> derived() const override;
   std::vector<std::string> warnings() const override;
   double time() const override { return sys_.time(); }
-  long step_count() const override { return sys_.step_count() - step0_; }
+  long step_count() const override { return sys_.step_count(); }
   double dt() const override { return sys_.dt(); }
   void advance() override;
   bool finished() const override { return finished_; }
@@ -47,9 +52,15 @@ class GranularSimulation final : public Simulation {
   void check_time_step(Config& cfg) const;
   Config* cfg_;
   dem::System sys_;
+  bool settling() const { return settle_stage_ && stage_ == 0; }
   BedReport plan_;  // what the preparation stages will build (counts), from the config
+  BedBuild bed_;    // the grains held out of the gate, the settling parameters
+  SettleMonitor monitor_;
   RestCriterion rest_;
-  long step0_ = 0;  // steps spent in the set-up stages (settling), not counted as run steps
+  bool settle_stage_ = true;  // false: the bed comes from [bed.initial] from
+  int stage_ = 0;
+  real release_time_ = 0;  // start of the release stage [s]
+  long release_step_ = 0;
   bool finished_ = false;
   real max_speed_ = 0;
 };

@@ -22,46 +22,72 @@ SettleParams read_settle(Section s) {
   return p;
 }
 
-SettleResult settle(dem::System& sys, const SettleParams& prm, const std::string& label) {
+SettleMonitor::SettleMonitor(const dem::System& sys, const SettleParams& prm)
+    : check_every_(prm.check_every) {
   const auto& p = sys.particles();
   real m_sum = 0, d_sum = 0;
-  long mobile = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (!p.is_fixed(i)) {
       m_sum += p.mass[i];
       d_sum += 2 * p.radius[i];
-      ++mobile;
+      ++mobile_;
     }
-  SettleResult res;
-  if (mobile == 0) return res;
+  if (mobile_ == 0) {
+    settled_ = true;
+    return;
+  }
   const real g = norm(sys.gravity());
-  res.threshold = std::isnan(prm.ke_per_grain)
-                      ? prm.ke_relative * (m_sum / static_cast<real>(mobile)) * g *
-                            (d_sum / static_cast<real>(mobile))
-                      : prm.ke_per_grain;
+  const real n = static_cast<real>(mobile_);
+  threshold_ = std::isnan(prm.ke_per_grain) ? prm.ke_relative * (m_sum / n) * g * (d_sum / n)
+                                            : prm.ke_per_grain;
+}
+
+bool SettleMonitor::after_step(const dem::System& sys, const std::string& label) {
+  if (settled_) return true;
+  if (++steps_ % check_every_ != 0) return false;
+  const auto dg = sys.diagnostics();
+  ke_ = (dg.kinetic_translational + dg.kinetic_rotational) / static_cast<real>(dg.mobile);
+  if (!std::isfinite(ke_))
+    throw RunError(fmt::format("[{}] kinetic energy is {} at t = {:.6g} s", label, ke_, sys.time()));
+  if (ke_ > threshold_) fallen_ = true;
+  settled_ = fallen_ && ke_ < threshold_;
+  return settled_;
+}
+
+void SettleMonitor::save(io::CheckpointWriter& w, const std::string& pre) const {
+  w.put(pre + "steps", steps_);
+  w.put(pre + "ke", ke_);
+  w.put(pre + "fallen", static_cast<int>(fallen_));
+  w.put(pre + "settled", static_cast<int>(settled_));
+}
+
+void SettleMonitor::load(const io::CheckpointReader& r, const std::string& pre) {
+  steps_ = r.get<long>(pre + "steps");
+  ke_ = r.get<real>(pre + "ke");
+  fallen_ = r.get<int>(pre + "fallen") != 0;
+  settled_ = r.get<int>(pre + "settled") != 0;
+}
+
+SettleResult settle(dem::System& sys, const SettleParams& prm, const std::string& label) {
+  SettleMonitor mon(sys, prm);
+  SettleResult res;
+  if (mon.mobile() == 0) return res;
+  res.threshold = mon.threshold();
   const real t0 = sys.time();
   const long s0 = sys.step_count();
   Progress progress(label, t0, t0 + prm.t_max, prm.progress_s);
-  log::info("[{}] settling {} grains until KE per grain < {:.3g} J or {:.3g} s", label, mobile,
-            res.threshold, prm.t_max);
-  bool fallen = false;
+  log::info("[{}] settling {} grains until KE per grain < {:.3g} J or {:.3g} s", label,
+            mon.mobile(), res.threshold, prm.t_max);
   while (sys.time() - t0 < prm.t_max) {
-    sys.run(prm.check_every);
-    const auto dg = sys.diagnostics();
-    res.ke_per_grain =
-        (dg.kinetic_translational + dg.kinetic_rotational) / static_cast<real>(dg.mobile);
-    if (!std::isfinite(res.ke_per_grain))
-      throw RunError(fmt::format("[{}] kinetic energy is {} at t = {:.6g} s", label,
-                                 res.ke_per_grain, sys.time()));
-    if (res.ke_per_grain > res.threshold) fallen = true;
-    progress.update(sys.time(), sys.step_count(),
-                    fmt::format("KE/grain {:.3g} J (target {:.3g}), {} contacts",
-                                res.ke_per_grain, res.threshold, dg.contacts));
-    if (fallen && res.ke_per_grain < res.threshold) {
-      res.converged = true;
-      break;
-    }
+    sys.step();
+    if (mon.after_step(sys, label)) break;
+    if ((sys.step_count() - s0) % prm.check_every == 0)
+      progress.update(sys.time(), sys.step_count(),
+                      fmt::format("KE/grain {:.3g} J (target {:.3g})", mon.ke_per_grain(),
+                                  res.threshold));
   }
+  res.converged = mon.settled();
+  res.ke_per_grain = mon.ke_per_grain();
   res.time = sys.time() - t0;
   res.steps = sys.step_count() - s0;
   if (res.converged)

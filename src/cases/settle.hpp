@@ -7,6 +7,7 @@
 
 #include "config/config.hpp"
 #include "dem/system.hpp"
+#include "io/checkpoint.hpp"
 
 namespace sandflow::cases {
 
@@ -29,6 +30,29 @@ struct SettleResult {
   real ke_per_grain = 0;   // at the end [J]
   real threshold = 0;      // [J]
   bool converged = false;  // false: stopped by t_max
+};
+
+/// The settling criterion, checked every check_every steps: kinetic energy per mobile grain
+/// below the threshold, counted only once the energy has risen above it (the grains usually
+/// start at rest, so the fall must have begun). Its state is saved with the checkpoint, so a
+/// settling stage run by the driver resumes exactly.
+class SettleMonitor {
+ public:
+  SettleMonitor() = default;
+  SettleMonitor(const dem::System& sys, const SettleParams& prm);
+  /// Call after every step; true once settled.
+  bool after_step(const dem::System& sys, const std::string& label);
+  bool settled() const { return settled_; }
+  real ke_per_grain() const { return ke_; }
+  real threshold() const { return threshold_; }
+  long mobile() const { return mobile_; }
+  void save(io::CheckpointWriter& w, const std::string& prefix) const;
+  void load(const io::CheckpointReader& r, const std::string& prefix);
+
+ private:
+  long check_every_ = 1000, mobile_ = 0, steps_ = 0;
+  real threshold_ = 0, ke_ = 0;
+  bool fallen_ = false, settled_ = false;
 };
 
 /// Steps `sys` (already init()ed) until settled. The grains usually start at rest, so the test

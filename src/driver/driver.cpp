@@ -91,7 +91,10 @@ bool Driver::run_stage(RunOutcome& outcome) {
     record_stage_start();
     log::info("stage {} of {}: {} (from t = {:.6g} s)", stage_ + 1, specs.size(), spec.name,
               stage_t0_);
-    if (stage_ > 0) write_checkpoint();  // a restart resumes at the stage boundary at least
+    if (stage_ > 0) {  // the state at the boundary (e.g. the settled bed), and a restart point
+      write_snapshot();
+      write_checkpoint();
+    }
   }
   // The last stage runs for t_end, an earlier one until its criterion or its time limit.
   const double limit = last ? sched_.t_end : spec.max_duration;

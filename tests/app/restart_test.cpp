@@ -31,13 +31,14 @@ TEST(Cli, RestartReproducesTheUninterruptedRunBitForBit) {
   const std::string c = write_case(dir).string();
   const auto whole = dir / "whole", split = dir / "split";
   ASSERT_EQ(sandflow("run " + c + " --out " + whole.string()).code, 0);
-  // Interrupted after 1,700 of 4,000 steps (between checkpoints), then restarted: it resumes
-  // from the step-1,700 checkpoint written at the stop (max_steps is lifted at the restart).
+  // 1,000 steps of settling, then 4,000 of release. Interrupted at step 1,700 (between
+  // checkpoints), then restarted: it resumes from the step-1,700 checkpoint written at the
+  // stop (max_steps is lifted at the restart).
   ASSERT_EQ(sandflow("run " + c + " --out " + split.string() + " --set run.max_steps=1700").code, 0);
   const Result r = sandflow("restart " + split.string() + " --set run.max_steps=0");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("resuming at"), std::string::npos) << r.output;
-  const std::string final_ckpt = "checkpoints/checkpoint_000004000.bin";
+  const std::string final_ckpt = "checkpoints/checkpoint_000005000.bin";
   ASSERT_TRUE(fs::exists(whole / final_ckpt));
   ASSERT_TRUE(fs::exists(split / final_ckpt));
   // The whole state (grains, contact history, counters, snapshot numbering): byte for byte.
@@ -54,4 +55,24 @@ TEST(Cli, RestartReproducesTheUninterruptedRunBitForBit) {
   // What a user opens: config, log, series, ParaView collection.
   for (const char* f : {"config.toml", "log.txt", "snapshots/particles.xmf"})
     EXPECT_TRUE(fs::exists(split / f)) << f;
+}
+
+TEST(Cli, RestartInsideTheSettlingStageReproducesTheUninterruptedRun) {
+  // The settling stage is run by the driver like any other: a stop inside it (step 600 of its
+  // 1,000) leaves a checkpoint with the settling monitor's state, and the restarted run goes
+  // on settling, releases at the same step and ends in the same state, byte for byte.
+  const auto dir = scratch("restart_settle");
+  const std::string c = write_case(dir).string();
+  const auto whole = dir / "whole", split = dir / "split";
+  ASSERT_EQ(sandflow("run " + c + " --out " + whole.string()).code, 0);
+  ASSERT_EQ(sandflow("run " + c + " --out " + split.string() + " --set run.max_steps=600").code, 0);
+  const Result r = sandflow("restart " + split.string() + " --set run.max_steps=0");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("stage 1"), std::string::npos) << r.output;
+  const std::string final_ckpt = "checkpoints/checkpoint_000005000.bin";
+  ASSERT_TRUE(fs::exists(whole / final_ckpt));
+  ASSERT_TRUE(fs::exists(split / final_ckpt));
+  EXPECT_TRUE(slurp(whole / final_ckpt) == slurp(split / final_ckpt));
+  // The stage boundaries are recorded once, at the same time and step.
+  EXPECT_EQ(slurp(whole / "stages.csv"), slurp(split / "stages.csv"));
 }
