@@ -6,7 +6,7 @@
 
 namespace sandflow::analysis {
 
-real solid_fraction(const dem::Particles& p, const cases::Box& probe, const cases::Box& domain,
+real solid_fraction(const dem::Particles& p, const Box& probe, const Box& domain,
                     long samples_per_axis) {
   // Sample points are binned on a grid of the probe box; each grain marks the points it holds.
   // Grains whose periodic image reaches into the probe are included by shifting them.

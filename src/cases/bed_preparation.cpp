@@ -10,8 +10,6 @@
 
 namespace sandflow::cases {
 
-Box box_of(const dem::Domain& d) { return Box{d.lo, d.hi, {d.periodic_x, false, d.periodic_z}}; }
-
 namespace {
 
 void append(dem::Particles& dst, const dem::Particles& src, std::size_t i) {
@@ -68,7 +66,7 @@ struct BedPlan {
 
 BedPlan read_plan(const dem::System& sys, Config& cfg, BedReport& rep) {
   BedPlan plan;
-  const Box domain = box_of(sys.domain());
+  const Box domain = sys.domain().box();
   Section bed = cfg.section("bed");
   if (bed.has_sub("initial")) plan.from = bed.sub("initial").string("from", "");
   // Every key is read (and so checked) even when the stages do not run.
@@ -137,7 +135,7 @@ BedBuild build_bed(dem::System& sys, Config& cfg) {
   BedReport& rep = b.report;
   b.settle = plan.settle;
   b.full = sys.domain();
-  const Box domain = box_of(sys.domain());
+  const Box domain = sys.domain().box();
   const real density = sys.materials()[0].density;
   dem::Particles all;
   if (!plan.from.empty()) {

@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <optional>
 
-#include "cases/box.hpp"
+#include "core/box.hpp"
 #include "cases/settle.hpp"
 #include "config/config.hpp"
 #include "dem/system.hpp"
@@ -26,9 +26,6 @@ struct BedReport {
   std::optional<SettleResult> settled;  // when the settling stage ran
   std::filesystem::path from;           // the initial-condition file, when one was read
 };
-
-/// The DEM domain as a Box (y is never periodic).
-Box box_of(const dem::Domain& d);
 
 /// What the stages before settling leave for the settling stage and the release after it.
 struct BedBuild {

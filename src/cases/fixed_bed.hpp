@@ -5,8 +5,8 @@
 // grains cannot build a perfect lattice on it.
 #include <cstdint>
 
-#include "cases/box.hpp"
 #include "config/config.hpp"
+#include "core/box.hpp"
 #include "dem/particles.hpp"
 
 namespace sandflow::cases {

@@ -5,8 +5,8 @@
 // thousands of grains insert in seconds.
 #include <cstdint>
 
-#include "cases/box.hpp"
 #include "config/config.hpp"
+#include "core/box.hpp"
 #include "dem/particles.hpp"
 
 namespace sandflow::cases {

@@ -3,6 +3,7 @@
 // a direction that is not periodic is closed by two walls.
 #include <vector>
 
+#include "core/box.hpp"
 #include "core/types.hpp"
 
 namespace sandflow::dem {
@@ -13,6 +14,8 @@ struct Domain {
   bool wall_bottom = true, wall_top = false;
 
   Vec3 length() const { return hi - lo; }
+  /// The domain as the shared Box (y is never periodic for the grains).
+  Box box() const { return Box{lo, hi, {periodic_x, false, periodic_z}}; }
   bool periodic(int axis) const {
     return axis == 0 ? periodic_x : (axis == 2 ? periodic_z : false);
   }

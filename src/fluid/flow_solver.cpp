@@ -333,6 +333,16 @@ void FlowSolver::save(io::CheckpointWriter& wr, const std::string& pre) const {
   wr.put(pre + "ev", ev_.values());
   wr.put(pre + "ew", ew_.values());
   wr.put(pre + "ek", ek_.values());
+  // The coupling inputs: a coupled run recomputes them from the grains each step, but a
+  // checkpoint must describe the state it was written in (eps_f shapes the next step).
+  wr.put(pre + "eps_f", eps_f.values());
+  wr.put(pre + "fx", fx.values());
+  wr.put(pre + "fy", fy.values());
+  wr.put(pre + "fz", fz.values());
+  wr.put(pre + "div_src", div_src.values());
+  wr.put(pre + "bx", bx.values());
+  wr.put(pre + "by", by.values());
+  wr.put(pre + "bz", bz.values());
   wr.put(pre + "time", time_);
   wr.put(pre + "steps", steps_);
   wr.put(pre + "dt", dt_);
@@ -358,6 +368,17 @@ void FlowSolver::load(const io::CheckpointReader& rd, const std::string& pre) {
   get("ev", ev_);
   get("ew", ew_);
   get("ek", ek_);
+  // Checkpoints of fluid-only runs before these were saved hold none: eps_f = 1, no sources.
+  if (rd.has(pre + "eps_f")) {
+    get("eps_f", eps_f);
+    get("fx", fx);
+    get("fy", fy);
+    get("fz", fz);
+    get("div_src", div_src);
+    get("bx", bx);
+    get("by", by);
+    get("bz", bz);
+  }
   time_ = rd.get<real>(pre + "time");
   steps_ = rd.get<long>(pre + "steps");
   dt_ = rd.get<real>(pre + "dt");

@@ -18,7 +18,7 @@ TEST(SolidFraction, SimpleCubicAndFccLattices) {
       for (int j = 0; j < 4; ++j)
         for (int k = 0; k < 4; ++k)
           p.add(id++, dem::Kind::mobile, 0, 0.5 * d, 1, {(i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d});
-    cases::Box b{{0, 0, 0}, {4 * d, 4 * d, 4 * d}, {true, false, true}};
+    Box b{{0, 0, 0}, {4 * d, 4 * d, 4 * d}, {true, false, true}};
     EXPECT_NEAR(analysis::solid_fraction(p, b, b), pi / 6, 0.005);
   }
   // FCC (conventional cubic cell a = sqrt(2) d, 4 grains per cell): pi / (3 sqrt 2) = 0.7405,
@@ -34,8 +34,8 @@ TEST(SolidFraction, SimpleCubicAndFccLattices) {
           for (const auto& s : basis)
             p.add(id++, dem::Kind::mobile, 0, 0.5 * d, 1,
                   {(i + s[0]) * a, (j + s[1]) * a, (k + s[2]) * a});
-    cases::Box dom{{0, 0, 0}, {4 * a, 6 * a, 4 * a}, {true, false, true}};
-    cases::Box probe{{0, 2 * a, 0}, {4 * a, 4 * a, 4 * a}, {true, false, true}};
+    Box dom{{0, 0, 0}, {4 * a, 6 * a, 4 * a}, {true, false, true}};
+    Box probe{{0, 2 * a, 0}, {4 * a, 4 * a, 4 * a}, {true, false, true}};
     EXPECT_NEAR(analysis::solid_fraction(p, probe, dom), pi / (3 * std::sqrt(2.0)), 0.005);
   }
 }

@@ -58,9 +58,9 @@ t_max = 0.3
   for (real h : prof.h) surface += h / static_cast<real>(prof.h.size());
   // A central slab: 1.5 d_p above the fixed bed (its lattice order) and 2 d_p below the
   // surface (its roughness); periodic in x and z, so no side walls.
-  cases::Box slab{{0, rep.bed_top + 1.5 * d, 0}, {0.005, surface - 2 * d, 0.005}, {true, false, true}};
+  Box slab{{0, rep.bed_top + 1.5 * d, 0}, {0.005, surface - 2 * d, 0.005}, {true, false, true}};
   ASSERT_GT(slab.length(1), 2 * d);
-  const real phi = analysis::solid_fraction(p, slab, cases::box_of(sys.domain()), 64);
+  const real phi = analysis::solid_fraction(p, slab, sys.domain().box(), 64);
   // Poured random packings of frictional monodisperse spheres lie between random loose (0.55
   // at high friction) and random close (0.64) packing; with mu = 0.4 simulations and
   // experiments give 0.57-0.62 (e.g. Silbert et al. 2002; Song, Wang & Makse 2008).

@@ -1,10 +1,12 @@
 #pragma once
-// An axis-aligned box with per-axis periodicity: the domain the set-up stages place grains in.
+// An axis-aligned box with per-axis periodicity: the one description of a case's domain, from
+// which the DEM domain (dem::Domain::box), the set-up stages and the fluid grid of a coupled case
+// are made.
 #include <array>
 
 #include "core/types.hpp"
 
-namespace sandflow::cases {
+namespace sandflow {
 
 struct Box {
   Vec3 lo, hi;
@@ -17,4 +19,4 @@ struct Box {
 /// Component `axis` of a vector, writable (Vec3 offers read access only).
 inline real& component(Vec3& v, int axis) { return axis == 0 ? v.x : (axis == 1 ? v.y : v.z); }
 
-}  // namespace sandflow::cases
+}  // namespace sandflow
