@@ -1,0 +1,57 @@
+#pragma once
+// Fluid -> grain-centre interpolation: trilinear on the staggered grid, each field from its own
+// sample points (field/field.hpp):
+//   cell    (xc(i), yc(j),   zc(k))      face_x (xf(i), yc(j),   zc(k))
+//   face_y  (xc(i), yf(j+1), zc(k))      face_z (xc(i), yc(j),   zf(k))
+// x and z wrap periodically (indices taken modulo nx, nz: x and z ghosts are not read). In y a
+// point between a wall and the first centre uses the ghost value at the mirrored centre yc(-1)
+// or yc(ny): with the mirrored ghosts of fluid/boundary.hpp that puts the wall value on the wall
+// (zero tangential velocity at no-slip). y-face fields need no ghost: their end values sit on the
+// walls. A point outside [0, ly] is extrapolated from the wall-adjacent interval. Trilinear is
+// exact for fields linear in x, y, z, on the stretched y grid too.
+//
+// Before interpolating, the pressure gradient is built on the faces and the vorticity at the
+// cell centres (pressure_gradient, vorticity), so that each grain reads them like any field.
+#include <vector>
+
+#include "coupling/fluid_forces.hpp"
+#include "dem/particles.hpp"
+#include "field/field.hpp"
+#include "grid/grid.hpp"
+
+namespace sandflow::coupling {
+
+/// f at the point (x, y, z), from f's sample points (f.loc()); f's y ghosts filled.
+real interpolate(const grid::Grid& g, const field::Field& f, real x, real y, real z);
+
+/// out[n] = f at (x[n], y[n], z[n]) for every point (out resized); OpenMP over points.
+void interpolate_to_points(const grid::Grid& g, const field::Field& f, const std::vector<real>& x,
+                           const std::vector<real>& y, const std::vector<real>& z,
+                           std::vector<real>& out);
+
+/// The fluid fields the grains need (face velocities, fluid fraction at centres, the gradient on
+/// faces and the vorticity at centres, y ghosts filled), interpolated to every grain centre.
+struct FluidFields {
+  const field::Field &u, &v, &w, &eps_f, &gpx, &gpy, &gpz, &ox, &oy, &oz;
+};
+void interpolate_to_grains(const grid::Grid& g, const FluidFields& f, const dem::Particles& p,
+                           FluidAtGrains& at);
+
+/// grad p on the faces: gpx on x faces, gpy on y faces, gpz on z faces, plus a uniform `mean`
+/// (the imposed driving gradient, which is not part of the periodic p). p's ghosts must be
+/// filled (fill_scalar_halo: zero normal gradient at walls, so gpy = mean.y on the walls); gpx
+/// and gpz are also computed on the ghost rows j = -1, ny (mirroring p's ghosts) so that
+/// interpolation near walls has them.
+void pressure_gradient(const grid::Grid& g, const field::Field& p, Vec3 mean, field::Field& gpx,
+                       field::Field& gpy, field::Field& gpz);
+
+/// Vorticity curl(U) at cell centres: each component's central differences on the cell edges
+/// (where the MAC grid has them, stretched y metrics dyci), averaged over the cell's four edges
+/// of that direction. Velocity ghosts must be filled (fill_velocity_halo). The y ghost rows are
+/// set so that interpolation puts the wall vorticity on the wall: x and z components
+/// 2 w_wall - w(first centre), w_wall the mean of the wall edges; the y component from the
+/// velocity ghosts (zero on a no-slip wall).
+void vorticity(const grid::Grid& g, const field::Field& u, const field::Field& v,
+               const field::Field& w, field::Field& ox, field::Field& oy, field::Field& oz);
+
+}  // namespace sandflow::coupling
