@@ -1,0 +1,163 @@
+#include "coupling/averaging.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/error.hpp"
+
+namespace sandflow::coupling {
+
+void CellSort::build(const grid::Grid& g, const std::vector<real>& x, const std::vector<real>& y,
+                     const std::vector<real>& z) {
+  const std::size_t n = x.size();
+  const std::size_t ncell = static_cast<std::size_t>(g.cells());
+  const std::vector<real> yf = g.y_faces();
+  cell_.resize(n);
+  const long nl = static_cast<long>(n);
+#pragma omp parallel for schedule(static)
+  for (long m = 0; m < nl; ++m) {
+    const auto wrap = [](real s, int nc) {
+      int i = static_cast<int>(std::floor(s)) % nc;
+      return i < 0 ? i + nc : i;
+    };
+    const int i = wrap(x[m] * g.dxi, g.nx), k = wrap(z[m] * g.dzi, g.nz);
+    const int j = std::clamp(
+        static_cast<int>(std::upper_bound(yf.begin(), yf.end(), y[m]) - yf.begin()) - 1, 0,
+        g.ny - 1);
+    cell_[m] = static_cast<std::uint32_t>(i + g.nx * (j + static_cast<std::size_t>(g.ny) * k));
+  }
+  // Counting sort, stable by grain index.
+  offsets_.assign(ncell + 1, 0);
+  for (std::size_t m = 0; m < n; ++m) ++offsets_[cell_[m] + 1];
+  for (std::size_t c = 0; c < ncell; ++c) offsets_[c + 1] += offsets_[c];
+  std::vector<std::size_t> next(offsets_.begin(), offsets_.end() - 1);
+  order_.resize(n);
+  for (std::size_t m = 0; m < n; ++m) order_[next[cell_[m]]++] = static_cast<std::uint32_t>(m);
+}
+
+void deposit(const grid::Grid& g, const CellSort& s, const std::vector<real>& q, field::Field& c) {
+  if (q.size() != s.grains())
+    throw RunError("deposit: " + std::to_string(q.size()) + " values for " +
+                   std::to_string(s.grains()) + " sorted grains");
+  const auto& order = s.order();
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j) {
+      const real vi = 1 / (g.dx * g.dyf(j) * g.dz);
+      for (int i = 0; i < g.nx; ++i) {
+        const std::size_t cell = i + g.nx * (j + static_cast<std::size_t>(g.ny) * k);
+        real sum = 0;
+        for (std::size_t m = s.offset(cell); m < s.offset(cell + 1); ++m) sum += q[order[m]];
+        c(i, j, k) = sum * vi;
+      }
+    }
+}
+
+void gather(const grid::Grid& g, const CellSort& s, const field::Field& c, std::vector<real>& out) {
+  const auto& cell = s.cell();
+  const long n = static_cast<long>(cell.size());
+  out.resize(cell.size());
+  const int nx = g.nx, ny = g.ny;
+#pragma omp parallel for schedule(static)
+  for (long m = 0; m < n; ++m) {
+    const int cm = static_cast<int>(cell[m]);
+    out[m] = c(cm % nx, (cm / nx) % ny, cm / (nx * ny));
+  }
+}
+
+Smoother::Smoother(const grid::Grid& g, SmoothingParams p) : p_(p) {
+  if (!(p.bandwidth_h > 0) || !(p.bandwidth_v > 0))
+    throw InputError("averaging bandwidths must be > 0 (got horizontal " +
+                     std::to_string(p.bandwidth_h) + ", vertical " + std::to_string(p.bandwidth_v) +
+                     ")");
+  if (p.n_steps < 1)
+    throw InputError("averaging n_steps must be >= 1 (got " + std::to_string(p.n_steps) + ")");
+  // Pseudo-time T = 1 in n steps; D = b^2 / 4 gives the heat kernel exp(-r^2 / (4 D T)).
+  const real dtau = 1.0 / p.n_steps;
+  const real dh = 0.25 * p.bandwidth_h * p.bandwidth_h, dv = 0.25 * p.bandwidth_v * p.bandwidth_v;
+  solver_ = std::make_unique<fluid::SpectralSolver>(
+      g, fluid::HelmholtzCoeffs{1, -dtau * dh, -dtau * dv, -dtau * dh});
+}
+
+void Smoother::smooth(field::Field& c) {
+  for (int s = 0; s < p_.n_steps; ++s) solver_->solve(c);
+}
+
+namespace {
+// Volume-weighted y averaging on the stretched grid. Weight of cell jc's half next to face jf.
+bool is_y(field::Loc loc) { return loc == field::Loc::face_y; }
+}  // namespace
+
+real face_volume(const grid::Grid& g, field::Loc loc, int j) {
+  if (!is_y(loc)) return g.dx * g.dyf(j) * g.dz;
+  if (g.periodic_y) return g.dx * g.dyf(0) * g.dz;
+  if (j < 0 || j >= g.ny - 1) return 0;  // wall faces
+  // Interior face j: its own half cells, plus the outer halves of the wall cells.
+  real h = g.dyc(j);
+  if (j == 0) h += 0.5 * g.dyf(0);
+  if (j == g.ny - 2) h += 0.5 * g.dyf(g.ny - 1);
+  return g.dx * h * g.dz;
+}
+
+void cells_to_faces(const grid::Grid& g, const field::Field& c, field::Field& f) {
+  const int nx = g.nx, ny = g.ny, nz = g.nz;
+  const field::Loc loc = f.loc();
+  if (loc == field::Loc::cell) throw RunError("cells_to_faces: the target must be a face field");
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < nz; ++k)
+    for (int j = -1; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        if (loc == field::Loc::face_x) {
+          if (j >= 0) f(i, j, k) = 0.5 * (c(i == 0 ? nx - 1 : i - 1, j, k) + c(i, j, k));
+        } else if (loc == field::Loc::face_z) {
+          if (j >= 0) f(i, j, k) = 0.5 * (c(i, j, k == 0 ? nz - 1 : k - 1) + c(i, j, k));
+        } else if (g.periodic_y) {
+          if (j >= 0) f(i, j, k) = 0.5 * (c(i, j, k) + c(i, j + 1 == ny ? 0 : j + 1, k));
+        } else if (j < 0 || j == ny - 1) {
+          f(i, j, k) = 0;  // wall faces
+        } else {
+          // Face j between cells j and j+1: the half cells beside it, and the whole of a wall
+          // cell, over the face's control volume.
+          const real lo = (j == 0 ? 1.0 : 0.5) * g.dyf(j) * c(i, j, k);
+          const real hi = (j + 1 == ny - 1 ? 1.0 : 0.5) * g.dyf(j + 1) * c(i, j + 1, k);
+          f(i, j, k) = (lo + hi) * g.dx * g.dz / face_volume(g, loc, j);
+        }
+      }
+}
+
+void faces_to_cells(const grid::Grid& g, const field::Field& f, field::Field& c) {
+  const int nx = g.nx, ny = g.ny, nz = g.nz;
+  const field::Loc loc = f.loc();
+  if (loc == field::Loc::cell) throw RunError("faces_to_cells: the source must be a face field");
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        real v;
+        if (loc == field::Loc::face_x) {
+          v = 0.5 * (f(i, j, k) + f(i + 1 == nx ? 0 : i + 1, j, k));
+        } else if (loc == field::Loc::face_z) {
+          v = 0.5 * (f(i, j, k) + f(i, j, k + 1 == nz ? 0 : k + 1));
+        } else if (g.periodic_y) {
+          v = 0.5 * (f(i, j == 0 ? ny - 1 : j - 1, k) + f(i, j, k));
+        } else if (j == 0) {
+          v = f(i, 0, k);  // the bottom cell lies wholly with its top face
+        } else if (j == ny - 1) {
+          v = f(i, ny - 2, k);
+        } else {
+          v = 0.5 * (f(i, j - 1, k) + f(i, j, k));
+        }
+        c(i, j, k) = v;
+      }
+}
+
+void fluid_fraction(const field::Field& eps_s, real eps_max, field::Field& eps_f) {
+  const int nx = eps_s.nx(), ny = eps_s.ny(), nz = eps_s.nz();
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) eps_f(i, j, k) = 1 - std::min(eps_s(i, j, k), eps_max);
+}
+
+}  // namespace sandflow::coupling

@@ -1,0 +1,82 @@
+#pragma once
+// Grain -> grid averaging by diffusion (Sun & Xiao 2015; DESIGN.md section 2), in three linear
+// steps whose composition A carries a per-grain quantity to the staggered faces:
+//   D  deposit: each grain's value into the cell of its centre, divided by the cell volume;
+//   S  smooth: n backward-Euler steps of the diffusion equation in pseudo-time to T = 1 with
+//      direction-wise diffusivities D_dir = b_dir^2 / 4, i.e. a kernel exp(-r^2 / b^2) of
+//      bandwidth b (b_h in x and z, b_v in y); zero flux through the y walls, periodic in x, z;
+//   P  cells -> faces, conserving the integral exactly (x, z faces: the mean of the two cells;
+//      y faces: volume-weighted, the wall-adjacent half cells given to the interior face).
+// Each step conserves the volume integral to round-off, so A does. The exact adjoint
+// A^T = D^T S P^T (faces -> cells, smooth, each grain takes its cell's value) satisfies
+//   sum_faces V_face q (A g) = sum_grains g (A^T q),
+// the identity that lets the implicit-drag correction computed on the faces go back to the
+// grains with Newton's third law holding to round-off. S is self-adjoint in the volume-weighted
+// inner product (the spectral solver's operator is symmetric in it), so S^T = S.
+//
+// Determinism: the deposit sorts grain indices by cell (counting sort, stable by index) and sums
+// each cell in that order, cells in parallel; the other steps are per-point or the direct
+// spectral solver: the same bits on any thread count.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "field/field.hpp"
+#include "fluid/spectral_solver.hpp"
+#include "grid/grid.hpp"
+
+namespace sandflow::coupling {
+
+/// Grain indices grouped by the cell holding the grain centre (x, z wrapped periodically, y
+/// clamped to the first/last row). Rebuilt whenever grains have moved.
+class CellSort {
+ public:
+  void build(const grid::Grid& g, const std::vector<real>& x, const std::vector<real>& y,
+             const std::vector<real>& z);
+  /// Grains of cell c = i + nx (j + ny k): order()[offset(c)] .. order()[offset(c + 1) - 1].
+  std::size_t offset(std::size_t c) const { return offsets_[c]; }
+  const std::vector<std::uint32_t>& order() const { return order_; }
+  const std::vector<std::uint32_t>& cell() const { return cell_; }  // cell of each grain
+  std::size_t grains() const { return cell_.size(); }
+
+ private:
+  std::vector<std::uint32_t> cell_, order_;
+  std::vector<std::size_t> offsets_;
+};
+
+/// D: c(cell) = sum of q over the cell's grains / cell volume (interior of c; ghosts untouched).
+void deposit(const grid::Grid& g, const CellSort& s, const std::vector<real>& q, field::Field& c);
+/// D^T: out[grain] = c(cell of grain).
+void gather(const grid::Grid& g, const CellSort& s, const field::Field& c, std::vector<real>& out);
+
+struct SmoothingParams {
+  real bandwidth_h = 0, bandwidth_v = 0;  // b in x, z and in y [m], > 0
+  int n_steps = 8;  // backward-Euler steps: kernel shape error measured in docs/coupling.md
+};
+
+/// S: the implicit diffusion, n_steps solves of (I - dtau D_dir Laplacian) c' = c, dtau = 1/n.
+/// Keeps a reference to the grid (through its spectral solver): the grid must outlive it.
+class Smoother {
+ public:
+  Smoother(const grid::Grid& g, SmoothingParams p);  // InputError on b <= 0 or n_steps < 1
+  void smooth(field::Field& c);  // in place, interior
+  const SmoothingParams& params() const { return p_; }
+
+ private:
+  SmoothingParams p_;
+  std::unique_ptr<fluid::SpectralSolver> solver_;
+};
+
+/// P: a cell-centred density to the faces of f.loc() (face_x, face_y or face_z). Wall faces of
+/// face_y get 0. Conserves sum V c = sum V_face f (face_volume).
+void cells_to_faces(const grid::Grid& g, const field::Field& c, field::Field& f);
+/// P^T (in the volume-weighted inner products): each cell the mean of its two faces of that
+/// direction; at the walls the cell takes its interior face.
+void faces_to_cells(const grid::Grid& g, const field::Field& f, field::Field& c);
+/// The control volume of face (i, j, k) of `loc` for the integrals above (0 on y walls).
+real face_volume(const grid::Grid& g, field::Loc loc, int j);
+
+/// eps_f = 1 - min(eps_s, eps_max) on the interior (fill the ghosts before interpolating it).
+void fluid_fraction(const field::Field& eps_s, real eps_max, field::Field& eps_f);
+
+}  // namespace sandflow::coupling
