@@ -23,9 +23,9 @@
 
 namespace sandflow::coupling {
 
-enum class DragLaw { syamlal_obrien, di_felice, gidaspow };
+enum class DragLaw { syamlal_obrien, di_felice, gidaspow, beetstra };
 
-/// "syamlal_obrien", "di_felice", "gidaspow"; anything else is an InputError listing them.
+/// "syamlal_obrien", "di_felice", "gidaspow", "beetstra"; anything else is an InputError listing them.
 DragLaw drag_law_from_string(const std::string& s);
 const char* to_string(DragLaw law);
 
@@ -95,12 +95,32 @@ struct Gidaspow {
   }
 };
 
+/// Beetstra, van der Hoef & Kuipers (2007), fitted to lattice-Boltzmann flow through random
+/// arrays of spheres. Inputs eps_f, slip, d, rho_f, nu; phi = 1 - eps_f, Re = eps_f d |U_f - u_p| / nu
+/// (superficial). The normalised drag
+///   F = 10 phi / eps_f^2 + eps_f^2 (1 + 1.5 sqrt(phi))
+///     + 0.413 Re / (24 eps_f^2) (1 / eps_f + 3 phi eps_f + 8.4 Re^-0.343)
+///                               / (1 + 10^(3 phi) Re^(-(1 + 4 phi) / 2))
+/// gives the model-A drag 3 pi mu d eps_f |U_f - u_p| F, so K = 3 pi mu d F (eps_f cancels).
+/// eps_f -> 1: F = 1 + 0.413 Re / 24 (1 + 8.4 Re^-0.343) / (1 + Re^-0.5), Stokes at Re -> 0.
+struct Beetstra {
+  real operator()(real eps_f, real slip, real d, real rho_f, real nu) const {
+    const real phi = 1 - eps_f, e2 = eps_f * eps_f, re = eps_f * d * slip / nu;
+    real f = 10 * phi / e2 + e2 * (1 + 1.5 * std::sqrt(phi));
+    if (re > 0)
+      f += 0.413 * re / (24 * e2) * (1 / eps_f + 3 * phi * eps_f + 8.4 * std::pow(re, -0.343)) /
+           (1 + std::pow(10.0, 3 * phi) * std::pow(re, -0.5 * (1 + 4 * phi)));
+    return 3 * pi * rho_f * nu * d * f;
+  }
+};
+
 /// Calls f with the law's functor, so that code templated on it is dispatched once.
 template <class F>
 decltype(auto) with_drag_law(DragLaw law, F&& f) {
   switch (law) {
     case DragLaw::di_felice: return f(DiFelice{});
     case DragLaw::gidaspow: return f(Gidaspow{});
+    case DragLaw::beetstra: return f(Beetstra{});
     case DragLaw::syamlal_obrien: break;
   }
   return f(SyamlalOBrien{});

@@ -25,6 +25,10 @@ real dallavalle(real re) {
   const real s = 0.63 + 4.8 / std::sqrt(re);
   return s * s;
 }
+// Beetstra et al.'s fit at phi = 0, normalised by Stokes' 3 pi mu d.
+real beetstra_single(real re) {
+  return 1 + 0.413 * re / 24 * (1 + 8.4 * std::pow(re, -0.343)) / (1 + 1 / std::sqrt(re));
+}
 real schiller_naumann(real re) { return re < 1000 ? 24 / re * (1 + 0.15 * std::pow(re, 0.687)) : 0.44; }
 
 // Ergun (1952): pressure drop per unit length through a fixed bed at superficial velocity us.
@@ -44,7 +48,7 @@ real bed_drop(Law law, real eps, real us, real nu) {
 }  // namespace
 
 // eps_f -> 1 is the lone sphere: Dallavalle (Syamlal-O'Brien, Di Felice), Schiller-Naumann
-// (Gidaspow's Wen & Yu branch). The laws are rearranged algebraically (C_d |slip| as a square,
+// (Gidaspow's Wen & Yu branch), Beetstra's fit at phi = 0. The laws are rearranged algebraically (C_d |slip| as a square,
 // Gamma = 1 through sqrt((1 + 0.06 Re)^2)), so they agree to a few ulps: 1e-12 relative.
 TEST(DragLaw, SingleSphereLimits) {
   const real nu = 1e-6;
@@ -54,6 +58,8 @@ TEST(DragLaw, SingleSphereLimits) {
     EXPECT_NEAR(SyamlalOBrien{}(1.0, slip, d, rho_f, nu) / kd, 1, 1e-12) << re;
     EXPECT_NEAR(DiFelice{}(1.0, slip, d, rho_f, nu) / kd, 1, 1e-12) << re;
     EXPECT_NEAR(Gidaspow{}(1.0, slip, d, rho_f, nu) / ks, 1, 1e-12) << re;
+    EXPECT_NEAR(Beetstra{}(1.0, slip, d, rho_f, nu) / (3 * pi * rho_f * nu * d * beetstra_single(re)), 1,
+                1e-12) << re;
   }
   // Zero slip: the Stokes-regime limits, finite: 2.88 pi mu d (Dallavalle's 4.8^2 / 8),
   // 3 pi mu d (Schiller-Naumann).
@@ -61,21 +67,24 @@ TEST(DragLaw, SingleSphereLimits) {
   EXPECT_NEAR(SyamlalOBrien{}(1.0, 0, d, rho_f, nu) / (2.88 * pi * mu * d), 1, 1e-12);
   EXPECT_NEAR(DiFelice{}(1.0, 0, d, rho_f, nu) / (2.88 * pi * mu * d), 1, 1e-12);
   EXPECT_NEAR(Gidaspow{}(1.0, 0, d, rho_f, nu) / (3 * pi * mu * d), 1, 1e-12);
+  EXPECT_NEAR(Beetstra{}(1.0, 0, d, rho_f, nu) / (3 * pi * mu * d), 1, 1e-12);
 }
 
 // Hindrance: every law raises a grain's drag as the suspension gets denser (eps_f 0.9 -> 0.4),
 // at fixed slip; Syamlal-O'Brien by 1/Gamma^2 with Gamma -> eps_f^4.14 at low Re.
 TEST(DragLaw, DragGrowsWithSolidFraction) {
   const real nu = 1e-6, slip = 0.01;
-  real prev_so = 0, prev_df = 0, prev_gi = 0;
+  real prev_so = 0, prev_df = 0, prev_gi = 0, prev_be = 0;
   for (real eps : {0.95, 0.9, 0.7, 0.5, 0.4}) {
     const real so = SyamlalOBrien{}(eps, slip, d, rho_f, nu);
     const real df = DiFelice{}(eps, slip, d, rho_f, nu);
     const real gi = Gidaspow{}(eps, slip, d, rho_f, nu);
     EXPECT_GT(so, prev_so);
     EXPECT_GT(df, prev_df);
+    const real be = Beetstra{}(eps, slip, d, rho_f, nu);
     EXPECT_GT(gi, prev_gi);
-    prev_so = so, prev_df = df, prev_gi = gi;
+    EXPECT_GT(be, prev_be);
+    prev_so = so, prev_df = df, prev_gi = gi, prev_be = be;
   }
   // Low-Re Syamlal-O'Brien: K(eps) / K(1) -> 1 / eps^4.14 (Gamma = A at Re = 0).
   const real eps = 0.6;
@@ -85,7 +94,8 @@ TEST(DragLaw, DragGrowsWithSolidFraction) {
 
 // Zero slip in a suspension, each law's closed form (1e-12 relative): Syamlal-O'Brien
 // 2.88 pi mu d / eps_f^4.14 (Gamma = A), Di Felice 2.88 pi mu d eps_f^-3.7 (chi = 3.7 at Re = 0),
-// Wen & Yu 3 pi mu d eps_f^-3.65 (eps_f >= 0.8), Ergun 150 eps_s mu V_p / (eps_f d)^2.
+// Wen & Yu 3 pi mu d eps_f^-3.65 (eps_f >= 0.8), Ergun 150 eps_s mu V_p / (eps_f d)^2, Beetstra
+// 3 pi mu d (10 phi / eps_f^2 + eps_f^2 (1 + 1.5 sqrt(phi))).
 TEST(DragLaw, ZeroSlipSuspensionLimits) {
   const real nu = 1e-6, mu = rho_f * nu;
   for (real eps : {0.45, 0.6, 0.85, 0.95}) {
@@ -95,6 +105,9 @@ TEST(DragLaw, ZeroSlipSuspensionLimits) {
     const real gi = eps >= 0.8 ? 3 * pi * mu * d * std::pow(eps, -3.65)
                                : 150 * (1 - eps) * mu * sphere_volume(d) / (eps * eps * d * d);
     EXPECT_NEAR(Gidaspow{}(eps, 0, d, rho_f, nu) / gi, 1, 1e-12) << eps;
+    const real phi = 1 - eps;
+    const real be = 3 * pi * mu * d * (10 * phi / (eps * eps) + eps * eps * (1 + 1.5 * std::sqrt(phi)));
+    EXPECT_NEAR(Beetstra{}(eps, 0, d, rho_f, nu) / be, 1, 1e-12) << eps;
   }
 }
 
@@ -163,30 +176,35 @@ TEST(PackedBedDrag, GidaspowIsErgunBelowPoint8) {
 //                   0.5   0.9236 0.6980 0.7497
 //   Di Felice       0.4   0.9614 0.9431 0.9035
 //                   0.5   0.7942 0.8087 0.8166
+//   Beetstra        0.4   1.2087 1.1886 1.1036   (Carman-Kozeny's 180 against Ergun's 150)
+//                   0.5   1.2281 1.2042 1.1079
 TEST(PackedBedDrag, RatioToErgunOfOtherLaws) {
   const real nu = 1.5e-6;
   const real res_list[3] = {0.1, 1.0, 10.0};
   const real eps_list[2] = {0.4, 0.5};
   const real so_ref[2][3] = {{0.7483, 0.5241, 0.6781}, {0.9236, 0.6980, 0.7497}};
   const real df_ref[2][3] = {{0.9614, 0.9431, 0.9035}, {0.7942, 0.8087, 0.8166}};
+  const real be_ref[2][3] = {{1.2087, 1.1886, 1.1036}, {1.2281, 1.2042, 1.1079}};
   for (int e = 0; e < 2; ++e)
     for (int r = 0; r < 3; ++r) {
       const real eps = eps_list[e], us = res_list[r] * nu / d, ref = ergun(eps, us, nu);
       const real so = bed_drop(SyamlalOBrien{}, eps, us, nu) / ref;
       const real df = bed_drop(DiFelice{}, eps, us, nu) / ref;
-      std::printf("eps_f %.1f Re_s %5.1f: Syamlal-O'Brien / Ergun %.4f, Di Felice / Ergun %.4f\n",
-                  eps, res_list[r], so, df);
+      const real be = bed_drop(Beetstra{}, eps, us, nu) / ref;
+      std::printf("eps_f %.1f Re_s %5.1f: Syamlal-O'Brien / Ergun %.4f, Di Felice / Ergun %.4f, "
+                  "Beetstra / Ergun %.4f\n", eps, res_list[r], so, df, be);
       EXPECT_NEAR(so, so_ref[e][r], 6e-5);
       EXPECT_NEAR(df, df_ref[e][r], 6e-5);
+      EXPECT_NEAR(be, be_ref[e][r], 6e-5);
     }
 }
 
 TEST(DragLaw, NamesRoundTripAndBadNameListsAllowed) {
-  for (DragLaw law : {DragLaw::syamlal_obrien, DragLaw::di_felice, DragLaw::gidaspow})
+  for (DragLaw law : {DragLaw::syamlal_obrien, DragLaw::di_felice, DragLaw::gidaspow, DragLaw::beetstra})
     EXPECT_EQ(drag_law_from_string(to_string(law)), law);
   const std::string msg = test::input_error_of([] { drag_law_from_string("ergun"); });
   EXPECT_NE(msg.find("'ergun'"), std::string::npos);
-  for (const char* name : {"syamlal_obrien", "di_felice", "gidaspow"})
+  for (const char* name : {"syamlal_obrien", "di_felice", "gidaspow", "beetstra"})
     EXPECT_NE(msg.find(name), std::string::npos) << msg;
 }
 
@@ -197,4 +215,5 @@ TEST(DragLaw, DispatchCallsTheNamedLaw) {
   EXPECT_EQ(with_drag_law(DragLaw::syamlal_obrien, eval), eval(SyamlalOBrien{}));
   EXPECT_EQ(with_drag_law(DragLaw::di_felice, eval), eval(DiFelice{}));
   EXPECT_EQ(with_drag_law(DragLaw::gidaspow, eval), eval(Gidaspow{}));
+  EXPECT_EQ(with_drag_law(DragLaw::beetstra, eval), eval(Beetstra{}));
 }

@@ -143,7 +143,7 @@ TEST(FluidForces, KernelSumsSwitchedTerms) {
 
 // The law chosen by the switches is the one applied (K differs between laws at eps_f = 0.7).
 TEST(FluidForces, KernelUsesTheChosenLaw) {
-  for (DragLaw law : {DragLaw::syamlal_obrien, DragLaw::di_felice, DragLaw::gidaspow}) {
+  for (DragLaw law : {DragLaw::syamlal_obrien, DragLaw::di_felice, DragLaw::gidaspow, DragLaw::beetstra}) {
     Scene s;
     FluidForceSwitches sw;
     sw.law = law;
