@@ -145,6 +145,23 @@ TEST(SettlingVelocity, PaperGrainsSyamlalOBrien) {
   EXPECT_LE(w, 0.060);
 }
 
+// Every law's lone-grain settling velocity balances the submerged weight (1e-9: the bisection's
+// 1e-12 bracket) and equals the table of docs/coupling.md to its 4 digits.
+TEST(SettlingVelocity, EveryLawBalancesWeight) {
+  const real weight = (rho_s - rho_f) * sphere_volume(d) * g;
+  const DragLaw laws[4] = {DragLaw::syamlal_obrien, DragLaw::di_felice, DragLaw::gidaspow,
+                           DragLaw::beetstra};
+  const real table[4][2] = {{0.0573, 0.0682}, {0.0573, 0.0682}, {0.0619, 0.0734}, {0.0628, 0.0720}};
+  for (int l = 0; l < 4; ++l)
+    for (int n = 0; n < 2; ++n) {
+      const real nu = n == 0 ? 1.5e-6 : 1e-6;
+      const real w = settling_velocity(laws[l], 1, {d, rho_s}, {rho_f, nu}, g);
+      const real k = with_drag_law(laws[l], [&](auto law) { return law(1.0, w, d, rho_f, nu); });
+      EXPECT_NEAR(k * w / weight, 1, 1e-9) << to_string(laws[l]);
+      EXPECT_NEAR(w, table[l][n], 5e-5) << to_string(laws[l]) << " nu " << nu;
+    }
+}
+
 // A grain of 20 um settles at Stokes' velocity (rho_s - rho_f) g d^2 / (18 mu) slowed by
 // Schiller-Naumann's 1 + 0.15 Re^0.687 (Re ~ 5e-3 here): within 0.5 % of Stokes, and exactly
 // (1e-9) on the balance with the Re correction evaluated at the answer.
