@@ -6,9 +6,10 @@
 // x and z wrap periodically (indices taken modulo nx, nz: x and z ghosts are not read). In y a
 // point between a wall and the first centre uses the ghost value at the mirrored centre yc(-1)
 // or yc(ny): with the mirrored ghosts of fluid/boundary.hpp that puts the wall value on the wall
-// (zero tangential velocity at no-slip). y-face fields need no ghost: their end values sit on the
-// walls. A point outside [0, ly] is extrapolated from the wall-adjacent interval. Trilinear is
-// exact for fields linear in x, y, z, on the stretched y grid too.
+// (zero tangential velocity at no-slip). y-face fields have their end values on the walls: the
+// bottom one in slot j = -1, which fill_velocity_halo sets. In all-periodic boxes the y ghosts
+// are the periodic images. A point outside [0, ly] is extrapolated from the wall-adjacent
+// interval. Trilinear is exact for fields linear in x, y, z, on the stretched y grid too.
 //
 // Before interpolating, the pressure gradient is built on the faces and the vorticity at the
 // cell centres (pressure_gradient, vorticity), so that each grain reads them like any field.
@@ -21,7 +22,8 @@
 
 namespace sandflow::coupling {
 
-/// f at the point (x, y, z), from f's sample points (f.loc()); f's y ghosts filled.
+/// f at the point (x, y, z), from f's sample points (f.loc()); f's y ghosts filled. Builds the
+/// y-face table per call: for many points use interpolate_to_points.
 real interpolate(const grid::Grid& g, const field::Field& f, real x, real y, real z);
 
 /// out[n] = f at (x[n], y[n], z[n]) for every point (out resized); OpenMP over points.
