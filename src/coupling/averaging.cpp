@@ -152,6 +152,25 @@ void faces_to_cells(const grid::Grid& g, const field::Field& f, field::Field& c)
       }
 }
 
+void grains_to_cells(const grid::Grid& g, const CellSort& s, Smoother& sm,
+                     const std::vector<real>& q, field::Field& c) {
+  deposit(g, s, q, c);
+  sm.smooth(c);
+}
+
+void grains_to_faces(const grid::Grid& g, const CellSort& s, Smoother& sm,
+                     const std::vector<real>& q, field::Field& scratch, field::Field& f) {
+  grains_to_cells(g, s, sm, q, scratch);
+  cells_to_faces(g, scratch, f);
+}
+
+void faces_to_grains(const grid::Grid& g, const CellSort& s, Smoother& sm, const field::Field& f,
+                     field::Field& scratch, std::vector<real>& out) {
+  faces_to_cells(g, f, scratch);
+  sm.smooth(scratch);
+  gather(g, s, scratch, out);
+}
+
 void fluid_fraction(const field::Field& eps_s, real eps_max, field::Field& eps_f) {
   const int nx = eps_s.nx(), ny = eps_s.ny(), nz = eps_s.nz();
 #pragma omp parallel for schedule(static)

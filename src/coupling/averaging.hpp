@@ -76,6 +76,17 @@ void faces_to_cells(const grid::Grid& g, const field::Field& f, field::Field& c)
 /// The control volume of face (i, j, k) of `loc` for the integrals above (0 on y walls).
 real face_volume(const grid::Grid& g, field::Loc loc, int j);
 
+/// The whole chains, on a cell-field scratch of the grid:
+/// D then S (eps_s, U_s on the cells): c = smoothed deposit of q.
+void grains_to_cells(const grid::Grid& g, const CellSort& s, Smoother& sm,
+                     const std::vector<real>& q, field::Field& c);
+/// A = P S D: q to the faces of f.loc().
+void grains_to_faces(const grid::Grid& g, const CellSort& s, Smoother& sm,
+                     const std::vector<real>& q, field::Field& scratch, field::Field& f);
+/// A^T = D^T S P^T: a face field back to the grains.
+void faces_to_grains(const grid::Grid& g, const CellSort& s, Smoother& sm, const field::Field& f,
+                     field::Field& scratch, std::vector<real>& out);
+
 /// eps_f = 1 - min(eps_s, eps_max) on the interior (fill the ghosts before interpolating it).
 void fluid_fraction(const field::Field& eps_s, real eps_max, field::Field& eps_f);
 

@@ -225,22 +225,17 @@ TEST(Averaging, KernelMatchesGaussian) {
 
 namespace {
 
-// A g for one face direction: deposit, smooth, cells -> faces.
+// A g and A^T q through the library's chains.
 void forward(const grid::Grid& g, const CellSort& s, Smoother& sm, const std::vector<real>& q,
              Field& f) {
-  Field c(g.nx, g.ny, g.nz, Loc::cell);
-  deposit(g, s, q, c);
-  sm.smooth(c);
-  cells_to_faces(g, c, f);
+  Field scratch(g.nx, g.ny, g.nz, Loc::cell);
+  grains_to_faces(g, s, sm, q, scratch, f);
 }
 
-// A^T q: faces -> cells, smooth, gather.
 void adjoint(const grid::Grid& g, const CellSort& s, Smoother& sm, const Field& f,
              std::vector<real>& out) {
-  Field c(g.nx, g.ny, g.nz, Loc::cell);
-  faces_to_cells(g, f, c);
-  sm.smooth(c);
-  gather(g, s, c, out);
+  Field scratch(g.nx, g.ny, g.nz, Loc::cell);
+  faces_to_grains(g, s, sm, f, scratch, out);
 }
 
 }  // namespace
