@@ -77,11 +77,25 @@ void interpolate_to_points(const grid::Grid& g, const field::Field& f, const std
 void interpolate_to_grains(const grid::Grid& g, const FluidFields& f, const dem::Particles& p,
                            FluidAtGrains& at) {
   at.resize(p.size());
+  const std::vector<real> yf = g.y_faces();
   const std::pair<const field::Field*, std::vector<real>*> pairs[] = {
       {&f.u, &at.ux},    {&f.v, &at.uy},    {&f.w, &at.uz},    {&f.eps_f, &at.eps},
       {&f.gpx, &at.gpx}, {&f.gpy, &at.gpy}, {&f.gpz, &at.gpz}, {&f.ox, &at.ox},
       {&f.oy, &at.oy},   {&f.oz, &at.oz}};
-  for (const auto& [field, values] : pairs) interpolate_to_points(g, *field, p.x, p.y, p.z, *values);
+  const long n = static_cast<long>(p.size());
+#pragma omp parallel for schedule(static)
+  for (long m = 0; m < n; ++m) {
+    // The two brackets of each direction (centres, faces), found once for all ten fields.
+    const Bracket xc = periodic(p.x[m], g.dx, 0.5, g.nx), xf = periodic(p.x[m], g.dx, 0.0, g.nx);
+    const Bracket zc = periodic(p.z[m], g.dz, 0.5, g.nz), zf = periodic(p.z[m], g.dz, 0.0, g.nz);
+    const Bracket yc = centres_y(g, yf, p.y[m]), yfc = faces_y(g, yf, p.y[m]);
+    for (const auto& [field, values] : pairs) {
+      const field::Loc loc = field->loc();
+      (*values)[m] = trilinear(*field, loc == field::Loc::face_x ? xf : xc,
+                               loc == field::Loc::face_y ? yfc : yc,
+                               loc == field::Loc::face_z ? zf : zc);
+    }
+  }
 }
 
 void pressure_gradient(const grid::Grid& g, const field::Field& p, Vec3 mean, field::Field& gpx,
