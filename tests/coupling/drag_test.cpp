@@ -162,6 +162,25 @@ TEST(SettlingVelocity, EveryLawBalancesWeight) {
     }
 }
 
+// Syamlal-O'Brien's design: in a suspension the balance K w = (rho_s - rho_f) V_p g is
+// Dallavalle's lone-grain balance at w / Gamma (C_d's sqrt(Gamma / Re) is Dallavalle at
+// Re / Gamma), so the settling slip is w = Gamma(eps_f, Re(w)) w_t (Garside & Al-Dibouni's
+// velocity ratio): 1e-9, the bisection's tolerance. Printed: the grains' velocity in a box of zero
+// net volume flux, u_p = eps_f w, and its Richardson-Zaki exponent ln(u_p / w_t) / ln(eps_f).
+TEST(SettlingVelocity, SyamlalOBrienSuspensionIsGammaTimesLoneGrain) {
+  const real nu = 1.5e-6;
+  const real wt = settling_velocity(DragLaw::syamlal_obrien, 1, {d, rho_s}, {rho_f, nu}, g);
+  for (real eps : {0.95, 0.9, 0.8, 0.7, 0.6, 0.5}) {
+    const real w = settling_velocity(DragLaw::syamlal_obrien, eps, {d, rho_s}, {rho_f, nu}, g);
+    const real re = d * w / nu, a = std::pow(eps, 4.14);
+    const real b = eps <= 0.85 ? 0.8 * std::pow(eps, 1.28) : std::pow(eps, 2.65);
+    const real gam = 0.5 * (a - 0.06 * re + std::sqrt(0.0036 * re * re + 0.12 * re * (2 * b - a) + a * a));
+    EXPECT_NEAR(w / (gam * wt), 1, 1e-9) << eps;
+    std::printf("eps_f %.2f: slip %.5f m/s, u_p = eps_f w = %.5f m/s, Richardson-Zaki n = %.3f\n", eps,
+                w, eps * w, std::log(eps * w / wt) / std::log(eps));
+  }
+}
+
 // A grain of 20 um settles at Stokes' velocity (rho_s - rho_f) g d^2 / (18 mu) slowed by
 // Schiller-Naumann's 1 + 0.15 Re^0.687 (Re ~ 5e-3 here): within 0.5 % of Stokes, and exactly
 // (1e-9) on the balance with the Re correction evaluated at the answer.
