@@ -84,13 +84,8 @@ void Smoother::smooth(field::Field& c) {
   for (int s = 0; s < p_.n_steps; ++s) solver_->solve(c);
 }
 
-namespace {
-// Volume-weighted y averaging on the stretched grid. Weight of cell jc's half next to face jf.
-bool is_y(field::Loc loc) { return loc == field::Loc::face_y; }
-}  // namespace
-
 real face_volume(const grid::Grid& g, field::Loc loc, int j) {
-  if (!is_y(loc)) return g.dx * g.dyf(j) * g.dz;
+  if (loc != field::Loc::face_y) return g.dx * g.dyf(j) * g.dz;
   if (g.periodic_y) return g.dx * g.dyf(0) * g.dz;
   if (j < 0 || j >= g.ny - 1) return 0;  // wall faces
   // Interior face j: its own half cells, plus the outer halves of the wall cells.
