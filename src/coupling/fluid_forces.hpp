@@ -3,10 +3,13 @@
 // f_buoy, T_fp a rotational drag. Each force is a small inline function; fluid_forces() is the
 // one flat kernel over all grains that sums them, the drag law dispatched once outside its loop.
 //
-// Which pressure: grad p is whatever pressure gradient the caller interpolates (in sandflow's
-// model B the dynamic pressure plus the imposed mean driving gradient; the hydrostatic part
-// rho_f g y is not in the fluid's p and reaches the grain as the buoyancy term instead). Passing
-// a p that contains the hydrostatic part and switching buoyancy on as well counts it twice.
+// Which pressure: grad p is whatever pressure gradient the caller interpolates. The hydrostatic
+// part rho_f g y is not in sandflow's fluid pressure and reaches the grain as the buoyancy term
+// (a p containing it, with buoyancy on as well, counts it twice). The model-B drag K = K_A / eps_f
+// (drag.hpp) already carries the share of the pressure gradient that the drag itself sustains in
+// a uniform suspension or bed, so the stepper decides which part of grad p the grains feel
+// besides (the paper: the resolved fluctuations and, per DESIGN.md, the imposed mean driving
+// gradient); docs/coupling.md spells out the choice's effect on settling.
 #include <cmath>
 #include <vector>
 
