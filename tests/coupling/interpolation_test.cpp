@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 
+#include "../convergence.hpp"
 #include "dem/particles.hpp"
 #include "fluid/boundary.hpp"
 
@@ -232,4 +233,26 @@ TEST(Interpolation, ToGrainsFillsEachComponent) {
     ASSERT_EQ(out[n]->size(), 2u);
     for (real v : *out[n]) EXPECT_NEAR(v, n + 1.0, 1e-14) << n;
   }
+}
+
+// A smooth periodic field on the stretched grid: the interpolation error at fixed points falls
+// as h^2 (observed order 1.8-2.2 over two halvings; trilinear interpolation is second order).
+TEST(Interpolation, SecondOrderForSmoothFields) {
+  const auto f = [](Vec3 r) {
+    return std::sin(2 * pi * r.x) * std::cos(3 * r.y) + std::cos(2 * pi * r.z / 0.7);
+  };
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<real> X(0, 1), Y(0, 0.5), Z(0, 0.7);
+  std::vector<Vec3> pts(300);
+  for (Vec3& p : pts) p = {X(rng), Y(rng), Z(rng)};
+  std::vector<real> errs;
+  for (int n : {8, 16, 32}) {
+    grid::Grid g(n, n, n, 1.0, 0.5, 0.7, grid::Stretch::tanh_bottom, 2.0);
+    Field c(g.nx, g.ny, g.nz, Loc::face_x);
+    fill_with(g, c, f);
+    real err = 0;
+    for (const Vec3& p : pts) err = std::max(err, std::abs(coupling::interpolate(g, c, p.x, p.y, p.z) - f(p)));
+    errs.push_back(err);
+  }
+  test::expect_order(errs, 1.8, 2.2);
 }
