@@ -164,6 +164,29 @@ TEST(Averaging, KernelVarianceIsTwoDT) {
     }
 }
 
+// With walls and a stretched y grid the horizontal variance is still 2 D_h T exactly: summed
+// over y (volume-weighted) the zero-flux wall-normal diffusion drops out of the x marginal. A
+// grain in the wall cell, a line of 512 cells in x, b_h = 8 h, b_v = 3 h: 1e-12.
+TEST(Averaging, HorizontalVarianceUnaffectedByWalls) {
+  const int nl = 512;
+  const real h = 1.0 / 64;
+  grid::Grid g(nl, 8, 2, nl * h, 0.1, 2 * h, grid::Stretch::tanh_bottom, 2.0);
+  Smoother sm(g, {8 * h, 3 * h, 5});
+  Field c(g.nx, g.ny, g.nz, Loc::cell);
+  const int c0 = nl / 2;
+  c(c0, 0, 1) = 1;
+  sm.smooth(c);
+  real m0 = 0, m2 = 0;
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const real v = c(i, j, k) * g.dyf(j), r = (i - c0) * h;
+        m0 += v;
+        m2 += v * r * r;
+      }
+  EXPECT_NEAR(m2 / m0 / (0.5 * 64 * h * h), 1, 1e-12);
+}
+
 namespace {
 
 struct ShapeError {
