@@ -4,16 +4,24 @@
 
 namespace sandflow::cases {
 
-ChannelSpec read_channel_spec(Config& cfg) {
+ChannelSpec read_channel_spec(Config& cfg, const Box* domain) {
   ChannelSpec c;
   {
     Section s = cfg.section("grid");
     c.grid.nx = static_cast<int>(s.require_integer("nx", between(1, 1 << 14)));
     c.grid.ny = static_cast<int>(s.require_integer("ny", between(2, 1 << 14)));
     c.grid.nz = static_cast<int>(s.require_integer("nz", between(1, 1 << 14)));
-    c.grid.lx = s.require_real("lx", positive());
-    c.grid.ly = s.require_real("ly", positive());
-    c.grid.lz = s.require_real("lz", positive());
+    if (domain) {  // one description of the box: the lengths are those of [domain]
+      for (const char* key : {"lx", "ly", "lz"})
+        if (s.has(key)) s.fail(key, "the grid's lengths come from [domain] lo and hi in this case");
+      c.grid.lx = domain->length(0);
+      c.grid.ly = domain->length(1);
+      c.grid.lz = domain->length(2);
+    } else {
+      c.grid.lx = s.require_real("lx", positive());
+      c.grid.ly = s.require_real("ly", positive());
+      c.grid.lz = s.require_real("lz", positive());
+    }
     c.grid.law = grid::stretch_from_string(
         s.choice("stretching", "tanh_bottom", {"uniform", "tanh_bottom", "tanh_both"}));
     c.grid.beta = s.real("beta", 2.0, {0.0, 10.0, true, false});

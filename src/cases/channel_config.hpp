@@ -4,6 +4,7 @@
 #include <string>
 
 #include "config/config.hpp"
+#include "core/box.hpp"
 #include "fluid/flow_solver.hpp"
 #include "grid/grid.hpp"
 
@@ -48,7 +49,8 @@ struct ChannelSpec {
   StatisticsSpec statistics;
 };
 
-/// Reads and validates the four sections; every error is an InputError naming the key.
-ChannelSpec read_channel_spec(Config& cfg);
+/// Reads and validates the four sections; every error is an InputError naming the key. With a
+/// `domain` (coupled cases) the grid's lengths are the box's, and [grid] must not give them.
+ChannelSpec read_channel_spec(Config& cfg, const Box* domain = nullptr);
 
 }  // namespace sandflow::cases

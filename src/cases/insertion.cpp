@@ -14,7 +14,6 @@ namespace sandflow::cases {
 
 InsertParams read_insert(Section s, const Box& domain, const Box& default_region) {
   InsertParams p;
-  p.count = s.require_integer("count", between(1, 1e9));
   const Box& r = default_region;
   const auto lo = s.vec3("region_lo", {r.lo.x, r.lo.y, r.lo.z});
   const auto hi = s.vec3("region_hi", {r.hi.x, r.hi.y, r.hi.z});
@@ -37,6 +36,23 @@ InsertParams read_insert(Section s, const Box& domain, const Box& default_region
       s.fail("diameter_range", "must be [d_min, d_max] with d_max > d_min > 0 (metres)");
     p.d_min = range[0];
     p.d_max = range[1];
+  }
+  // The count, or the settled bed it makes: thickness x packing over the domain's x-z area, so
+  // that a domain stretched with --set keeps its bed and the grain count follows.
+  const bool by_count = s.has("count"), by_bed = s.has("thickness");
+  if (by_count == by_bed)
+    s.fail(by_count ? "thickness" : "count",
+           "give exactly one of count and thickness (the settled mobile bed [m], with packing)");
+  if (by_count) {
+    p.count = s.require_integer("count", between(1, 1e9));
+  } else {
+    const real h = s.require_real("thickness", positive());
+    const real phi = s.real("packing", 0.6, {0.0, 0.74, true, true});
+    const real dm = 0.5 * (p.d_min + p.d_max);
+    const real n = phi * h * domain.length(0) * domain.length(2) / (pi / 6 * dm * dm * dm);
+    if (!(n >= 1 && n < 1e9))
+      s.fail("thickness", fmt::format("gives {:.3g} grains (1 .. 1e9 allowed)", n));
+    p.count = std::lround(n);
   }
   p.seed = static_cast<std::uint64_t>(s.integer("seed", 2, non_negative()));
   p.min_gap = s.real("min_gap", p.min_gap, between(0.0, 2.0));

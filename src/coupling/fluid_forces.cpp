@@ -19,14 +19,11 @@ void fluid_forces_kernel(Law law, const FluidForceSwitches& sw, FluidProps fluid
   const real rho_f = fluid.rho_f, nu = fluid.nu, mu = rho_f * nu;
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
-    if (p.is_fixed(i)) {
-      p.fex[i] = p.fey[i] = p.fez[i] = p.tex[i] = p.tey[i] = p.tez[i] = kd[i] = 0;
-      continue;
-    }
     const real d = 2 * p.radius[i], vp = sphere_volume(d);
     const Vec3 slip{at.ux[i] - p.vx[i], at.uy[i] - p.vy[i], at.uz[i] - p.vz[i]};
     const Vec3 omega{at.ox[i], at.oy[i], at.oz[i]};
-    const real k = sw.drag ? law(at.eps[i], norm(slip), d, rho_f, nu) : 0.0;
+    const real kb = sw.drag ? law(at.eps[i], norm(slip), d, rho_f, nu) : 0.0;
+    const real k = sw.model_a ? at.eps[i] * kb : kb;
     Vec3 f = slip * k;                                                       // eqs. 3-7
     if (sw.lift) f += saffman_lift(sw.c_lift, rho_f, mu, d, slip, omega);   // eq. 8
     if (sw.pressure_gradient) f += pressure_gradient_force(vp, {at.gpx[i], at.gpy[i], at.gpz[i]});

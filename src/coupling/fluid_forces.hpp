@@ -43,9 +43,13 @@ inline Vec3 rotational_drag_torque(real mu, real d, Vec3 omega_f, Vec3 omega_p) 
   return (omega_f * 0.5 - omega_p) * (pi * mu * d * d * d);
 }
 
-/// Which forces act, the drag law, the lift coefficient.
+/// Which forces act, the drag law, the lift coefficient, and the drag's form. `model_a`: the
+/// drag is the law's model-A force eps_f K (= V_p beta / eps_s), to be used with the
+/// pressure-gradient force of the whole resolved pressure and its reaction on the fluid (the
+/// coupled stepper's formulation, docs/coupling.md); false: the model-B coefficient K itself.
 struct FluidForceSwitches {
   bool drag = true, lift = true, pressure_gradient = true, buoyancy = true, torque = true;
+  bool model_a = false;
   DragLaw law = DragLaw::syamlal_obrien;
   real c_lift = 1.6;  // paper eq. 8
 };
@@ -59,7 +63,8 @@ struct FluidAtGrains {
 };
 
 /// Writes the hydrodynamic force into p.fex/fey/fez, the torque into p.tex/tey/tez and the drag
-/// coefficient K [kg/s] of each grain into k (resized); fixed grains get zero force, torque and K.
+/// coefficient K [kg/s] of each grain into k (resized). Fixed grains get theirs too: they never
+/// move (the DEM ignores their forces), but the fluid feels the fixed bed through the reaction.
 /// fluid.size() must equal p.size() (RunError otherwise). OpenMP over grains, each grain
 /// independent: the same bits on any thread count.
 void fluid_forces(const FluidForceSwitches& sw, FluidProps fluid, Vec3 gravity,

@@ -114,11 +114,6 @@ TEST(FluidForces, KernelSumsSwitchedTerms) {
     fluid_forces(sw, {rho_f, nu}, gravity, s.at, s.p, k);
     ASSERT_EQ(k.size(), 4u);
     for (std::size_t i = 0; i < 4; ++i) {
-      if (s.p.is_fixed(i)) {
-        for (real v : {s.p.fex[i], s.p.fey[i], s.p.fez[i], s.p.tex[i], s.p.tey[i], s.p.tez[i], k[i]})
-          EXPECT_EQ(v, 0);
-        continue;
-      }
       const real di = 2 * s.p.radius[i], vi = pi / 6 * di * di * di;
       const Vec3 sl = slip_of(s, i), om = omega_of(s, i);
       const real ki = sw.drag ? Gidaspow{}(s.at.eps[i], norm(sl), di, rho_f, nu) : 0;
@@ -155,6 +150,23 @@ TEST(FluidForces, KernelUsesTheChosenLaw) {
     EXPECT_EQ(k[1], expect) << to_string(law);
   }
   EXPECT_NE(SyamlalOBrien{}(0.7, 0.1, d, rho_f, nu), Gidaspow{}(0.7, 0.1, d, rho_f, nu));
+}
+
+// The model-A form: K is eps_f times the law's model-B coefficient, grain by grain (eps_f
+// differs per grain in the scene), and the drag force follows it.
+TEST(FluidForces, ModelAScalesTheDragByEpsF) {
+  Scene a, b;
+  FluidForceSwitches sw;
+  sw.lift = sw.pressure_gradient = sw.buoyancy = sw.torque = false;
+  std::vector<real> kb, ka;
+  fluid_forces(sw, {rho_f, nu}, {0, -9.81, 0}, a.at, a.p, kb);
+  sw.model_a = true;
+  fluid_forces(sw, {rho_f, nu}, {0, -9.81, 0}, b.at, b.p, ka);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(ka[i], b.at.eps[i] * kb[i]) << i;
+    EXPECT_NEAR(b.p.fex[i], b.at.eps[i] * a.p.fex[i], 1e-15 * std::abs(a.p.fex[i]) + 1e-300) << i;
+  }
+  EXPECT_LT(ka[1], kb[1]);  // eps_f = 0.7 at grain 1
 }
 
 // Each grain is computed alone: 1 and 2 threads give the same bits, on 1001 grains.

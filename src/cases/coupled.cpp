@@ -1,0 +1,293 @@
+#include "cases/coupled.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "cases/initial_condition.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "coupling/settling.hpp"
+#include "io/field_snapshot.hpp"
+#include "io/particle_snapshot.hpp"
+
+namespace sandflow::cases {
+
+CoupledSimulation::CoupledSimulation(Config& cfg) : cfg_(&cfg) {
+  const dem::DemSetup dem = dem::read_dem_setup(cfg);
+  sys_.configure(dem);
+  plan_ = prepare_bed(sys_, cfg, false);
+  bed_.settle = read_settle(cfg.section("bed").sub("settle"));
+  spec_ = read_coupled_spec(cfg, dem, plan_.mobile_diameter);
+  grid_ = std::make_unique<grid::Grid>(spec_.fluid.grid.make());
+  if (plan_.from.empty()) phases_.push_back(Phase::settle);
+  if (spec_.coupling.frozen_duration > 0) phases_.push_back(Phase::frozen);
+  phases_.push_back(Phase::release);
+  // dt_p against the contact time, as the granular case checks it.
+  Section d = cfg.section("dem");
+  if (!dem.params.allow_large_dt && plan_.min_diameter > 0) {
+    const dem::Material& m = dem.material;
+    const real dmin = plan_.min_diameter;
+    const real tc = dem::contact_time(m, m.density * pi / 12 * dmin * dmin * dmin);
+    if (dem.params.dt > tc / 50)
+      d.fail("dt", fmt::format("exceeds t_c / 50 = {:.4g} s (contact time t_c = {:.4g} s); lower "
+                               "dt or set [dem] allow_large_dt = true", tc / 50, tc));
+  }
+}
+
+void CoupledSimulation::build() {
+  if (flow_) return;
+  fluid::FlowParams f = spec_.fluid.flow;
+  flow_ = std::make_unique<fluid::FlowSolver>(*grid_, f);
+  step_ = std::make_unique<CoupledStep>(*grid_, *flow_, sys_, spec_.coupling, spec_.fluid.rho);
+}
+
+void CoupledSimulation::check_grains_in_domain() const {
+  const dem::Particles& p = sys_.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!(p.y[i] >= 0 && p.y[i] <= grid_->ly))
+      throw InputError(fmt::format(
+          "grain {} at y = {:.6g} m lies outside the fluid domain [0, {:.6g}] m (check [domain] "
+          "and the bed{})", p.id[i], p.y[i], grid_->ly,
+          plan_.from.empty() ? "" : ": [bed.initial] from " + plan_.from.string()));
+}
+
+void CoupledSimulation::prepare() {
+  build();
+  bed_ = build_bed(sys_, *cfg_);
+  check_grains_in_domain();
+  time_ = sys_.time();
+  log::info("[coupled] {} fixed and {} mobile grains, {} x {} x {} cells, {} DEM steps per "
+            "fluid step", bed_.report.fixed, bed_.report.mobile, grid_->nx, grid_->ny, grid_->nz,
+            spec_.coupling.substeps);
+}
+
+std::vector<StageSpec> CoupledSimulation::stages() const {
+  std::vector<StageSpec> s;
+  for (Phase p : phases_) {
+    if (p == Phase::settle) s.push_back({"settle", bed_.settle.t_max});
+    if (p == Phase::frozen) s.push_back({"frozen_flow", spec_.coupling.frozen_duration});
+    if (p == Phase::release) s.push_back({"release", 0});
+  }
+  return s;
+}
+
+void CoupledSimulation::begin_stage(int k) {
+  stage_ = k;
+  stage_t0_ = time_;
+  const Phase ph = phase();
+  if (ph == Phase::settle) {
+    monitor_ = SettleMonitor(sys_, bed_.settle);
+    log::info("[bed.settle] settling {} grains without fluid until KE per grain < {:.3g} J or "
+              "{:.3g} s", monitor_.mobile(), monitor_.threshold(), bed_.settle.t_max);
+    return;
+  }
+  // The fluid starts once the bed stands: the gate goes, the water flows in.
+  const bool first_wet = k == 0 || phases_[k - 1] == Phase::settle;
+  if (!first_wet) {
+    log::info("[coupled] grains released at t = {:.6g} s; skin-friction u*' = {:.4g} m/s over "
+              "the frozen bed", time_, skin_friction_velocity());
+    return;
+  }
+  release_bed(sys_, bed_);
+  check_grains_in_domain();
+  dem::Particles& p = sys_.particles();
+  if (ph == Phase::frozen)  // frozen: the grains rest where they settled
+    for (auto* a : {&p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz}) std::fill(a->begin(), a->end(), 0.0);
+  step_->grains_to_grid();
+  set_initial_condition(*flow_, spec_.fluid.initial);
+}
+
+bool CoupledSimulation::stage_done(int k) const {
+  return phases_[k] == Phase::settle && monitor_.settled();
+}
+
+double CoupledSimulation::dt() const {
+  return phase() == Phase::settle ? sys_.dt() : spec_.fluid.flow.dt;
+}
+
+void CoupledSimulation::advance() {
+  const Phase ph = phase();
+  if (ph == Phase::settle) {
+    sys_.step();
+    time_ = sys_.time();
+    monitor_.after_step(sys_, "bed.settle");
+  } else {
+    step_->step(ph == Phase::release);
+    time_ += spec_.fluid.flow.dt;
+    sys_.set_time(time_);
+    if (ph == Phase::frozen && time_ - stage_t0_ > 0.5 * spec_.coupling.frozen_duration) {
+      drive_sum_ += flow_->driving() * spec_.fluid.flow.dt;
+      drive_time_ += spec_.fluid.flow.dt;
+    }
+  }
+  ++steps_;
+}
+
+real CoupledSimulation::shear_velocity() const {
+  return std::sqrt(std::abs(flow_->driving()) * grid_->ly);
+}
+
+real CoupledSimulation::skin_friction_velocity() const {
+  return drive_time_ > 0 ? std::sqrt(std::abs(drive_sum_ / drive_time_) * grid_->ly) : 0.0;
+}
+
+std::vector<std::pair<std::string, double>> CoupledSimulation::diagnostics() {
+  const auto d = sys_.diagnostics();
+  const dem::Particles& p = sys_.particles();
+  // Total particle flux per unit width, q = sum V_p u_p / (lx lz) [m^2/s] (mobile grains).
+  real q = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!p.is_fixed(i)) q += 4.0 / 3.0 * pi * p.radius[i] * p.radius[i] * p.radius[i] * p.vx[i];
+  q /= grid_->lx * grid_->lz;
+  const bool wet = phase() != Phase::settle && steps_ > 0;
+  real eps_max = 0;
+  if (wet) {
+    const auto& e = step_->eps_s();
+    for (int k = 0; k < grid_->nz; ++k)
+      for (int j = 0; j < grid_->ny; ++j)
+        for (int i = 0; i < grid_->nx; ++i) eps_max = std::max(eps_max, e(i, j, k));
+  }
+  const Vec3 fg = step_->force_on_grains(), ff = step_->force_on_fluid();
+  const real scale = std::max({std::abs(fg.x), std::abs(fg.y), std::abs(ff.x), std::abs(ff.y), 1e-300});
+  const real h_b = spec_.coupling.flow_depth > 0 ? spec_.coupling.flow_depth : grid_->ly;
+  return {{"dt", dt()},
+          {"u_bulk", flow_->bulk_velocity() * grid_->ly / h_b},
+          {"dpdx", -spec_.fluid.rho * flow_->driving()},
+          {"u_star", shear_velocity()},
+          {"max_div", wet ? flow_->max_divergence() : 0.0},
+          {"pcg_iterations", static_cast<double>(flow_->last_pcg().iterations)},
+          {"eps_s_max", eps_max},
+          {"particle_flux", q},
+          {"kinetic_energy", d.kinetic_translational + d.kinetic_rotational},
+          {"max_speed", d.max_speed},
+          {"contacts", static_cast<double>(d.contacts)},
+          {"fluid_force_x", fg.x},
+          {"fluid_force_y", fg.y},
+          {"newton_residual", std::max(std::abs(fg.x + ff.x), std::abs(fg.y + ff.y)) / scale}};
+}
+
+void CoupledSimulation::write_snapshot(const std::filesystem::path& dir, int index) {
+  io::write_particle_snapshot(dir, index, time_, sys_.particles());
+  const fluid::FlowSolver& s = *flow_;
+  const grid::Grid& g = *grid_;
+  const int nx = g.nx, ny = g.ny, nz = g.nz;
+  const std::size_t n = static_cast<std::size_t>(nx) * ny * nz;
+  std::vector<real> vel(3 * n), pres(n), eps(n), nut(n);
+  const auto& es = step_->eps_s();
+#pragma omp parallel for schedule(static)
+  for (int kk = 0; kk < nz; ++kk)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t q = (static_cast<std::size_t>(kk) * ny + j) * nx + i;
+        vel[3 * q] = 0.5 * (s.u(i, j, kk) + s.u(i - 1, j, kk));
+        vel[3 * q + 1] = 0.5 * (s.v(i, j, kk) + s.v(i, j - 1, kk));
+        vel[3 * q + 2] = 0.5 * (s.w(i, j, kk) + s.w(i, j, kk - 1));
+        pres[q] = spec_.fluid.rho * s.p(i, j, kk);
+        eps[q] = es(i, j, kk);
+        nut[q] = s.nut(i, j, kk);
+      }
+  io::write_field_snapshot(dir, "fluid", index, time_, g.x_faces(), g.y_faces(), g.z_faces(), nx,
+                           ny, nz,
+                           {{"velocity", 3, vel.data(), "m/s"},
+                            {"pressure", 1, pres.data(), "Pa"},
+                            {"eps_s", 1, eps.data(), ""},
+                            {"nu_t", 1, nut.data(), "m^2/s"}});
+}
+
+void CoupledSimulation::save(io::CheckpointWriter& w) const {
+  w.put("coupled/stage", stage_);
+  w.put("coupled/time", time_);
+  w.put("coupled/stage_t0", stage_t0_);
+  w.put("coupled/steps", steps_);
+  w.put("coupled/drive_sum", drive_sum_);
+  w.put("coupled/drive_time", drive_time_);
+  monitor_.save(w, "coupled/settle/");
+  bed_.save(w, "coupled/bed/");
+  sys_.save(w);
+  flow_->save(w, "fluid.");
+}
+
+void CoupledSimulation::load(const io::CheckpointReader& r) {
+  build();
+  stage_ = r.get<int>("coupled/stage");
+  time_ = r.get<double>("coupled/time");
+  stage_t0_ = r.get<double>("coupled/stage_t0");
+  steps_ = r.get<long>("coupled/steps");
+  drive_sum_ = r.get<double>("coupled/drive_sum");
+  drive_time_ = r.get<double>("coupled/drive_time");
+  monitor_.load(r, "coupled/settle/");
+  bed_.load(r, "coupled/bed/");
+  bed_.full = sys_.domain();
+  if (bed_.gated) sys_.set_domain(bed_.settle_domain);
+  sys_.load(r);
+  flow_->load(r, "fluid.");
+  if (phase() != Phase::settle) step_->grains_to_grid();
+}
+
+std::string CoupledSimulation::status() {
+  const auto d = sys_.diagnostics();
+  if (phase() == Phase::settle)
+    return fmt::format("KE/grain {:.3g} J (target {:.3g}), {} contacts", monitor_.ke_per_grain(),
+                       monitor_.threshold(), d.contacts);
+  return fmt::format("U_b {:.4g} m/s, u* {:.3g} m/s, max |u_p| {:.3g} m/s",
+                     flow_->bulk_velocity() * grid_->ly /
+                         (spec_.coupling.flow_depth > 0 ? spec_.coupling.flow_depth : grid_->ly),
+                     shear_velocity(), d.max_speed);
+}
+
+std::vector<std::pair<std::string, std::string>> CoupledSimulation::derived() const {
+  const dem::Material& m = spec_.dem.material;
+  const real dp = plan_.mobile_diameter, rho_f = spec_.fluid.rho, nu = spec_.fluid.flow.nu;
+  const real g = norm(spec_.dem.params.gravity);
+  const real rs = (m.density - rho_f) / rho_f;
+  const CouplingParams& c = spec_.coupling;
+  std::vector<std::pair<std::string, std::string>> d;
+  const long grains = plan_.fixed + plan_.mobile;
+  d.emplace_back("grains (fixed + mobile)", fmt::format("{} + {} = {}", plan_.fixed, plan_.mobile, grains));
+  d.emplace_back("cells", fmt::format("{} x {} x {} = {}", grid_->nx, grid_->ny, grid_->nz, grid_->cells()));
+  d.emplace_back("d_p", fmt::format("{:.4g} m", dp));
+  if (c.u_bulk > 0) {
+    d.emplace_back("U_b, H_b", fmt::format("{:.4g} m/s, {:.4g} m", c.u_bulk, c.flow_depth));
+    d.emplace_back("Re_b = 2 U_b H_b / nu", fmt::format("{:.0f}", 2 * c.u_bulk * c.flow_depth / nu));
+    d.emplace_back("flow-through time lx / U_b", fmt::format("{:.4g} s", grid_->lx / c.u_bulk));
+    d.emplace_back("t* = t U_b / H_b per second", fmt::format("{:.4g}", c.u_bulk / c.flow_depth));
+  }
+  d.emplace_back("Re_p = d sqrt(g R_s d) / nu", fmt::format("{:.3g}", dp * std::sqrt(g * rs * dp) / nu));
+  if (rs > 0)
+    d.emplace_back("w_s (lone grain, drag law)",
+                   fmt::format("{:.4g} m/s", coupling::settling_velocity(c.forces.law, 1.0,
+                                                                         {dp, m.density}, {rho_f, nu}, g)));
+  d.emplace_back("dt_f, dt_p, sub-steps", fmt::format("{:.3g} s, {:.3g} s, {}", spec_.fluid.flow.dt,
+                                                       spec_.dem.params.dt, c.substeps));
+  d.emplace_back("bandwidth b (horizontal, vertical)",
+                 fmt::format("{:.3g} m, {:.3g} m ({:.3g}, {:.3g} d_p)", c.bandwidth_h, c.bandwidth_v,
+                             c.bandwidth_h / dp, c.bandwidth_v / dp));
+  d.emplace_back("frozen-bed stage", fmt::format("{:.4g} s", c.frozen_duration));
+  // Memory: grains as the granular case counts them, plus the per-grain coupling arrays
+  // (14 reals), and ~45 fields of nx ny nz with ghosts (fluid, solver work, coupling).
+  const double per_grain = 24 * 8 + 11 + 8 * 84 + 16 + 14 * 8;
+  const double cells = static_cast<double>(grid_->nx + 2) * (grid_->ny + 2) * (grid_->nz + 2);
+  d.emplace_back("memory estimate", fmt::format("{:.1f} MiB", (static_cast<double>(grains) * per_grain +
+                                                               45 * 8 * cells) / 1048576.0));
+  return d;
+}
+
+std::vector<std::string> CoupledSimulation::warnings() const {
+  std::vector<std::string> w;
+  const CouplingParams& c = spec_.coupling;
+  if (c.bandwidth_h < grid_->dx || c.bandwidth_h < grid_->dz)
+    w.push_back(fmt::format("[coupling] bandwidth {:.3g} m is below the cell size ({:.3g} x {:.3g} m): "
+                            "the averaged fields keep the cells' noise", c.bandwidth_h, grid_->dx, grid_->dz));
+  if (!c.implicit_drag)
+    w.push_back("[coupling] implicit_drag = false: explicit drag is unstable in a dense bed unless dt_f "
+                "is well below eps_f / (B dt)");
+  return w;
+}
+
+std::unique_ptr<Simulation> make_coupled(Config& cfg) {
+  return std::make_unique<CoupledSimulation>(cfg);
+}
+
+}  // namespace sandflow::cases

@@ -1,0 +1,79 @@
+#pragma once
+// The coupled LES-DEM case for the driver (paper sections 2 and 4): the grains of dem::System
+// and the water of fluid::FlowSolver joined by CoupledStep, run as stages
+//   settle       the mobile grains fall and settle without fluid (collisions only)
+//   frozen_flow  the flow develops over the bed with every grain frozen ([coupling]
+//                frozen_duration; the paper: 20 flow-through times); the skin-friction shear
+//                velocity u*' is recorded here
+//   release      the grains are free: four-way coupling, for [run] t_end
+// (settle is skipped for a bed read from a file, frozen_flow when frozen_duration = 0: the
+// avalanche in quiescent water).
+#include <memory>
+
+#include "cases/bed_preparation.hpp"
+#include "cases/coupled_config.hpp"
+#include "cases/coupled_step.hpp"
+#include "cases/settle.hpp"
+#include "driver/simulation.hpp"
+
+namespace sandflow::cases {
+
+class CoupledSimulation final : public Simulation {
+ public:
+  /// Reads and checks every section; `cfg` must outlive the simulation until prepare().
+  explicit CoupledSimulation(Config& cfg);
+
+  void prepare() override;
+  std::vector<StageSpec> stages() const override;
+  void begin_stage(int k) override;
+  bool stage_done(int k) const override;
+  std::vector<std::pair<std::string, std::string>> derived() const override;
+  std::vector<std::string> warnings() const override;
+  double time() const override { return time_; }
+  long step_count() const override { return steps_; }
+  double dt() const override;
+  void advance() override;
+  std::vector<std::pair<std::string, double>> diagnostics() override;
+  /// particles_NNNNNN and fluid_NNNNNN (velocity, pressure [Pa], eps_s, nu_t at cell centres).
+  void write_snapshot(const std::filesystem::path& dir, int index) override;
+  void save(io::CheckpointWriter& w) const override;
+  void load(const io::CheckpointReader& r) override;
+  std::string status() override;
+
+  dem::System& system() { return sys_; }
+  fluid::FlowSolver& flow() { return *flow_; }
+  CoupledStep& coupler() { return *step_; }
+  const CoupledSpec& spec() const { return spec_; }
+  const grid::Grid& grid() const { return *grid_; }
+  /// The shear velocity from the driving force, sqrt(f_drive H) with H = ly (the total stress
+  /// on the bottom: fluid and bed) [m/s].
+  real shear_velocity() const;
+  /// Skin-friction shear velocity u*' over the frozen bed (mean driving of the stage's second
+  /// half; 0 before) [m/s].
+  real skin_friction_velocity() const;
+
+ private:
+  enum class Phase { settle, frozen, release };
+  Phase phase() const { return phases_[stage_]; }
+  void build();
+  void check_grains_in_domain() const;
+  Config* cfg_;
+  dem::System sys_;
+  BedReport plan_;
+  CoupledSpec spec_;
+  std::unique_ptr<grid::Grid> grid_;
+  std::unique_ptr<fluid::FlowSolver> flow_;
+  std::unique_ptr<CoupledStep> step_;
+  BedBuild bed_;
+  SettleMonitor monitor_;
+  std::vector<Phase> phases_;
+  int stage_ = 0;
+  double time_ = 0, stage_t0_ = 0;
+  long steps_ = 0;
+  double drive_sum_ = 0;  // sum of f_drive dt over the frozen stage's second half
+  double drive_time_ = 0;
+};
+
+std::unique_ptr<Simulation> make_coupled(Config& cfg);
+
+}  // namespace sandflow::cases
