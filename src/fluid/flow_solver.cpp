@@ -218,6 +218,15 @@ void FlowSolver::project_variable(real dt) {
         }
         rhs_(i, j, kk) = -divergence(us_, vs_, ws_, i, j, kk) * dti;
       }
+  // A nearly divergence-free U** gives a rhs of round-off: its compatibility is measured
+  // against the scale of the divergence's terms, |U| / dy_min / dt.
+  real umax = 0;
+#pragma omp parallel for schedule(static) reduction(max : umax)
+  for (int kk = 0; kk < nz; ++kk)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        umax = std::max({umax, std::abs(us_(i, j, kk)), std::abs(vs_(i, j, kk)), std::abs(ws_(i, j, kk))});
+  vpoisson_->set_rhs_scale(umax / g_.dy_min() * dti);
   vpoisson_->set_coefficients(ax_, ay_, az_);
   phi_.fill(0);
   last_pcg_ = vpoisson_->solve(rhs_, phi_, p_.pcg_tol, p_.pcg_max_iter);

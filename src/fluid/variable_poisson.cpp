@@ -272,12 +272,15 @@ void VariablePoisson::load_rhs(const Field& rhs) {
     return s;
   });
   constexpr real compatible = 1e-8;
-  if (std::abs(integral) > compatible * magnitude)
+  // A rhs that is itself round-off (a nearly divergence-free field) is measured against the
+  // scale of the terms that formed it, when the caller gives one.
+  const real reference = std::max(magnitude, rhs_scale_ * volume_);
+  if (std::abs(integral) > compatible * reference)
     throw RunError(fmt::format(
         "variable Poisson: with c0 = 0 the right-hand side must have zero volume integral, but "
         "its mean is {:.3e} of its mean magnitude (allowed {:.0e}); a divergence with flux "
         "through a wall or a source without its sink cannot be solved",
-        std::abs(integral) / magnitude, compatible));
+        std::abs(integral) / reference, compatible));
   const real mean = integral / volume_;  // round-off: removed so the residual can converge
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < g_.nz; ++k)
@@ -333,7 +336,10 @@ PcgResult VariablePoisson::solve(const Field& rhs, Field& phi, real tol, int max
     phi.fill(0);
     return {0, 0};
   }
-  real res = std::sqrt(residual(phi)) / bnorm;
+  // Residuals are relative to ||rhs||, or to the scale of the terms behind it when the rhs is
+  // round-off of them (set_rhs_scale): such a rhs needs no more than that.
+  const real ref = std::max(bnorm, rhs_scale_ * std::sqrt(volume_));
+  real res = std::sqrt(residual(phi)) / ref;
   int it = 0;
   real rho = 0;
   bool restart = true;
@@ -351,13 +357,13 @@ PcgResult VariablePoisson::solve(const Field& rhs, Field& phi, real tol, int max
     if (!(pq > 0))
       throw RunError(fmt::format("variable Poisson: breakdown after {} iterations ((p, Lp) = {}): "
                                  "the operator is not positive definite", it, pq));
-    res = std::sqrt(update(rho / pq, phi)) / bnorm;
+    res = std::sqrt(update(rho / pq, phi)) / ref;
     ++it;
     restart = false;
     // The updated residual drifts from b - L phi by round-off: confirm it before stopping, and
     // restart from the true residual if the two disagree.
     if (res <= tol) {
-      res = std::sqrt(residual(phi)) / bnorm;
+      res = std::sqrt(residual(phi)) / ref;
       restart = true;
     }
   }

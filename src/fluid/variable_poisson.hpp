@@ -55,6 +55,11 @@ class VariablePoisson {
   /// normal gradient at the walls). RunError if it has not converged after max_iter iterations.
   PcgResult solve(const field::Field& rhs, field::Field& phi, real tol, int max_iter);
 
+  /// The magnitude of the terms that form a rhs (e.g. |U| / dx / dt for a divergence), against
+  /// which the compatibility of c0 = 0 and the residual are also measured: a rhs of round-off
+  /// alone passes, and needs no iterations beyond that scale.
+  void set_rhs_scale(real s) { rhs_scale_ = s; }
+
   /// out = L x (interior); x's ghosts must hold its periodic images (any finite values at walls).
   void apply(const field::Field& x, field::Field& out) const;
 
@@ -73,6 +78,7 @@ class VariablePoisson {
   std::vector<real> plane_;       // per-plane partial sums
 
   real volume_;                   // sum of dyf over all cells (the volume / (dx dz))
+  real rhs_scale_ = 0;
 
   void apply_row(const real* x, int j, int k, real* out) const;
   real residual(field::Field& phi);            // r = zq = b - L phi; returns (r, r)_W

@@ -147,3 +147,62 @@ TEST(CoupledStep, SameBitsOnOneAndTwoThreads) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << i;
 }
+
+// Flow through a fixed packed bed: a simple cubic lattice of frozen grains, one per cell of an
+// all-periodic box, so eps_s is uniform and the flow a plug. At steady state the driving
+// pressure gradient equals the drag law's own bed pressure drop n K_B(eps_f, U_i) U_i (model A:
+// eps_f G = n eps_f K_B U_i; docs/coupling.md), for every law. The state is uniform and steady,
+// so only round-off and the discharge control's convergence separate them: 1e-6. The ratio to
+// Ergun is a property of each law (printed); Gidaspow's, built on Ergun below eps_f = 0.8, must
+// be 1 within 2 %.
+TEST(CoupledStep, PackedBedPressureDropIsTheDragLaws) {
+  using coupling::DragLaw;
+  for (real eps_s : {0.4, 0.5}) {
+    const real a = d_p * std::cbrt(pi / (6 * eps_s));  // lattice spacing, > d_p
+    const int n = 6;
+    for (DragLaw law : {DragLaw::syamlal_obrien, DragLaw::di_felice, DragLaw::gidaspow, DragLaw::beetstra}) {
+      grid::Grid g(n, n, n, n * a, n * a, n * a, grid::Stretch::uniform, 0, true);
+      fluid::FlowParams f;
+      f.nu = nu;
+      f.walls = {fluid::Wall::periodic, fluid::Wall::periodic};
+      f.sgs.model = fluid::SgsModel::none;
+      f.forcing = fluid::Forcing::bulk_velocity;
+      const real us = 0.01;  // superficial velocity [m/s]: Re_s = 3.3
+      f.u_bulk = us;
+      f.dt = 1e-3;
+      fluid::FlowSolver flow(g, f);
+      dem::System dem;
+      dem::Material m;
+      m.density = rho_s;
+      dem.materials().add(m);
+      dem::Domain dom;
+      dom.hi = {n * a, n * a, n * a};
+      dom.wall_bottom = false;
+      dem.set_domain(dom);
+      dem.set_allow_large_dt(true);
+      for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+          for (int i = 0; i < n; ++i)
+            dem.particles().add((k * n + j) * n + i, dem::Kind::mobile, 0, d_p / 2, rho_s,
+                                {(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a});
+      dem.init();
+      cases::CouplingParams prm;
+      prm.bandwidth_h = prm.bandwidth_v = 2 * a;
+      prm.forces.model_a = true;
+      prm.forces.law = law;
+      cases::CoupledStep step(g, flow, dem, prm, rho_f);
+      for (int s = 0; s < 200; ++s) step.step(false);
+      const real eps_f = 1 - eps_s, ui = us / eps_f;
+      const real kb = coupling::with_drag_law(law, [&](auto l) { return l(eps_f, ui, d_p, rho_f, nu); });
+      const real predicted = eps_s / (pi / 6 * d_p * d_p * d_p) * kb * ui;
+      const real measured = rho_f * flow.driving();
+      EXPECT_NEAR(measured / predicted, 1, 1e-6) << coupling::to_string(law) << " eps_s " << eps_s;
+      const real mu = rho_f * nu;
+      const real ergun = 150 * eps_s * eps_s * mu * us / (eps_f * eps_f * eps_f * d_p * d_p) +
+                         1.75 * eps_s * rho_f * us * us / (eps_f * eps_f * eps_f * d_p);
+      if (law == DragLaw::gidaspow) EXPECT_NEAR(measured / ergun, 1, 0.02);
+      std::printf("packed bed eps_s %.2f, %-15s: dp/dx %.6g Pa/m, law %.6g, ratio to Ergun %.4f\n",
+                  eps_s, coupling::to_string(law), measured, predicted, measured / ergun);
+    }
+  }
+}
