@@ -1,0 +1,442 @@
+#include "analysis/bedform_analysis.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <regex>
+
+#include "analysis/bed_surface.hpp"
+#include "analysis/bedforms.hpp"
+#include "analysis/csv_table.hpp"
+#include "analysis/jumps.hpp"
+#include "analysis/loads.hpp"
+#include "analysis/moving_frame.hpp"
+#include "analysis/snapshot_reader.hpp"
+#include "config/config.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace sandflow::analysis {
+
+namespace fs = std::filesystem;
+
+real bedform_transport(real migration, real height, real porosity) {
+  return (1 - porosity) * migration * height / 2;
+}
+
+namespace {
+
+struct RunParams {
+  Sediment sed;
+  real u_bulk = 0, top = 0, width = 0;
+};
+
+/// The physical inputs: each from the command line when given, else from RUN/config.toml.
+RunParams read_params(const BedformOptions& o) {
+  const fs::path file = o.run_dir / "config.toml";
+  std::optional<Config> cfg;
+  if (fs::exists(file)) cfg.emplace(Config::from_file(file));
+  auto from_config = [&](const char* section, const char* key, const char* flag) -> Section {
+    if (!cfg)
+      throw InputError(fmt::format("{} does not exist: pass {} (or provide the run's config)",
+                                   file.string(), flag));
+    Section s = cfg->section(section);
+    if (!s.has(key))
+      throw InputError(fmt::format("{}: no [{}] {}; pass {}", file.string(), section, key, flag));
+    return s;
+  };
+  auto scalar = [&](const std::optional<real>& over, const char* section, const char* key,
+                    const char* flag) -> real {
+    if (over) return *over;
+    return from_config(section, key, flag).require_real(key, positive());
+  };
+  RunParams p;
+  p.sed.d = scalar(o.d_p, "bed.mobile", "diameter", "--dp");
+  p.sed.rho_s = scalar(o.rho_s, "material", "density", "--rho-s");
+  p.sed.rho_f = scalar(o.rho_f, "fluid", "rho", "--rho-f");
+  p.sed.nu = scalar(o.nu, "fluid", "nu", "--nu");
+  p.u_bulk = scalar(o.u_bulk, "fluid", "u_bulk", "--u-bulk");
+  if (!(p.sed.rho_s > p.sed.rho_f))
+    throw InputError(fmt::format("grain density {} kg/m^3 must exceed the fluid's {} kg/m^3",
+                                 p.sed.rho_s, p.sed.rho_f));
+  if (o.top && o.width) {
+    p.top = *o.top;
+    p.width = *o.width;
+  } else {
+    auto s = from_config("domain", "hi", "--top and --width");
+    const auto hi = s.require_vec3("hi");
+    const auto lo = s.has("lo") ? s.require_vec3("lo") : std::array<double, 3>{0, 0, 0};
+    p.top = o.top ? *o.top : hi[1];
+    p.width = o.width ? *o.width : hi[2] - lo[2];
+  }
+  return p;
+}
+
+struct Row {
+  std::size_t first = 0, last = 0;
+};
+
+/// Rows of `t` [s] with t* = t U_b / H_b inside [lo, hi].
+Row rows_in(const std::vector<double>& t, real scale, real lo, real hi) {
+  Row r{t.size(), 0};
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] * scale >= lo && t[i] * scale <= hi) {
+      r.first = std::min(r.first, i);
+      r.last = i + 1;
+    }
+  if (r.last == 0) r.first = 0;
+  return r;
+}
+
+/// Mean of -dp/dx [Pa/m] over the rows of diagnostics.csv with t* in [lo, hi].
+real mean_drive(const CsvTable& d, real scale, real lo, real hi) {
+  const auto t = d.values("time"), g = d.values("dpdx");
+  real sum = 0;
+  long n = 0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] * scale >= lo && t[i] * scale <= hi) {
+      sum -= g[i];
+      ++n;
+    }
+  if (n == 0)
+    throw InputError(fmt::format("{}: no rows with t* in [{}, {}]", d.file.string(), lo, hi));
+  return sum / static_cast<real>(n);
+}
+
+/// snapshots/particles_NNNNNN.h5, in index order.
+std::vector<fs::path> snapshot_files(const fs::path& run) {
+  std::vector<std::pair<long, fs::path>> found;
+  const std::regex pattern(R"(particles_(\d+)\.h5)");
+  const fs::path dir = run / "snapshots";
+  if (fs::is_directory(dir))
+    for (const auto& e : fs::directory_iterator(dir)) {
+      std::smatch m;
+      const std::string name = e.path().filename().string();
+      if (std::regex_match(name, m, pattern)) found.emplace_back(std::stol(m[1].str()), e.path());
+    }
+  std::sort(found.begin(), found.end());
+  std::vector<fs::path> out;
+  for (auto& f : found) out.push_back(f.second);
+  return out;
+}
+
+std::string json_list(const std::vector<real>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) s += fmt::format("{}{:.6g}", i ? ", " : "", v[i]);
+  return "[" + s + "]";
+}
+
+void write_summary(const fs::path& out, const BedformSummary& s) {
+  const real d = s.sediment.d, qs = d * s.sediment.sqrt_gRd(), es = s.sediment.sqrt_gRd();
+  // One list drives the CSV, the JSON and the Markdown table.
+  struct Item {
+    const char* key;
+    const char* label;
+    real value;
+  };
+  std::vector<Item> items = {
+      {"u_star", "total shear velocity u* [m/s]", s.shear.total},
+      {"u_star_skin", "skin-friction shear velocity u*' [m/s]", s.shear.skin},
+      {"u_star_form", "form and collision shear velocity u*'' [m/s]", s.shear.form},
+      {"form_share", "u*''^2 / u*^2", s.shear.form_share()},
+      {"Re_p", "particle Reynolds number Re_p", s.re_p},
+      {"D_star", "D* (eq. 12)", s.d_star},
+      {"theta_cr", "critical Shields parameter theta_cr (Brownlie)", s.theta_cr},
+      {"ws_over_u_star_skin", "w_s / u*'", s.ws_over_u},
+      {"theta", "Shields parameter theta", s.theta},
+      {"theta_over_theta_cr", "mobility theta / theta_cr", s.theta / s.theta_cr},
+      {"transport_stage", "transport stage T (eq. 13)", s.stage},
+      {"eps_cr", "critical concentration eps_s,cr (eq. 11)", s.eps_cr},
+      {"q_t_star", "total load q_t*", s.q_t / qs},
+      {"q_b_star", "bed load q_b*", s.q_b / qs},
+      {"q_s_star", "suspended load q_s*", s.q_s / qs},
+      {"alpha_s", "suspended fraction alpha_s = q_s/q_t", s.alpha_s},
+      {"L_d_over_d", "wavelength L_d / d_p", s.wavelength / d},
+      {"H_d_over_d", "height H_d / d_p", s.height / d},
+      {"U_d_over_U_b", "migration velocity U_d / U_b", s.migration / s.u_bulk},
+      {"q_bf_star", "bedform transport q_bf* (eq. 10)", s.q_bf / qs},
+      {"delta_b_over_d", "bed-load layer thickness / d_p", s.delta_b / d},
+      {"delta_s_over_d", "suspended layer thickness / d_p", s.delta_s / d},
+      {"w_s", "settling velocity w_s [m/s]", s.w_s},
+      {"E_star_van_rijn", "van Rijn (1984) entrainment E*", s.e_van_rijn / es},
+      {"E_star_smith_mclean", "Smith & McLean (1977) entrainment E*", s.e_smith_mclean / es},
+      {"E_star_garcia_parker", "Garcia & Parker (1991) entrainment E*", s.e_garcia_parker / es},
+      {"mean_jump_over_d", "mean jump length / d_p", s.mean_jump / d},
+  };
+  std::string csv = "quantity,value\n", md, js = "{\n";
+  md += fmt::format("# Bedform analysis\n\nWindow t* in [{:.4g}, {:.4g}], skin friction from t* in "
+                    "[{:.4g}, {:.4g}]; grain statistics from {} ({} output times).\n\n",
+                    s.t_star_lo, s.t_star_hi, s.skin_t_star_lo, s.skin_t_star_hi,
+                    s.grain_source, s.grain_samples);
+  md += "| quantity | value |\n|---|---|\n";
+  for (const auto& it : items) {
+    csv += fmt::format("{},{}\n", it.key, it.value);
+    js += fmt::format("  \"{}\": {},\n", it.key, std::isfinite(it.value) ? fmt::format("{}", it.value) : "null");
+    md += fmt::format("| {} | {:.3g} |\n", it.label, it.value);
+  }
+  std::vector<real> qe, qd;
+  for (std::size_t l = 0; l < s.levels.size(); ++l) {
+    qe.push_back(s.q_e[l] / es);
+    qd.push_back(s.q_d[l] / es);
+    csv += fmt::format("E_star_{},{}\nD_star_{},{}\n", s.levels[l], qe.back(), s.levels[l],
+                       qd.back());
+    md += fmt::format("| entrainment E* at eps_s = {} | {:.3g} |\n| deposition D* at eps_s = {} "
+                      "| {:.3g} |\n",
+                      s.levels[l], qe.back(), s.levels[l], qd.back());
+  }
+  js += fmt::format("  \"levels\": {},\n  \"E_star\": {},\n  \"D_star\": {},\n", json_list(s.levels),
+                    json_list(qe), json_list(qd));
+  js += fmt::format("  \"jumps\": {},\n  \"waves\": {},\n  \"grain_source\": \"{}\",\n"
+                    "  \"grain_samples\": {},\n  \"t_star_window\": [{}, {}],\n"
+                    "  \"skin_t_star_window\": [{}, {}],\n  \"d_p\": {},\n  \"rho_s\": {},\n"
+                    "  \"rho_f\": {},\n  \"nu\": {},\n  \"U_b\": {},\n  \"H_b\": {}\n}}\n",
+                    s.jumps, s.waves, s.grain_source, s.grain_samples, s.t_star_lo, s.t_star_hi,
+                    s.skin_t_star_lo, s.skin_t_star_hi, d, s.sediment.rho_s, s.sediment.rho_f,
+                    s.sediment.nu, s.u_bulk, s.h_b);
+  md += fmt::format("\nInputs: d_p = {} m, rho_s = {} kg/m^3, rho_f = {} kg/m^3, nu = {} m^2/s, "
+                    "U_b = {} m/s, H_b = {} m; {} jumps counted.\n",
+                    d, s.sediment.rho_s, s.sediment.rho_f, s.sediment.nu, s.u_bulk, s.h_b,
+                    s.jumps);
+  write_file_atomic(out / "summary.csv", csv);
+  write_file_atomic(out / "summary.json", js);
+  write_file_atomic(out / "summary.md", md);
+}
+
+}  // namespace
+
+BedformSummary analyze_bedforms(const BedformOptions& o) {
+  const fs::path& run = o.run_dir;
+  if (!fs::is_directory(run))
+    throw InputError(fmt::format("{} is not a run directory", run.string()));
+  const RunParams prm = read_params(o);
+  const real d = prm.sed.d;
+  const auto bed = read_bed_surface(run / "bed_surface.csv");
+  const real L = bed.length();
+
+  BedformSummary s;
+  s.sediment = prm.sed;
+  s.u_bulk = prm.u_bulk;
+  // H_b: from the initial bed surface (the first row's mean) to the top of the domain.
+  real eta0 = 0;
+  for (real e : bed.eta.front()) eta0 += e / static_cast<real>(bed.x.size());
+  s.h_b = o.h_b ? *o.h_b : prm.top - eta0;
+  if (!(s.h_b > 0))
+    throw InputError(fmt::format("H_b = {} m: the domain top {} m is below the initial bed "
+                                 "surface {} m; pass --hb",
+                                 s.h_b, prm.top, eta0));
+  const real tscale = prm.u_bulk / s.h_b;  // t* = t U_b / H_b
+
+  const real t_end = bed.time.back() * tscale;
+  s.t_star_lo = o.window ? o.window->first : bed.time.front() * tscale;
+  s.t_star_hi = o.window ? o.window->second : t_end;
+  const Row rows = rows_in(bed.time, tscale, s.t_star_lo, s.t_star_hi);
+  if (rows.last < rows.first + 2)
+    throw InputError(fmt::format("{}: fewer than two rows with t* in [{}, {}] (the file spans "
+                                 "t* = {:.4g} to {:.4g})",
+                                 (run / "bed_surface.csv").string(), s.t_star_lo, s.t_star_hi,
+                                 bed.time.front() * tscale, t_end));
+  const auto geo = bedform_geometry(bed, rows.first, rows.last);
+  s.wavelength = geo.wavelength;
+  s.height = geo.height;
+  s.migration = geo.migration_velocity;
+  s.waves = geo.waves;
+  s.q_bf = bedform_transport(s.migration, s.height);
+
+  // Shear velocities from the driving gradient: tau = -dp/dx H_b (the force on the fluid
+  // column above the bed per unit bed area).
+  if (o.u_star_skin) {
+    s.shear.skin = *o.u_star_skin;
+  }
+  {
+    const auto diag = read_csv(run / "diagnostics.csv");
+    const auto t = diag.values("time");
+    (void)diag.column("dpdx");
+    if (t.empty()) throw InputError(fmt::format("{}: no rows", diag.file.string()));
+    const real t0 = t.front() * tscale, t1 = t.back() * tscale;
+    s.skin_t_star_lo = o.skin_window ? o.skin_window->first : t0;
+    s.skin_t_star_hi = o.skin_window ? o.skin_window->second : t0 + 0.1 * (t1 - t0);
+    if (!o.u_star_skin)
+      s.shear.skin = shear_velocity(mean_drive(diag, tscale, s.skin_t_star_lo, s.skin_t_star_hi) *
+                                        s.h_b, prm.sed.rho_f);
+    const real total =
+        shear_velocity(mean_drive(diag, tscale, s.t_star_lo, s.t_star_hi) * s.h_b, prm.sed.rho_f);
+    s.shear = decompose_shear(total, s.shear.skin);
+  }
+  s.re_p = prm.sed.Re_p();
+  s.d_star = prm.sed.D_star();
+  s.theta_cr = shields_critical(s.re_p);
+  s.theta = shields(prm.sed, s.shear.skin);
+  s.w_s = o.w_s ? *o.w_s : settling_velocity(prm.sed);
+  s.ws_over_u = s.w_s / s.shear.skin;
+  s.stage = transport_stage(prm.sed, s.shear.skin);
+  s.eps_cr = critical_concentration(prm.sed, s.shear.skin, s.height);
+  s.e_van_rijn = entrainment_van_rijn(prm.sed, s.shear.skin);
+  s.e_smith_mclean = entrainment_smith_mclean(prm.sed, s.shear.skin, s.w_s);
+  s.e_garcia_parker = entrainment_garcia_parker(prm.sed, s.shear.skin, s.w_s);
+
+  const fs::path out = run / "analysis";
+  fs::create_directories(out);
+
+  // Grain statistics: from the snapshots in the window, else from the run's accumulators.
+  FrameBins bins;
+  bins.length = L;
+  bins.width = prm.width;
+  bins.nx = static_cast<int>(bed.x.size());
+  for (real y = 0; y < prm.top + 1e-9 * d; y += o.dy_bin * d) bins.y_edges.push_back(y);
+  if (bins.y_edges.back() < prm.top) bins.y_edges.push_back(prm.top);
+  bins.velocity = s.migration;
+  bins.t0 = geo.t0;
+  MovingFrameAverage frame(bins);
+  JumpStatistics jumps({s.migration, L, o.jump_bin * d, o.jump_bins});
+  std::vector<std::vector<double>> traj_rows;
+  std::map<std::int64_t, std::pair<int, real>> tracked;  // id -> (set, last x)
+  std::map<std::int64_t, real> unwrapped;
+  long used = 0;
+  for (const auto& file : snapshot_files(run)) {
+    const auto snap = read_particle_snapshot(file);
+    const real ts = static_cast<real>(snap.time) * tscale;
+    if (ts < s.t_star_lo || ts > s.t_star_hi) continue;
+    const auto& p = snap.particles;
+    if (used == 0) {
+      std::size_t near = rows.first;
+      for (std::size_t r = rows.first; r < rows.last; ++r)
+        if (std::abs(bed.time[r] - snap.time) < std::abs(bed.time[near] - snap.time)) near = r;
+      const auto sel = select_tracked(p, bed.eta[near], L, d, o.trajectories);
+      for (auto id : sel.fast) tracked[id] = {0, 0};
+      for (auto id : sel.surface) tracked[id] = {1, 0};
+    }
+    frame.add(snap.time, p);
+    jumps.add(snap.time, p);
+    for (std::size_t g = 0; g < p.size(); ++g) {
+      const auto it = tracked.find(p.id[g]);
+      if (it == tracked.end()) continue;
+      auto [u, fresh] = unwrapped.try_emplace(p.id[g], p.x[g]);
+      if (!fresh) {
+        real dx = p.x[g] - it->second.second;
+        if (dx > 0.5 * L) dx -= L;
+        if (dx < -0.5 * L) dx += L;
+        u->second += dx;
+      }
+      it->second.second = p.x[g];
+      traj_rows.push_back({static_cast<double>(it->second.first), static_cast<double>(p.id[g]),
+                           ts, u->second / d, p.y[g] / d, p.vx[g]});
+    }
+    ++used;
+  }
+  FrameFields fields;
+  if (used > 0) {
+    fields = frame.fields();
+    s.grain_source = "snapshots";
+    jumps.write(out);
+    s.jumps = jumps.jumps();
+    s.mean_jump = jumps.mean_length();
+  } else {
+    const fs::path acc = out / accumulated_folder;
+    if (!fs::exists(acc / "moving_frame.csv"))
+      throw InputError(fmt::format(
+          "no particle snapshot with t* in [{}, {}] in {} and no accumulated averages {}",
+          s.t_star_lo, s.t_star_hi, (run / "snapshots").string(),
+          (acc / "moving_frame.csv").string()));
+    fields = read_frame_fields(acc);
+    s.grain_source = "accumulated";
+    const auto h = read_jump_histogram(acc);
+    std::vector<std::vector<double>> rows_h;
+    for (std::size_t b = 0; b < h.lo.size(); ++b) {
+      rows_h.push_back({h.lo[b], h.hi[b], static_cast<double>(h.count[b]), h.pdf[b]});
+      s.jumps += h.count[b];
+    }
+    write_csv(out / "jump_lengths.csv", {"length_lo", "length_hi", "count", "pdf"}, rows_h);
+  }
+  s.grain_samples = fields.samples;
+
+  const auto lp = load_profiles(fields, s.eps_cr, o.levels);
+  const auto ls = summarise(lp);
+  s.q_t = ls.q_t;
+  s.q_b = ls.q_b;
+  s.q_s = ls.q_s;
+  s.alpha_s = ls.alpha_s;
+  s.delta_b = ls.delta_b;
+  s.delta_s = ls.delta_s;
+  s.levels = o.levels;
+  s.q_e = ls.q_e;
+  s.q_d = ls.q_d;
+
+  // --- the data of the figures, nondimensionalised as the paper does ---
+  const real qs = d * prm.sed.sqrt_gRd(), es = prm.sed.sqrt_gRd();
+  write_frame_fields(out, fields);
+  {
+    std::vector<std::string> names{"t_star"};
+    for (real x : bed.x) names.push_back(fmt::format("{}", x / d));
+    std::vector<std::vector<double>> r;
+    for (std::size_t i = 0; i < bed.time.size(); ++i) {
+      std::vector<double> row{bed.time[i] * tscale};
+      for (real e : bed.eta[i]) row.push_back((e - eta0) / d);
+      r.push_back(std::move(row));
+    }
+    write_csv(out / "space_time.csv", names, r);
+  }
+  {
+    // The moving-frame profiles, at most 12 of them evenly spread over the window.
+    const std::size_t n = geo.frame_profiles.size(), step = std::max<std::size_t>(1, n / 12);
+    std::vector<std::string> names{"X_over_d", "mean"};
+    for (std::size_t k = 0; k < n; k += step)
+      names.push_back(fmt::format("t*={:.4g}", geo.time[k] * tscale));
+    std::vector<std::vector<double>> r;
+    for (std::size_t i = 0; i < bed.x.size(); ++i) {
+      std::vector<double> row{bed.x[i] / d, (geo.mean_profile[i] - eta0) / d};
+      for (std::size_t k = 0; k < n; k += step) row.push_back((geo.frame_profiles[k][i] - eta0) / d);
+      r.push_back(std::move(row));
+    }
+    write_csv(out / "bed_profiles.csv", names, r);
+    std::vector<std::vector<double>> dr;
+    for (std::size_t k = 0; k < n; ++k)
+      dr.push_back({geo.time[k] * tscale, geo.displacement[k] / d,
+                    s.migration * (geo.time[k] - geo.t0) / d});
+    write_csv(out / "displacement.csv", {"t_star", "measured_over_d", "fit_over_d"}, dr);
+  }
+  {
+    std::vector<std::string> names{"X_over_d", "eta_over_d", "y_cr_over_d", "y_half_over_d",
+                                   "y_dilute_over_d", "q_t_star", "q_b_star", "q_s_star",
+                                   "delta_b_over_d", "delta_s_over_d", "u_layer_over_U_b"};
+    for (real l : o.levels) names.push_back(fmt::format("E_star_{}", l));
+    for (real l : o.levels) names.push_back(fmt::format("D_star_{}", l));
+    std::vector<std::vector<double>> r;
+    for (std::size_t i = 0; i < lp.X.size(); ++i) {
+      std::vector<double> row{lp.X[i] / d, (lp.y_bed[i] - eta0) / d, (lp.y_cr[i] - eta0) / d,
+                              (lp.y_half[i] - eta0) / d, (lp.y_dilute[i] - eta0) / d,
+                              lp.q_t[i] / qs, lp.q_b[i] / qs, lp.q_s[i] / qs,
+                              lp.delta_b[i] / d, lp.delta_s[i] / d,
+                              lp.u_layer[i] / prm.u_bulk};
+      for (std::size_t l = 0; l < o.levels.size(); ++l) row.push_back(lp.q_e[l][i] / es);
+      for (std::size_t l = 0; l < o.levels.size(); ++l) row.push_back(lp.q_d[l][i] / es);
+      r.push_back(std::move(row));
+    }
+    write_csv(out / "loads_profile.csv", names, r);
+  }
+  write_csv(out / "trajectories.csv", {"set", "id", "t_star", "x_over_d", "y_over_d", "u_p"},
+            traj_rows);
+  {
+    const auto c = shields_curves(prm.sed, 0.5, 200, 80);
+    std::vector<std::vector<double>> r;
+    for (std::size_t i = 0; i < c.d_star.size(); ++i)
+      r.push_back({c.d_star[i], c.theta_cr[i], c.theta_susp_van_rijn[i], c.theta_susp_bagnold[i]});
+    write_csv(out / "shields_diagram.csv",
+              {"D_star", "theta_cr", "theta_suspension_van_rijn", "theta_suspension_bagnold"}, r);
+    std::vector<std::vector<double>> e;
+    for (int i = 0; i <= 60; ++i) {
+      const real th = 0.04 * std::pow(25.0, i / 60.0);  // theta from 0.04 to 1
+      const real us = std::sqrt(th * gravity * prm.sed.R() * d);
+      e.push_back({th, entrainment_van_rijn(prm.sed, us) / es,
+                   entrainment_smith_mclean(prm.sed, us, s.w_s) / es,
+                   entrainment_garcia_parker(prm.sed, us, s.w_s) / es});
+    }
+    write_csv(out / "entrainment_functions.csv",
+              {"theta", "van_rijn_1984", "smith_mclean_1977", "garcia_parker_1991"}, e);
+  }
+  write_summary(out, s);
+  return s;
+}
+
+}  // namespace sandflow::analysis

@@ -1,0 +1,63 @@
+#pragma once
+// Streamwise jump lengths (paper section 5.3): a grain is jumping while its streamwise velocity
+// exceeds the threshold U_d. Sampled at the output times, a jump starts at the first sample
+// with u_p > U_d and ends at the next sample with u_p <= U_d; its length is the streamwise
+// distance between the two (unwrapped across the periodic boundary). A grain already jumping
+// at its first sample, or still jumping at the last, gives no length (its jump is cut by the
+// window). Accumulated in place during a run or from the snapshots afterwards.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "core/types.hpp"
+#include "dem/particles.hpp"
+#include "io/checkpoint.hpp"
+
+namespace sandflow::analysis {
+
+struct JumpParams {
+  real threshold = 0;   // U_d [m/s]
+  real length = 0;      // periodic length L_x [m]
+  real bin_width = 0;   // histogram bin [m]
+  int bins = 0;         // lengths from 0 to bins * bin_width; beyond: `overflow`
+};
+
+class JumpStatistics {
+ public:
+  explicit JumpStatistics(JumpParams prm);
+  /// One output time; fixed grains are ignored.
+  void add(double time, const dem::Particles& p);
+  void save(io::CheckpointWriter& w, const std::string& prefix) const;
+  void load(const io::CheckpointReader& r, const std::string& prefix);
+  /// dir/jump_lengths.csv: bin edges, counts and the probability density [1/m].
+  void write(const std::filesystem::path& dir) const;
+
+  const JumpParams& params() const { return prm_; }
+  const std::vector<long>& counts() const { return counts_; }
+  long overflow() const { return overflow_; }
+  long jumps() const { return jumps_; }
+  real mean_length() const { return jumps_ ? sum_ / static_cast<real>(jumps_) : 0; }
+  real max_length() const { return max_; }
+
+ private:
+  enum State : std::uint8_t { resting = 0, jumping = 1, cut = 2 };
+  JumpParams prm_;
+  std::unordered_map<std::int64_t, std::size_t> slot_;
+  std::vector<std::int64_t> id_;
+  std::vector<real> last_x_, unwrapped_, start_;
+  std::vector<std::uint8_t> state_;
+  std::vector<long> counts_;
+  long overflow_ = 0, jumps_ = 0;
+  real sum_ = 0, max_ = 0;
+};
+
+struct JumpHistogram {
+  std::vector<real> lo, hi, pdf;  // [m], [m], [1/m]
+  std::vector<long> count;
+};
+/// Reads dir/jump_lengths.csv back (for `analyze bedforms` without snapshots).
+JumpHistogram read_jump_histogram(const std::filesystem::path& dir);
+
+}  // namespace sandflow::analysis
