@@ -1,9 +1,12 @@
 // `sandflow analyze ...`: analyses of a finished (or running) run directory.
-//   analyze repose RUN_DIR   angle of repose of the heap in the last particle snapshot
+//   analyze repose RUN_DIR     angle of repose of the heap in the last particle snapshot
+//   analyze bedforms RUN_DIR   bedforms, grain statistics and transport (docs/analysis.md)
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdlib>
 
+#include "analysis/bedform_analysis.hpp"
 #include "analysis/repose.hpp"
 #include "analysis/snapshot_reader.hpp"
 #include "analyze.hpp"
@@ -88,6 +91,130 @@ void add(CLI::App& root, int& exit_code) {
 }
 
 RegisterCommand reg(add);
+
+// --- analyze bedforms ---
+
+struct BedformCli {
+  analysis::BedformOptions o;
+  std::string window, skin_window, plot_script;
+  bool no_plots = false;
+};
+
+/// "a:b" -> (a, b) with a < b; InputError naming the option otherwise.
+std::pair<real, real> parse_range(const std::string& s, const char* option) {
+  const auto colon = s.find(':');
+  char* end = nullptr;
+  const std::string a = s.substr(0, colon), b = colon == std::string::npos ? "" : s.substr(colon + 1);
+  const double lo = std::strtod(a.c_str(), &end);
+  const bool ok_a = !a.empty() && *end == '\0';
+  const double hi = std::strtod(b.c_str(), &end);
+  const bool ok_b = !b.empty() && *end == '\0';
+  if (!ok_a || !ok_b || !(lo < hi))
+    throw InputError(fmt::format("{} {}: expected t*_start:t*_end with start < end", option, s));
+  return {lo, hi};
+}
+
+/// The plotting script: --plot-script, else scripts/plot_bedforms.py beside the build folder
+/// holding the executable (build/sandflow -> scripts/), else $SANDFLOW_SCRIPTS.
+std::filesystem::path plot_script(const std::string& given) {
+  if (!given.empty()) return given;
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec)
+    for (auto dir = exe.parent_path(); !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
+      if (std::filesystem::exists(dir / "scripts" / "plot_bedforms.py"))
+        return dir / "scripts" / "plot_bedforms.py";
+  if (const char* env = std::getenv("SANDFLOW_SCRIPTS")) return std::filesystem::path(env) / "plot_bedforms.py";
+  return {};
+}
+
+void run_bedforms(BedformCli& cli) {
+  if (!cli.window.empty()) cli.o.window = parse_range(cli.window, "--window");
+  if (!cli.skin_window.empty()) cli.o.skin_window = parse_range(cli.skin_window, "--skin-window");
+  const auto s = analysis::analyze_bedforms(cli.o);
+  const auto out = cli.o.run_dir / "analysis";
+  const real d = s.sediment.d;
+  fmt::print("bedforms for t* in [{:.4g}, {:.4g}]: L_d = {:.4g} d_p ({} waves), H_d = {:.3g} d_p, "
+             "U_d = {:.3g} U_b\n",
+             s.t_star_lo, s.t_star_hi, s.wavelength / d, s.waves, s.height / d,
+             s.migration / s.u_bulk);
+  fmt::print("u* = {:.3g}, u*' = {:.3g}, u*'' = {:.3g} m/s; theta = {:.3g}, theta/theta_cr = "
+             "{:.3g}, w_s/u*' = {:.3g}, Re_p = {:.3g}\n",
+             s.shear.total, s.shear.skin, s.shear.form, s.theta, s.theta / s.theta_cr,
+             s.ws_over_u, s.re_p);
+  const real qs = d * s.sediment.sqrt_gRd();
+  fmt::print("q_t* = {:.3g}, q_b* = {:.3g}, q_s* = {:.3g}, alpha_s = {:.3g}, q_bf* = {:.3g}; "
+             "grain statistics from {} ({} times, {} jumps)\n",
+             s.q_t / qs, s.q_b / qs, s.q_s / qs, s.alpha_s, s.q_bf / qs, s.grain_source,
+             s.grain_samples, s.jumps);
+  fmt::print("wrote {}/summary.{{csv,json,md}} and the figure data\n", out.string());
+  if (cli.no_plots) return;
+  const auto script = plot_script(cli.plot_script);
+  const bool have_mpl =
+      std::system("/usr/bin/python3 -c 'import matplotlib, numpy' > /dev/null 2>&1") == 0;
+  if (script.empty() || !std::filesystem::exists(script) || !have_mpl) {
+    fmt::print("figures skipped: {}\n",
+               !have_mpl ? "/usr/bin/python3 with matplotlib and numpy not found "
+                           "(apt-get install python3-matplotlib python3-numpy)"
+                         : "scripts/plot_bedforms.py not found (pass --plot-script)");
+    return;
+  }
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}'", script.string(), out.string());
+  if (std::system(cmd.c_str()) != 0)
+    throw RunError(fmt::format("the plotting script failed: {}", cmd));
+}
+
+void add_bedforms(CLI::App& root, int& exit_code) {
+  auto& parent = analyze_command(root);
+  auto cli = std::make_shared<BedformCli>();
+  auto& o = cli->o;
+  auto* c = parent.add_subcommand(
+      "bedforms", "Bedform geometry and migration, moving-frame averages, jumps, entrainment, "
+                  "loads and transport conditions; writes RUN_DIR/analysis/ (docs/analysis.md)");
+  c->add_option("run_dir", o.run_dir, "run directory")->required();
+  c->add_option("--window", cli->window, "t*_start:t*_end of the analysis (default: all)");
+  c->add_option("--skin-window", cli->skin_window,
+                "t*_start:t*_end of the frozen-bed stage for u*' (default: the first 10 % of "
+                "diagnostics.csv)");
+  auto real_opt = [&](const char* name, std::optional<real>& v, const char* what) {
+    c->add_option_function<double>(name, [&v](const double& x) { v = x; }, what)
+        ->check(CLI::PositiveNumber);
+  };
+  real_opt("--dp", o.d_p, "grain diameter [m] (default: [bed.mobile] diameter)");
+  real_opt("--rho-s", o.rho_s, "grain density [kg/m^3] (default: [material] density)");
+  real_opt("--rho-f", o.rho_f, "fluid density [kg/m^3] (default: [fluid] rho)");
+  real_opt("--nu", o.nu, "kinematic viscosity [m^2/s] (default: [fluid] nu)");
+  real_opt("--u-bulk", o.u_bulk, "bulk velocity U_b [m/s] (default: [fluid] u_bulk)");
+  real_opt("--hb", o.h_b, "flow depth H_b [m] (default: domain top - initial bed surface)");
+  real_opt("--top", o.top, "top of the domain [m] (default: [domain] hi[1])");
+  real_opt("--width", o.width, "lateral extent L_z [m] (default: [domain] hi[2] - lo[2])");
+  real_opt("--ws", o.w_s, "settling velocity [m/s] (default: Dallavalle drag balance)");
+  real_opt("--u-star-skin", o.u_star_skin, "skin-friction shear velocity u*' [m/s]");
+  c->add_option("--dy", o.dy_bin, "y bin of the moving-frame averages [d_p]")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--jump-bin", o.jump_bin, "jump-length histogram bin [d_p]")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--jump-bins", o.jump_bins, "jump-length histogram bins")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--levels", o.levels, "eps_s iso-surfaces of the entrainment and deposition rates")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  c->add_option("--track-speed", o.trajectories.speed,
+                "streamwise speed of the tracked stoss-side grains [m/s]")
+      ->capture_default_str();
+  c->add_option("--track-fast", o.trajectories.fast_count, "stoss-side grains tracked")
+      ->capture_default_str();
+  c->add_option("--track-surface", o.trajectories.surface_count, "surface grains tracked")
+      ->capture_default_str();
+  c->add_option("--plot-script", cli->plot_script, "the plotting script (default: "
+                "scripts/plot_bedforms.py of this build)");
+  c->add_flag("--no-plots", cli->no_plots, "write the tables only");
+  c->callback([cli, &exit_code] {
+    run_bedforms(*cli);
+    exit_code = 0;
+  });
+}
+
+RegisterCommand reg_bedforms(add_bedforms);
 
 }  // namespace
 }  // namespace sandflow::app
