@@ -191,10 +191,11 @@ void write_summary(const fs::path& out, const BedformSummary& s) {
   js += fmt::format("  \"jumps\": {},\n  \"waves\": {},\n  \"grain_source\": \"{}\",\n"
                     "  \"grain_samples\": {},\n  \"t_star_window\": [{}, {}],\n"
                     "  \"skin_t_star_window\": [{}, {}],\n  \"d_p\": {},\n  \"rho_s\": {},\n"
-                    "  \"rho_f\": {},\n  \"nu\": {},\n  \"U_b\": {},\n  \"H_b\": {}\n}}\n",
+                    "  \"rho_f\": {},\n  \"nu\": {},\n  \"U_b\": {},\n  \"H_b\": {},\n"
+                    "  \"initial_bed\": {}\n}}\n",
                     s.jumps, s.waves, s.grain_source, s.grain_samples, s.t_star_lo, s.t_star_hi,
                     s.skin_t_star_lo, s.skin_t_star_hi, d, s.sediment.rho_s, s.sediment.rho_f,
-                    s.sediment.nu, s.u_bulk, s.h_b);
+                    s.sediment.nu, s.u_bulk, s.h_b, s.initial_bed);
   md += fmt::format("\nInputs: d_p = {} m, rho_s = {} kg/m^3, rho_f = {} kg/m^3, nu = {} m^2/s, "
                     "U_b = {} m/s, H_b = {} m; {} jumps counted.\n",
                     d, s.sediment.rho_s, s.sediment.rho_f, s.sediment.nu, s.u_bulk, s.h_b,
@@ -221,6 +222,7 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
   // H_b: from the initial bed surface (the first row's mean) to the top of the domain.
   real eta0 = 0;
   for (real e : bed.eta.front()) eta0 += e / static_cast<real>(bed.x.size());
+  s.initial_bed = eta0;
   s.h_b = o.h_b ? *o.h_b : prm.top - eta0;
   if (!(s.h_b > 0))
     throw InputError(fmt::format("H_b = {} m: the domain top {} m is below the initial bed "

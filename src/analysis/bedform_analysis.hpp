@@ -38,6 +38,7 @@ struct BedformOptions {
 struct BedformSummary {
   Sediment sediment;
   real u_bulk = 0, h_b = 0, w_s = 0;
+  real initial_bed = 0;  // mean eta of the first bed-surface row [m]
   real t_star_lo = 0, t_star_hi = 0, skin_t_star_lo = 0, skin_t_star_hi = 0;
   ShearDecomposition shear;
   real re_p = 0, d_star = 0, theta = 0, theta_cr = 0, ws_over_u = 0, stage = 0, eps_cr = 0;

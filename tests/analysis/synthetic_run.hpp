@@ -7,9 +7,10 @@
 //        L_d = 32 d_p in L_x = 64 d_p, H_d = 2 A = 2 d_p, U_d = 0.017 U_b, a crest on a cell
 //        centre at t0; the solid fraction ramps linearly from 0.55 to 0 over 4 d_p around
 //        eta (so the 0.1 level always lies between two centres on the ramp);
-//   grains: a simple-cubic bed below eta (at rest), and 40 saltating grains one d_p above
+//   grains: a cubic lattice jittered in y by up to 0.3 d_p below eta (at rest; centre binning
+//        on bins of d_p / 2 then gives a smooth solid fraction), and 40 saltating grains one d_p above
 //        it, hopping 5.5 mm per snapshot at 0.11 m/s for k = 1..6 snapshots between rests of
-//        two snapshots (jumps of k x 5.5 mm);
+//        two snapshots (jumps of k x 5.5 mm), rising at 0.02 m/s then settling;
 //   diagnostics: dp/dx for u*' = 0.032 m/s up to t = 0.1 s (the frozen bed), for u* = 0.037
 //        m/s after.
 #include <cmath>
@@ -105,7 +106,7 @@ inline SyntheticRun write_synthetic_run(const std::filesystem::path& dir, bool s
   // Saltating grains: a schedule of rests (2 snapshots) and hops of k snapshots.
   const int salt = 40;
   std::mt19937_64 rng(17);
-  std::vector<std::vector<real>> sx(salt), su(salt);
+  std::vector<std::vector<real>> sx(salt), su(salt), sv(salt);
   run.jump_counts.assign(60, 0);
   for (int s = 0; s < salt; ++s) {
     real x = 0.77e-3 * s;
@@ -114,6 +115,7 @@ inline SyntheticRun write_synthetic_run(const std::filesystem::path& dir, bool s
       for (int r = 0; r < 2 && n <= snaps; ++r, ++n) {
         sx[s].push_back(x);
         su[s].push_back(0.0);
+        sv[s].push_back(0.0);
       }
       const int k = 1 + static_cast<int>(rng() % 6);
       // k fast samples, each hop / snap_dt, the position advancing after each (so the jump
@@ -121,6 +123,7 @@ inline SyntheticRun write_synthetic_run(const std::filesystem::path& dir, bool s
       for (int q = 0; q < k && n <= snaps; ++q, ++n) {
         sx[s].push_back(x);
         su[s].push_back(R::hop / R::snap_dt);
+        sv[s].push_back(2 * q < k ? 0.02 : -0.02);  // rising, then settling
         x += R::hop;
       }
       // The jump ends at the next (resting) sample, if it is inside the record.
@@ -135,16 +138,18 @@ inline SyntheticRun write_synthetic_run(const std::filesystem::path& dir, bool s
     const double t = R::t0 + n * R::snap_dt;
     dem::Particles p;
     std::int64_t id = 0;
+    std::mt19937_64 jitter(3);  // the same loose lattice at every time
     for (int i = 0; i < 64; ++i)
       for (int k = 0; k < 8; ++k)
         for (int j = 0; j < 20; ++j, ++id) {
-          const real x = (i + 0.5) * R::d, y = (j + 0.5) * R::d, z = (k + 0.5) * R::d;
+          const real dy = 0.6 * (static_cast<real>(jitter() % 1000) / 1000 - 0.5) * R::d;
+          const real x = (i + 0.5) * R::d, y = (j + 0.5) * R::d + dy, z = (k + 0.5) * R::d;
           if (y + 0.5 * R::d < R::eta(x, t)) p.add(id, dem::Kind::mobile, 0, 0.5 * R::d, 2500, {x, y, z});
         }
     for (int s = 0; s < salt; ++s) {
       const real x = std::fmod(sx[s][static_cast<std::size_t>(n)], R::Lx);
       p.add(100000 + s, dem::Kind::mobile, 0, 0.5 * R::d, 2500,
-            {x, R::eta(x, t) + R::d, (s % 8 + 0.5) * R::d}, {su[s][static_cast<std::size_t>(n)], 0.01, 0});
+            {x, R::eta(x, t) + R::d, (s % 8 + 0.5) * R::d}, {su[s][static_cast<std::size_t>(n)], sv[s][static_cast<std::size_t>(n)], 0});
     }
     if (snapshots) io::write_particle_snapshot(dir / "snapshots", n, t, p);
     frame->add(t, p);
