@@ -10,6 +10,7 @@
 #include "analysis/bed_surface.hpp"
 #include "analysis/bedforms.hpp"
 #include "analysis/csv_table.hpp"
+#include "analysis/fluid_snapshot_reader.hpp"
 #include "analysis/jumps.hpp"
 #include "analysis/loads.hpp"
 #include "analysis/moving_frame.hpp"
@@ -105,16 +106,16 @@ real mean_drive(const CsvTable& d, real scale, real lo, real hi) {
   return sum / static_cast<real>(n);
 }
 
-/// snapshots/particles_NNNNNN.h5, in index order.
-std::vector<fs::path> snapshot_files(const fs::path& run) {
+/// snapshots/NAME_NNNNNN.h5 (NAME: particles or fluid), in index order.
+std::vector<fs::path> snapshot_files(const fs::path& run, const std::string& name) {
   std::vector<std::pair<long, fs::path>> found;
-  const std::regex pattern(R"(particles_(\d+)\.h5)");
+  const std::regex pattern(name + R"(_(\d+)\.h5)");
   const fs::path dir = run / "snapshots";
   if (fs::is_directory(dir))
     for (const auto& e : fs::directory_iterator(dir)) {
       std::smatch m;
-      const std::string name = e.path().filename().string();
-      if (std::regex_match(name, m, pattern)) found.emplace_back(std::stol(m[1].str()), e.path());
+      const std::string file = e.path().filename().string();
+      if (std::regex_match(file, m, pattern)) found.emplace_back(std::stol(m[1].str()), e.path());
     }
   std::sort(found.begin(), found.end());
   std::vector<fs::path> out;
@@ -296,7 +297,7 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
   std::map<std::int64_t, std::pair<int, real>> tracked;  // id -> (set, last x)
   std::map<std::int64_t, real> unwrapped;
   long used = 0;
-  for (const auto& file : snapshot_files(run)) {
+  for (const auto& file : snapshot_files(run, "particles")) {
     const auto snap = read_particle_snapshot(file);
     const real ts = static_cast<real>(snap.time) * tscale;
     if (ts < s.t_star_lo || ts > s.t_star_hi) continue;
@@ -326,6 +327,12 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
                            ts, u->second / d, p.y[g] / d, p.vx[g]});
     }
     ++used;
+  }
+  for (const auto& file : snapshot_files(run, "fluid")) {
+    const auto snap = read_fluid_snapshot(file);
+    const real ts = static_cast<real>(snap.time) * tscale;
+    if (ts >= s.t_star_lo && ts <= s.t_star_hi)
+      frame.add_fluid_centres(snap.time, snap.xc, snap.yc, snap.nz, snap.velocity);
   }
   FrameFields fields;
   if (used > 0) {

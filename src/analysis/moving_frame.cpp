@@ -66,18 +66,38 @@ void MovingFrameAverage::add(double time, const dem::Particles& p) {
 
 void MovingFrameAverage::add_fluid(double time, const field::Field& u, const field::Field& v,
                                    const grid::Grid& g) {
+  std::vector<real> xc, yc, vel(3 * static_cast<std::size_t>(g.cells()));
+  for (int i = 0; i < g.nx; ++i) xc.push_back(g.xc(i));
+  for (int j = 0; j < g.ny; ++j) yc.push_back(g.yc(j));
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const std::size_t q = (static_cast<std::size_t>(k) * g.ny + j) * g.nx + i;
+        // Face value (i, j, k) sits on the upper face of cell i (j): centre = mean of two faces.
+        vel[3 * q] = 0.5 * (u(i, j, k) + u(i - 1, j, k));
+        vel[3 * q + 1] = 0.5 * (v(i, j, k) + v(i, j - 1, k));
+      }
+  add_fluid_centres(time, xc, yc, g.nz, vel);
+}
+
+void MovingFrameAverage::add_fluid_centres(double time, const std::vector<real>& xc,
+                                           const std::vector<real>& yc, int nz,
+                                           const std::vector<real>& vel) {
   const int ny = bins_.ny();
   const real dxi = 1 / bins_.dx();
-  for (int k = 0; k < g.nz; ++k)
-    for (int jc = 0; jc < g.ny; ++jc) {
-      const int j = y_bin(bins_.y_edges, g.yc(jc));
+  const auto nxc = xc.size(), nyc = yc.size();
+  std::vector<int> xbin(nxc);
+  for (std::size_t i = 0; i < nxc; ++i)
+    xbin[i] = std::min(bins_.nx - 1, static_cast<int>(bins_.frame_x(xc[i], time) * dxi));
+  for (int k = 0; k < nz; ++k)
+    for (std::size_t jc = 0; jc < nyc; ++jc) {
+      const int j = y_bin(bins_.y_edges, yc[jc]);
       if (j < 0) continue;
-      for (int ic = 0; ic < g.nx; ++ic) {
-        const int i = std::min(bins_.nx - 1, static_cast<int>(bins_.frame_x(g.xc(ic), time) * dxi));
-        const auto b = static_cast<std::size_t>(i * ny + j);
-        // Face value (i, j, k) sits on the upper face of cell i (j): centre = mean of two faces.
-        uf_[b] += 0.5 * (u(ic - 1, jc, k) + u(ic, jc, k));
-        vf_[b] += 0.5 * (v(ic, jc - 1, k) + v(ic, jc, k));
+      for (std::size_t ic = 0; ic < nxc; ++ic) {
+        const std::size_t q = (static_cast<std::size_t>(k) * nyc + jc) * nxc + ic;
+        const auto b = static_cast<std::size_t>(xbin[ic] * ny + j);
+        uf_[b] += vel[3 * q];
+        vf_[b] += vel[3 * q + 1];
         nf_[b] += 1;
       }
     }

@@ -49,6 +49,10 @@ class MovingFrameAverage {
   void add(double time, const dem::Particles& p);
   /// One output time of the fluid: x-face u and y-face v, interpolated to cell centres.
   void add_fluid(double time, const field::Field& u, const field::Field& v, const grid::Grid& g);
+  /// The same from cell-centred velocities (a fluid snapshot): `vel` holds (u, v, w) of cell
+  /// (i, j, k) at ((k ny + j) nx + i) * 3, with centres xc (nx) and yc (ny).
+  void add_fluid_centres(double time, const std::vector<real>& xc, const std::vector<real>& yc,
+                         int nz, const std::vector<real>& vel);
   void save(io::CheckpointWriter& w, const std::string& prefix) const;
   /// InputError when the checkpoint's bins differ from this accumulator's.
   void load(const io::CheckpointReader& r, const std::string& prefix);

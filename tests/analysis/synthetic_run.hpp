@@ -1,7 +1,7 @@
 #pragma once
 // A synthetic run directory with known answers, as a coupled bedform run would leave it:
 // config.toml, diagnostics.csv, bed_surface.csv (written by BedSurfaceRecorder from a
-// cell-centred solid fraction), particle snapshots, and the in-place accumulators in
+// cell-centred solid fraction), particle and fluid snapshots, and the in-place accumulators in
 // analysis/accumulated/ fed with the same grains (with a checkpoint round trip halfway).
 //   bed: eta(x, t) = 3 mm + A sin(2 pi 2 (x - U_d (t - t0)) / L_x + phi): two waves of
 //        L_d = 32 d_p in L_x = 64 d_p, H_d = 2 A = 2 d_p, U_d = 0.017 U_b, a crest on a cell
@@ -26,6 +26,7 @@
 #include "field/field.hpp"
 #include "grid/grid.hpp"
 #include "io/checkpoint.hpp"
+#include "io/field_snapshot.hpp"
 #include "io/particle_snapshot.hpp"
 #include "io/time_series.hpp"
 
@@ -43,9 +44,19 @@ struct SyntheticRun {
   std::vector<long> jump_counts;  // histogram of bin 10 d_p, 60 bins
   long jumps = 0;
 
+  /// The water: a 1/7-power profile above the bed, following its slope, zero in it.
+  static Vec3 water(real x, real y, double t) {
+    const real e = eta(x, t), h = (y - e) / (top - e);
+    if (h <= 0) return {};
+    const real slope = 2 * pi * 2 / Lx * A *
+                       std::cos(2 * pi * 2 * (x - U_d * (t - t0)) / Lx + phase());
+    const real u = 1.2 * U_b * std::pow(h, 1.0 / 7.0);
+    return {u, u * slope * (1 - h), 0};
+  }
+  static real phase() { return 0.5 * pi - 2 * pi * 2 * (0.5 * Lx / nx) / Lx; }
   static real eta(real x, double t) {
-    const real phi = 0.5 * pi - 2 * pi * 2 * (0.5 * Lx / nx) / Lx;  // crest at cell 0 at t0
-    return base + A * std::sin(2 * pi * 2 * (x - U_d * (t - t0)) / Lx + phi);
+    // phase(): a crest on the centre of cell 0 at t0.
+    return base + A * std::sin(2 * pi * 2 * (x - U_d * (t - t0)) / Lx + phase());
   }
 };
 
@@ -151,8 +162,30 @@ inline SyntheticRun write_synthetic_run(const std::filesystem::path& dir, bool s
       p.add(100000 + s, dem::Kind::mobile, 0, 0.5 * R::d, 2500,
             {x, R::eta(x, t) + R::d, (s % 8 + 0.5) * R::d}, {su[s][static_cast<std::size_t>(n)], sv[s][static_cast<std::size_t>(n)], 0});
     }
-    if (snapshots) io::write_particle_snapshot(dir / "snapshots", n, t, p);
+    // The water on the faces (in place) and at the centres (its snapshot), the centre the mean
+    // of two faces in both.
+    field::Field u(R::nx, R::ny, R::nz, field::Loc::face_x), v(R::nx, R::ny, R::nz, field::Loc::face_y);
+    for (int k = -1; k <= R::nz; ++k)
+      for (int j = -1; j <= R::ny; ++j)
+        for (int i = -1; i <= R::nx; ++i) {
+          u(i, j, k) = SyntheticRun::water(g.xf(i + 1), g.yc(j), t).x;
+          v(i, j, k) = SyntheticRun::water(g.xc(i), g.yf(std::clamp(j + 1, 0, R::ny)), t).y;
+        }
+    if (snapshots) {
+      io::write_particle_snapshot(dir / "snapshots", n, t, p);
+      std::vector<real> vel(3 * static_cast<std::size_t>(g.cells()), 0.0);
+      for (int k = 0; k < R::nz; ++k)
+        for (int j = 0; j < R::ny; ++j)
+          for (int i = 0; i < R::nx; ++i) {
+            const std::size_t q = (static_cast<std::size_t>(k) * R::ny + j) * R::nx + i;
+            vel[3 * q] = 0.5 * (u(i, j, k) + u(i - 1, j, k));
+            vel[3 * q + 1] = 0.5 * (v(i, j, k) + v(i, j - 1, k));
+          }
+      io::write_field_snapshot(dir / "snapshots", "fluid", n, t, g.x_faces(), g.y_faces(),
+                               g.z_faces(), R::nx, R::ny, R::nz, {{"velocity", 3, vel.data(), "m/s"}});
+    }
     frame->add(t, p);
+    frame->add_fluid(t, u, v, g);
     jumps->add(t, p);
     if (n == snaps / 2) {  // a restart: accumulators saved and rebuilt from the checkpoint
       io::CheckpointWriter w;
