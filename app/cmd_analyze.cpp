@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include "analysis/bedform_analysis.hpp"
@@ -148,6 +149,7 @@ void run_bedforms(BedformCli& cli) {
              s.q_t / qs, s.q_b / qs, s.q_s / qs, s.alpha_s, s.q_bf / qs, s.grain_source,
              s.grain_samples, s.jumps);
   fmt::print("wrote {}/summary.{{csv,json,md}} and the figure data\n", out.string());
+  std::fflush(stdout);  // before the script's own output
   if (cli.no_plots) return;
   const auto script = plot_script(cli.plot_script);
   const bool have_mpl =
