@@ -32,15 +32,16 @@ TEST(Jumps, HandMadeTrajectories) {
   const real fast = 2 * U_d, slow = 0.5 * U_d;
   // Grain 1: a 3 mm jump, then one across the periodic seam (9.5 -> 12.0 unwrapped: 2.5 mm).
   // Grain 2: already jumping at the first sample (cut), then a 1.5 mm jump, then jumping at the
-  // end (cut). Grain 3 creeps below U_d throughout (no jump).
+  // end (cut). Grain 3 creeps below U_d throughout (no jump). Grain 4 is jumping over the first
+  // two samples (cut: its start is unknown), then rests.
   const std::vector<std::vector<Sample>> times = {
-      {{1, 0.0, slow}, {2, 5.0e-3, fast}, {3, 1e-3, slow}},
-      {{1, 1.0e-3, fast}, {2, 6.0e-3, slow}, {3, 1.1e-3, slow}},
-      {{1, 3.0e-3, fast}, {2, 6.5e-3, fast}, {3, 1.2e-3, slow}},
-      {{1, 4.0e-3, slow}, {2, 8.0e-3, slow}, {3, 1.3e-3, slow}},
-      {{1, 9.5e-3, fast}, {2, 8.5e-3, fast}, {3, 1.4e-3, slow}},
-      {{1, 1.0e-3, fast}, {2, 9.5e-3, fast}, {3, 1.5e-3, slow}},
-      {{1, 2.0e-3, slow}, {2, 0.5e-3, fast}, {3, 1.6e-3, slow}},
+      {{1, 0.0, slow}, {2, 5.0e-3, fast}, {3, 1e-3, slow}, {4, 2.0e-3, fast}},
+      {{1, 1.0e-3, fast}, {2, 6.0e-3, slow}, {3, 1.1e-3, slow}, {4, 3.0e-3, fast}},
+      {{1, 3.0e-3, fast}, {2, 6.5e-3, fast}, {3, 1.2e-3, slow}, {4, 4.0e-3, slow}},
+      {{1, 4.0e-3, slow}, {2, 8.0e-3, slow}, {3, 1.3e-3, slow}, {4, 4.0e-3, slow}},
+      {{1, 9.5e-3, fast}, {2, 8.5e-3, fast}, {3, 1.4e-3, slow}, {4, 4.0e-3, slow}},
+      {{1, 1.0e-3, fast}, {2, 9.5e-3, fast}, {3, 1.5e-3, slow}, {4, 4.0e-3, slow}},
+      {{1, 2.0e-3, slow}, {2, 0.5e-3, fast}, {3, 1.6e-3, slow}, {4, 4.0e-3, slow}},
   };
   for (std::size_t n = 0; n < times.size(); ++n) j.add(0.1 * static_cast<double>(n), frame(times[n]));
   EXPECT_EQ(j.jumps(), 3);
