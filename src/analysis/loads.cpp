@@ -1,5 +1,7 @@
 #include "analysis/loads.hpp"
 
+#include <algorithm>
+
 #include "analysis/bed_surface.hpp"
 #include "analysis/column.hpp"
 
@@ -36,8 +38,10 @@ LoadProfiles load_profiles(const FrameFields& f, real eps_cr, const std::vector<
     p.q_t.push_back(qt);
     p.q_b.push_back(qb);
     p.q_s.push_back(qt - qb);
-    p.delta_b.push_back(y_cr - y_half);
-    p.delta_s.push_back(y_dil - y_cr);
+    // Zero, not negative, where eps_s,cr lies outside [0.01, 0.5] (e.g. below the threshold of
+    // motion, T <= 0, when eps_s,cr = 0 puts all of the load in the bed layer).
+    p.delta_b.push_back(std::max<real>(y_cr - y_half, 0));
+    p.delta_s.push_back(std::max<real>(y_dil - y_cr, 0));
     const real vol = integral_below(eps, edges, top) - integral_below(eps, edges, y_half);
     const real mom = qt - integral_below(qx, edges, y_half);
     p.u_layer.push_back(vol > 0 ? mom / vol : 0);

@@ -102,6 +102,18 @@ TEST(AnalyzeBedforms, SyntheticRunGivesTheKnownBedformsTransportAndJumps) {
   // The run's own data, the accumulators included, are untouched.
   EXPECT_TRUE(run_data(run) == before);
   keep_copy(run);
+  // A window of the later half (t* from 40): fewer rows and snapshots, the same bedforms. Its
+  // first row no longer has a crest on a cell centre: crest minus trough of the samples of a
+  // sinusoid with 16 cells per wavelength lies in [2 A cos(pi/16), 2 A].
+  const auto w = cli_support::sandflow("analyze bedforms --no-plots " + run.string() + " --window 40:100");
+  ASSERT_EQ(w.code, 0) << w.output;
+  const std::string jw = io::test::slurp(out / "summary.json");
+  EXPECT_NEAR(json_number(jw, "U_d_over_U_b"), 0.017, 0.017e-9);
+  EXPECT_LE(json_number(jw, "H_d_over_d"), 2 + 2e-9);
+  EXPECT_GE(json_number(jw, "H_d_over_d"), 2 * std::cos(pi / 16));
+  const real t_star_s = SyntheticRun::U_b / known.h_b;  // t* per second
+  const long in_window = static_cast<long>(std::floor((1.0 - 40 / t_star_s) / 0.05 + 1e-9)) + 1;
+  EXPECT_EQ(static_cast<long>(json_number(jw, "grain_samples")), in_window);
 }
 
 TEST(AnalyzeBedforms, BatchAndInPlaceAccumulatorsAgree) {
