@@ -20,7 +20,7 @@ namespace sandflow::app {
 CLI::App& analyze_command(CLI::App& root) {
   for (auto* sub : root.get_subcommands({}))
     if (sub->get_name() == "analyze") return *sub;
-  auto* a = root.add_subcommand("analyze", "Analyses of a run directory (docs/avalanche.md)");
+  auto* a = root.add_subcommand("analyze", "Analyses of a run directory (docs/avalanche.md, docs/analysis.md)");
   a->require_subcommand(1);
   return *a;
 }

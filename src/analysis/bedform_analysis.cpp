@@ -75,13 +75,13 @@ RunParams read_params(const BedformOptions& o) {
   return p;
 }
 
-struct Row {
+struct RowRange {
   std::size_t first = 0, last = 0;
 };
 
 /// Rows of `t` [s] with t* = t U_b / H_b inside [lo, hi].
-Row rows_in(const std::vector<double>& t, real scale, real lo, real hi) {
-  Row r{t.size(), 0};
+RowRange rows_in(const std::vector<double>& t, real scale, real lo, real hi) {
+  RowRange r{t.size(), 0};
   for (std::size_t i = 0; i < t.size(); ++i)
     if (t[i] * scale >= lo && t[i] * scale <= hi) {
       r.first = std::min(r.first, i);
@@ -234,7 +234,7 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
   const real t_end = bed.time.back() * tscale;
   s.t_star_lo = o.window ? o.window->first : bed.time.front() * tscale;
   s.t_star_hi = o.window ? o.window->second : t_end;
-  const Row rows = rows_in(bed.time, tscale, s.t_star_lo, s.t_star_hi);
+  const RowRange rows = rows_in(bed.time, tscale, s.t_star_lo, s.t_star_hi);
   if (rows.last < rows.first + 2)
     throw InputError(fmt::format("{}: fewer than two rows with t* in [{}, {}] (the file spans "
                                  "t* = {:.4g} to {:.4g})",
@@ -248,24 +248,22 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
   s.q_bf = bedform_transport(s.migration, s.height);
 
   // Shear velocities from the driving gradient: tau = -dp/dx H_b (the force on the fluid
-  // column above the bed per unit bed area).
-  if (o.u_star_skin) {
-    s.shear.skin = *o.u_star_skin;
-  }
+  // column above the bed per unit bed area); u*' from the skin window unless given.
   {
     const auto diag = read_csv(run / "diagnostics.csv");
     const auto t = diag.values("time");
-    (void)diag.column("dpdx");
+    (void)diag.column("dpdx");  // fail here, naming the file, when the column is missing
     if (t.empty()) throw InputError(fmt::format("{}: no rows", diag.file.string()));
     const real t0 = t.front() * tscale, t1 = t.back() * tscale;
     s.skin_t_star_lo = o.skin_window ? o.skin_window->first : t0;
     s.skin_t_star_hi = o.skin_window ? o.skin_window->second : t0 + 0.1 * (t1 - t0);
-    if (!o.u_star_skin)
-      s.shear.skin = shear_velocity(mean_drive(diag, tscale, s.skin_t_star_lo, s.skin_t_star_hi) *
-                                        s.h_b, prm.sed.rho_f);
+    const real skin = o.u_star_skin ? *o.u_star_skin
+                                    : shear_velocity(mean_drive(diag, tscale, s.skin_t_star_lo,
+                                                                s.skin_t_star_hi) * s.h_b,
+                                                     prm.sed.rho_f);
     const real total =
         shear_velocity(mean_drive(diag, tscale, s.t_star_lo, s.t_star_hi) * s.h_b, prm.sed.rho_f);
-    s.shear = decompose_shear(total, s.shear.skin);
+    s.shear = decompose_shear(total, skin);
   }
   s.re_p = prm.sed.Re_p();
   s.d_star = prm.sed.D_star();

@@ -175,6 +175,10 @@ FrameFields MovingFrameAverage::fields() const {
   return f;
 }
 
+void MovingFrameAverage::write(const std::filesystem::path& dir) const {
+  write_frame_fields(dir, fields());
+}
+
 void write_frame_fields(const std::filesystem::path& dir, const FrameFields& f) {
   const int ny = f.bins.ny();
   std::vector<std::vector<double>> rows;

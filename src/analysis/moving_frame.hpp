@@ -5,8 +5,9 @@
 // counted in the bin of its centre), the grain velocity (volume weighted), the streamwise flux
 // eps_s u_p, and the vertical fluxes eps_s u_p,y of grains moving up (entrainment) and down
 // (deposition); from the fluid, the mean velocity of the cells whose centres fall in the bin.
-// Accumulated in place during a run (add per output time, save/load with the checkpoint) or
-// from the snapshots afterwards: both give the same sums.
+// These are also the flux profiles of the vertical exchange and the loads (loads.hpp derives
+// them). Accumulated in place during a run (add per output time, save/load with the
+// checkpoint, write at the end) or from the snapshots afterwards: both give the same sums.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -57,6 +58,9 @@ class MovingFrameAverage {
   /// InputError when the checkpoint's bins differ from this accumulator's.
   void load(const io::CheckpointReader& r, const std::string& prefix);
   FrameFields fields() const;
+  /// dir/moving_frame.csv and dir/moving_frame_meta.csv (write_frame_fields); a run writes
+  /// them into RUN/analysis/accumulated/.
+  void write(const std::filesystem::path& dir) const;
   const FrameBins& bins() const { return bins_; }
   long samples() const { return samples_; }
 

@@ -200,7 +200,7 @@ inline SyntheticRun write_synthetic_run(const std::filesystem::path& dir, bool s
     }
   }
   fs::remove(ckpt);
-  write_frame_fields(dir / "analysis" / accumulated_folder, frame->fields());
+  frame->write(dir / "analysis" / accumulated_folder);
   jumps->write(dir / "analysis" / accumulated_folder);
   return run;
 }
