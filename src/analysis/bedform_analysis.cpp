@@ -349,12 +349,9 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
     fields = read_frame_fields(acc);
     s.grain_source = "accumulated";
     const auto h = read_jump_histogram(acc);
-    std::vector<std::vector<double>> rows_h;
-    for (std::size_t b = 0; b < h.lo.size(); ++b) {
-      rows_h.push_back({h.lo[b], h.hi[b], static_cast<double>(h.count[b]), h.pdf[b]});
-      s.jumps += h.count[b];
-    }
-    write_csv(out / "jump_lengths.csv", {"length_lo", "length_hi", "count", "pdf"}, rows_h);
+    write_jump_histogram(out, h);
+    s.jumps = h.jumps;
+    s.mean_jump = h.mean;
   }
   s.grain_samples = fields.samples;
 

@@ -97,14 +97,29 @@ void JumpStatistics::load(const io::CheckpointReader& r, const std::string& pref
 }
 
 void JumpStatistics::write(const std::filesystem::path& dir) const {
-  std::vector<std::vector<double>> rows;
+  JumpHistogram h;
   const real total = static_cast<real>(jumps_);
   for (int b = 0; b < prm_.bins; ++b) {
-    const long c = counts_[static_cast<std::size_t>(b)];
-    rows.push_back({b * prm_.bin_width, (b + 1) * prm_.bin_width, static_cast<double>(c),
-                    total > 0 ? static_cast<real>(c) / (total * prm_.bin_width) : 0.0});
+    const long n = counts_[static_cast<std::size_t>(b)];
+    h.lo.push_back(b * prm_.bin_width);
+    h.hi.push_back((b + 1) * prm_.bin_width);
+    h.count.push_back(n);
+    h.pdf.push_back(total > 0 ? static_cast<real>(n) / (total * prm_.bin_width) : 0.0);
   }
+  h.jumps = jumps_;
+  h.overflow = overflow_;
+  h.mean = mean_length();
+  h.max = max_;
+  write_jump_histogram(dir, h);
+}
+
+void write_jump_histogram(const std::filesystem::path& dir, const JumpHistogram& h) {
+  std::vector<std::vector<double>> rows;
+  for (std::size_t b = 0; b < h.lo.size(); ++b)
+    rows.push_back({h.lo[b], h.hi[b], static_cast<double>(h.count[b]), h.pdf[b]});
   write_csv(dir / "jump_lengths.csv", {"length_lo", "length_hi", "count", "pdf"}, rows);
+  write_csv(dir / "jump_lengths_meta.csv", {"jumps", "overflow", "mean", "max"},
+            {{static_cast<double>(h.jumps), static_cast<double>(h.overflow), h.mean, h.max}});
 }
 
 JumpHistogram read_jump_histogram(const std::filesystem::path& dir) {
@@ -118,6 +133,12 @@ JumpHistogram read_jump_histogram(const std::filesystem::path& dir) {
     h.count.push_back(static_cast<long>(r[c]));
     h.pdf.push_back(r[p]);
   }
+  const auto m = read_csv(dir / "jump_lengths_meta.csv");
+  if (m.rows.size() != 1) throw InputError(fmt::format("{}: expected one row", m.file.string()));
+  h.jumps = static_cast<long>(m.rows[0][m.column("jumps")]);
+  h.overflow = static_cast<long>(m.rows[0][m.column("overflow")]);
+  h.mean = m.rows[0][m.column("mean")];
+  h.max = m.rows[0][m.column("max")];
   return h;
 }
 

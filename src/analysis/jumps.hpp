@@ -31,7 +31,8 @@ class JumpStatistics {
   void add(double time, const dem::Particles& p);
   void save(io::CheckpointWriter& w, const std::string& prefix) const;
   void load(const io::CheckpointReader& r, const std::string& prefix);
-  /// dir/jump_lengths.csv: bin edges, counts and the probability density [1/m].
+  /// dir/jump_lengths.csv: bin edges, counts and the probability density [1/m] (of all jumps,
+  /// the overflow included); dir/jump_lengths_meta.csv: jumps, overflow, mean and max [m].
   void write(const std::filesystem::path& dir) const;
 
   const JumpParams& params() const { return prm_; }
@@ -56,8 +57,12 @@ class JumpStatistics {
 struct JumpHistogram {
   std::vector<real> lo, hi, pdf;  // [m], [m], [1/m]
   std::vector<long> count;
+  long jumps = 0, overflow = 0;
+  real mean = 0, max = 0;  // [m]
 };
-/// Reads dir/jump_lengths.csv back (for `analyze bedforms` without snapshots).
+/// Reads back what JumpStatistics::write wrote (for `analyze bedforms` without snapshots).
 JumpHistogram read_jump_histogram(const std::filesystem::path& dir);
+/// Writes `h` as JumpStatistics::write does.
+void write_jump_histogram(const std::filesystem::path& dir, const JumpHistogram& h);
 
 }  // namespace sandflow::analysis

@@ -132,7 +132,8 @@ TEST(AnalyzeBedforms, BatchAndInPlaceAccumulatorsAgree) {
   ASSERT_EQ(b.code, 0) << b.output;
   EXPECT_NE(a.output.find("from snapshots"), std::string::npos) << a.output;
   EXPECT_NE(b.output.find("from accumulated"), std::string::npos) << b.output;
-  for (const char* file : {"loads_profile.csv", "moving_frame.csv", "jump_lengths.csv"}) {
+  for (const char* file : {"loads_profile.csv", "moving_frame.csv", "jump_lengths.csv",
+                           "jump_lengths_meta.csv"}) {
     const auto ta = analysis::read_csv(batch / "analysis" / file);
     const auto tb = analysis::read_csv(inplace / "analysis" / file);
     ASSERT_EQ(ta.names, tb.names) << file;
@@ -146,10 +147,14 @@ TEST(AnalyzeBedforms, BatchAndInPlaceAccumulatorsAgree) {
             << file << " column " << ta.names[c] << " row " << i;
     }
   }
-  real qa = json_number(io::test::slurp(batch / "analysis" / "summary.json"), "q_t_star");
-  real qb = json_number(io::test::slurp(inplace / "analysis" / "summary.json"), "q_t_star");
-  EXPECT_GT(qa, 0);
-  EXPECT_NEAR(qa, qb, 1e-9 * qa);
+  const auto ja = io::test::slurp(batch / "analysis" / "summary.json");
+  const auto jb = io::test::slurp(inplace / "analysis" / "summary.json");
+  for (const char* key : {"q_t_star", "q_b_star", "alpha_s", "mean_jump_over_d", "jumps",
+                          "E_star_van_rijn", "delta_b_over_d"}) {
+    const real qa = json_number(ja, key), qb = json_number(jb, key);
+    EXPECT_GT(qa, 0) << key;
+    EXPECT_NEAR(qa, qb, 1e-9 * qa) << key;
+  }
 }
 
 TEST(AnalyzeBedforms, MissingOrCorruptFilesAreNamedAndNothingIsOverwritten) {
