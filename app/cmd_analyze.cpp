@@ -20,7 +20,8 @@ namespace sandflow::app {
 CLI::App& analyze_command(CLI::App& root) {
   for (auto* sub : root.get_subcommands({}))
     if (sub->get_name() == "analyze") return *sub;
-  auto* a = root.add_subcommand("analyze", "Analyses of a run directory (docs/avalanche.md, docs/analysis.md)");
+  auto* a = root.add_subcommand(
+      "analyze", "Analyses of a run directory (docs/avalanche.md, docs/analysis.md)");
   a->require_subcommand(1);
   return *a;
 }
@@ -105,7 +106,8 @@ struct BedformCli {
 std::pair<real, real> parse_range(const std::string& s, const char* option) {
   const auto colon = s.find(':');
   char* end = nullptr;
-  const std::string a = s.substr(0, colon), b = colon == std::string::npos ? "" : s.substr(colon + 1);
+  const std::string a = s.substr(0, colon);
+  const std::string b = colon == std::string::npos ? "" : s.substr(colon + 1);
   const double lo = std::strtod(a.c_str(), &end);
   const bool ok_a = !a.empty() && *end == '\0';
   const double hi = std::strtod(b.c_str(), &end);
@@ -122,10 +124,12 @@ std::filesystem::path plot_script(const std::string& given) {
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec)
-    for (auto dir = exe.parent_path(); !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
+    for (auto dir = exe.parent_path(); !dir.empty() && dir != dir.root_path();
+         dir = dir.parent_path())
       if (std::filesystem::exists(dir / "scripts" / "plot_bedforms.py"))
         return dir / "scripts" / "plot_bedforms.py";
-  if (const char* env = std::getenv("SANDFLOW_SCRIPTS")) return std::filesystem::path(env) / "plot_bedforms.py";
+  if (const char* env = std::getenv("SANDFLOW_SCRIPTS"))
+    return std::filesystem::path(env) / "plot_bedforms.py";
   return {};
 }
 

@@ -24,8 +24,7 @@ std::vector<real> bed_surface(const field::Field& eps_s, const grid::Grid& g, re
 
 std::string bed_column_name(real x) { return fmt::format("x={}", x); }
 
-BedSurfaceRecorder::BedSurfaceRecorder(const grid::Grid& g, real level)
-    : grid_(&g), level_(level) {
+BedSurfaceRecorder::BedSurfaceRecorder(const grid::Grid& g, real level) : grid_(&g), level_(level) {
   for (int i = 0; i < g.nx; ++i) names_.push_back(bed_column_name(g.xc(i)));
 }
 
@@ -53,21 +52,21 @@ real BedSurfaceSeries::length() const {
 BedSurfaceSeries read_bed_surface(const std::filesystem::path& file) {
   const auto t = read_csv(file);
   if (t.names.size() < 3 || t.names[0] != "time")
-    throw InputError(fmt::format("{}: expected columns time,x=...,x=... (at least two x)",
-                                 file.string()));
+    throw InputError(
+        fmt::format("{}: expected columns time,x=...,x=... (at least two x)", file.string()));
   BedSurfaceSeries s;
   for (std::size_t c = 1; c < t.names.size(); ++c) {
     const std::string& n = t.names[c];
     char* end = nullptr;
     const double x = n.rfind("x=", 0) == 0 ? std::strtod(n.c_str() + 2, &end) : NAN;
     if (!end || *end != '\0' || !std::isfinite(x) || (!s.x.empty() && x <= s.x.back()))
-      throw InputError(fmt::format("{}: column \"{}\" is not an ascending x=<metres> name",
-                                   file.string(), n));
+      throw InputError(
+          fmt::format("{}: column \"{}\" is not an ascending x=<metres> name", file.string(), n));
     s.x.push_back(x);
   }
   if (t.rows.size() < 2)
-    throw InputError(fmt::format("{}: {} rows, at least two times are needed", file.string(),
-                                 t.rows.size()));
+    throw InputError(
+        fmt::format("{}: {} rows, at least two times are needed", file.string(), t.rows.size()));
   for (const auto& r : t.rows) {
     if (!s.time.empty() && r[0] <= s.time.back())
       throw InputError(fmt::format("{}: times not increasing at t = {}", file.string(), r[0]));

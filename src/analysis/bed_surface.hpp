@@ -44,8 +44,8 @@ std::string bed_column_name(real x);
 
 /// eta(x, t) read back from a bed_surface.csv.
 struct BedSurfaceSeries {
-  std::vector<real> x;                // cell centres [m], ascending
-  std::vector<real> time;             // [s]
+  std::vector<real> x;                 // cell centres [m], ascending
+  std::vector<real> time;              // [s]
   std::vector<std::vector<real>> eta;  // eta[row][i] [m]
   /// The periodic length: n times the uniform spacing.
   real length() const;

@@ -10,6 +10,7 @@
 #include "analysis/bed_surface.hpp"
 #include "analysis/bedforms.hpp"
 #include "analysis/csv_table.hpp"
+#include "analysis/figure_tables.hpp"
 #include "analysis/fluid_snapshot_reader.hpp"
 #include "analysis/jumps.hpp"
 #include "analysis/loads.hpp"
@@ -144,9 +145,10 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
   s.initial_bed = eta0;
   s.h_b = o.h_b ? *o.h_b : prm.top - eta0;
   if (!(s.h_b > 0))
-    throw InputError(fmt::format("H_b = {} m: the domain top {} m is below the initial bed "
-                                 "surface {} m; pass --hb",
-                                 s.h_b, prm.top, eta0));
+    throw InputError(
+        fmt::format("H_b = {} m: the domain top {} m is below the initial bed "
+                    "surface {} m; pass --hb",
+                    s.h_b, prm.top, eta0));
   const real tscale = prm.u_bulk / s.h_b;  // t* = t U_b / H_b
 
   const real t_end = bed.time.back() * tscale;
@@ -154,10 +156,11 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
   s.t_star_hi = o.window ? o.window->second : t_end;
   const RowRange rows = rows_in(bed.time, tscale, s.t_star_lo, s.t_star_hi);
   if (rows.last < rows.first + 2)
-    throw InputError(fmt::format("{}: fewer than two rows with t* in [{}, {}] (the file spans "
-                                 "t* = {:.4g} to {:.4g})",
-                                 (run / "bed_surface.csv").string(), s.t_star_lo, s.t_star_hi,
-                                 bed.time.front() * tscale, t_end));
+    throw InputError(
+        fmt::format("{}: fewer than two rows with t* in [{}, {}] (the file spans "
+                    "t* = {:.4g} to {:.4g})",
+                    (run / "bed_surface.csv").string(), s.t_star_lo, s.t_star_hi,
+                    bed.time.front() * tscale, t_end));
   const auto geo = bedform_geometry(bed, rows.first, rows.last);
   s.wavelength = geo.wavelength;
   s.height = geo.height;
@@ -175,10 +178,11 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
     const real t0 = t.front() * tscale, t1 = t.back() * tscale;
     s.skin_t_star_lo = o.skin_window ? o.skin_window->first : t0;
     s.skin_t_star_hi = o.skin_window ? o.skin_window->second : t0 + 0.1 * (t1 - t0);
-    const real skin = o.u_star_skin ? *o.u_star_skin
-                                    : shear_velocity(mean_drive(diag, tscale, s.skin_t_star_lo,
-                                                                s.skin_t_star_hi) * s.h_b,
-                                                     prm.sed.rho_f);
+    const real skin =
+        o.u_star_skin
+            ? *o.u_star_skin
+            : shear_velocity(mean_drive(diag, tscale, s.skin_t_star_lo, s.skin_t_star_hi) * s.h_b,
+                             prm.sed.rho_f);
     const real total =
         shear_velocity(mean_drive(diag, tscale, s.t_star_lo, s.t_star_hi) * s.h_b, prm.sed.rho_f);
     s.shear = decompose_shear(total, skin);
@@ -239,8 +243,8 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
         u->second += dx;
       }
       it->second.second = p.x[g];
-      traj_rows.push_back({static_cast<double>(it->second.first), static_cast<double>(p.id[g]),
-                           ts, u->second / d, p.y[g] / d, p.vx[g]});
+      traj_rows.push_back({static_cast<double>(it->second.first), static_cast<double>(p.id[g]), ts,
+                           u->second / d, p.y[g] / d, p.vx[g]});
     }
     ++used;
   }
@@ -285,78 +289,7 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
   s.q_e = ls.q_e;
   s.q_d = ls.q_d;
 
-  // --- the data of the figures, nondimensionalised as the paper does ---
-  const real qs = d * prm.sed.sqrt_gRd(), es = prm.sed.sqrt_gRd();
-  write_frame_fields(out, fields);
-  {
-    std::vector<std::string> names{"t_star"};
-    for (real x : bed.x) names.push_back(fmt::format("{}", x / d));
-    std::vector<std::vector<double>> r;
-    for (std::size_t i = 0; i < bed.time.size(); ++i) {
-      std::vector<double> row{bed.time[i] * tscale};
-      for (real e : bed.eta[i]) row.push_back((e - eta0) / d);
-      r.push_back(std::move(row));
-    }
-    write_csv(out / "space_time.csv", names, r);
-  }
-  {
-    // The moving-frame profiles, at most 12 of them evenly spread over the window.
-    const std::size_t n = geo.frame_profiles.size(), step = std::max<std::size_t>(1, n / 12);
-    std::vector<std::string> names{"X_over_d", "mean"};
-    for (std::size_t k = 0; k < n; k += step)
-      names.push_back(fmt::format("t*={:.4g}", geo.time[k] * tscale));
-    std::vector<std::vector<double>> r;
-    for (std::size_t i = 0; i < bed.x.size(); ++i) {
-      std::vector<double> row{bed.x[i] / d, (geo.mean_profile[i] - eta0) / d};
-      for (std::size_t k = 0; k < n; k += step) row.push_back((geo.frame_profiles[k][i] - eta0) / d);
-      r.push_back(std::move(row));
-    }
-    write_csv(out / "bed_profiles.csv", names, r);
-    std::vector<std::vector<double>> dr;
-    for (std::size_t k = 0; k < n; ++k)
-      dr.push_back({geo.time[k] * tscale, geo.displacement[k] / d,
-                    s.migration * (geo.time[k] - geo.t0) / d});
-    write_csv(out / "displacement.csv", {"t_star", "measured_over_d", "fit_over_d"}, dr);
-  }
-  {
-    std::vector<std::string> names{"X_over_d", "eta_over_d", "y_cr_over_d", "y_half_over_d",
-                                   "y_dilute_over_d", "q_t_star", "q_b_star", "q_s_star",
-                                   "delta_b_over_d", "delta_s_over_d", "u_layer_over_U_b"};
-    for (real l : o.levels) names.push_back(fmt::format("E_star_{}", l));
-    for (real l : o.levels) names.push_back(fmt::format("D_star_{}", l));
-    std::vector<std::vector<double>> r;
-    for (std::size_t i = 0; i < lp.X.size(); ++i) {
-      std::vector<double> row{lp.X[i] / d, (lp.y_bed[i] - eta0) / d, (lp.y_cr[i] - eta0) / d,
-                              (lp.y_half[i] - eta0) / d, (lp.y_dilute[i] - eta0) / d,
-                              lp.q_t[i] / qs, lp.q_b[i] / qs, lp.q_s[i] / qs,
-                              lp.delta_b[i] / d, lp.delta_s[i] / d,
-                              lp.u_layer[i] / prm.u_bulk};
-      for (std::size_t l = 0; l < o.levels.size(); ++l) row.push_back(lp.q_e[l][i] / es);
-      for (std::size_t l = 0; l < o.levels.size(); ++l) row.push_back(lp.q_d[l][i] / es);
-      r.push_back(std::move(row));
-    }
-    write_csv(out / "loads_profile.csv", names, r);
-  }
-  write_csv(out / "trajectories.csv", {"set", "id", "t_star", "x_over_d", "y_over_d", "u_p"},
-            traj_rows);
-  {
-    const auto c = shields_curves(prm.sed, 0.5, 200, 80);
-    std::vector<std::vector<double>> r;
-    for (std::size_t i = 0; i < c.d_star.size(); ++i)
-      r.push_back({c.d_star[i], c.theta_cr[i], c.theta_susp_van_rijn[i], c.theta_susp_bagnold[i]});
-    write_csv(out / "shields_diagram.csv",
-              {"D_star", "theta_cr", "theta_suspension_van_rijn", "theta_suspension_bagnold"}, r);
-    std::vector<std::vector<double>> e;
-    for (int i = 0; i <= 60; ++i) {
-      const real th = 0.04 * std::pow(25.0, i / 60.0);  // theta from 0.04 to 1
-      const real us = std::sqrt(th * gravity * prm.sed.R() * d);
-      e.push_back({th, entrainment_van_rijn(prm.sed, us) / es,
-                   entrainment_smith_mclean(prm.sed, us, s.w_s) / es,
-                   entrainment_garcia_parker(prm.sed, us, s.w_s) / es});
-    }
-    write_csv(out / "entrainment_functions.csv",
-              {"theta", "van_rijn_1984", "smith_mclean_1977", "garcia_parker_1991"}, e);
-  }
+  write_figure_tables(out, s, bed, geo, fields, lp, traj_rows);
   write_summary_tables(out, s);
   return s;
 }

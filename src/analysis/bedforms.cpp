@@ -33,8 +33,8 @@ real mode_weight(std::size_t m, std::size_t n) { return (m == 0 || 2 * m == n) ?
 
 }  // namespace
 
-real periodic_lag(const std::vector<real>& a, const std::vector<real>& b, real length,
-                  real centre, real half_width) {
+real periodic_lag(const std::vector<real>& a, const std::vector<real>& b, real length, real centre,
+                  real half_width) {
   const std::size_t n = a.size();
   const auto A = modes(a), B = modes(b);
   std::vector<cplx> c(A.size());
@@ -46,8 +46,8 @@ real periodic_lag(const std::vector<real>& a, const std::vector<real>& b, real l
     for (std::size_t m = 1; m < c.size(); ++m) {
       const real k = 2 * pi * static_cast<real>(m) / length;
       const real cs = std::cos(k * s), sn = std::sin(k * s);
-      const real re = c[m].real() * cs - c[m].imag() * sn;   // Re(c e^{iks})
-      const real im = c[m].real() * sn + c[m].imag() * cs;   // Im(c e^{iks})
+      const real re = c[m].real() * cs - c[m].imag() * sn;  // Re(c e^{iks})
+      const real im = c[m].real() * sn + c[m].imag() * cs;  // Im(c e^{iks})
       r += order == 0 ? re : (order == 1 ? -k * im : -k * k * re);
     }
     return r;

@@ -19,24 +19,24 @@ namespace sandflow::analysis {
 /// The displacement s within [centre - half_width, centre + half_width] for which b(x) is
 /// closest to a(x - s) (the maximum of their periodic cross-correlation), for profiles sampled
 /// at n equally spaced points of a period `length`.
-real periodic_lag(const std::vector<real>& a, const std::vector<real>& b, real length,
-                  real centre, real half_width);
+real periodic_lag(const std::vector<real>& a, const std::vector<real>& b, real length, real centre,
+                  real half_width);
 
 /// a(x + s) for a profile sampled at n equally spaced points of a period `length` (a shift of
 /// its Fourier series: exact for a band-limited profile).
 std::vector<real> periodic_shift(const std::vector<real>& a, real s, real length);
 
 struct BedformGeometry {
-  real migration_velocity = 0;  // U_d [m/s]
-  real wavelength = 0;          // L_d [m]
-  real height = 0;              // H_d [m]
-  int waves = 0;                // m = L_x / L_d
-  double t0 = 0;                // time origin of the moving frame [s]
-  std::vector<double> time;     // the rows used [s]
+  real migration_velocity = 0;     // U_d [m/s]
+  real wavelength = 0;             // L_d [m]
+  real height = 0;                 // H_d [m]
+  int waves = 0;                   // m = L_x / L_d
+  double t0 = 0;                   // time origin of the moving frame [s]
+  std::vector<double> time;        // the rows used [s]
   std::vector<real> displacement;  // cumulative measured displacement per row [m]
   std::vector<real> mean_profile;  // moving-frame average eta(X) at the x centres [m]
   std::vector<std::vector<real>> frame_profiles;  // each row in the moving frame [m]
-  std::vector<real> power;      // time-averaged power of modes 0..n/2 [m^2]
+  std::vector<real> power;                        // time-averaged power of modes 0..n/2 [m^2]
 };
 
 /// Rows [first, last) of `s` (at least two). The displacement between successive rows must

@@ -19,8 +19,8 @@ real iso_height(const real* c, std::ptrdiff_t stride, const real* y, int n, real
 real value_at(const std::vector<real>& f, const std::vector<real>& y, real height) {
   if (height <= y.front()) return f.front();
   if (height >= y.back()) return f.back();
-  const auto j = static_cast<std::size_t>(std::upper_bound(y.begin(), y.end(), height) -
-                                          y.begin()) - 1;
+  const auto j =
+      static_cast<std::size_t>(std::upper_bound(y.begin(), y.end(), height) - y.begin()) - 1;
   const real w = (height - y[j]) / (y[j + 1] - y[j]);
   return (1 - w) * f[j] + w * f[j + 1];
 }

@@ -14,8 +14,7 @@ namespace sandflow::analysis {
 /// top) with c[j] >= level, interpolated linearly between centre j and centre j+1 above it.
 /// `y[j]` are the centres (ascending); `n` values read with stride `stride` from `c`. The top
 /// centre when the top value already reaches the level; `floor` when no value does.
-real iso_height(const real* c, std::ptrdiff_t stride, const real* y, int n, real level,
-                real floor);
+real iso_height(const real* c, std::ptrdiff_t stride, const real* y, int n, real level, real floor);
 inline real iso_height(const std::vector<real>& c, const std::vector<real>& y, real level,
                        real floor) {
   return iso_height(c.data(), 1, y.data(), static_cast<int>(y.size()), level, floor);

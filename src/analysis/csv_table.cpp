@@ -28,8 +28,7 @@ std::vector<std::string> split(const std::string& line) {
 
 std::size_t CsvTable::column(const std::string& name) const {
   const auto it = std::find(names.begin(), names.end(), name);
-  if (it == names.end())
-    throw InputError(fmt::format("{}: no column \"{}\"", file.string(), name));
+  if (it == names.end()) throw InputError(fmt::format("{}: no column \"{}\"", file.string(), name));
   return static_cast<std::size_t>(it - names.begin());
 }
 
@@ -66,8 +65,8 @@ CsvTable read_csv(const std::filesystem::path& file) {
     }
     const auto cells = split(line);
     if (cells.size() != t.names.size())
-      throw InputError(fmt::format("{} line {}: {} values for {} columns", file.string(),
-                                   line_no, cells.size(), t.names.size()));
+      throw InputError(fmt::format("{} line {}: {} values for {} columns", file.string(), line_no,
+                                   cells.size(), t.names.size()));
     std::vector<double> row(cells.size());
     for (std::size_t c = 0; c < cells.size(); ++c) {
       const char* s = cells[c].c_str();

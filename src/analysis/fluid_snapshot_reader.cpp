@@ -14,8 +14,7 @@ FluidSnapshot read_fluid_snapshot(const std::filesystem::path& file) {
   s.velocity = f.read<double>("velocity", H5T_NATIVE_DOUBLE, 3);
   if (xf.size() < 2 || yf.size() < 2 || zf.size() < 2 ||
       s.velocity.size() != 3 * (xf.size() - 1) * (yf.size() - 1) * (zf.size() - 1))
-    throw InputError(fmt::format("{}: \"velocity\" does not match the face arrays",
-                                 file.string()));
+    throw InputError(fmt::format("{}: \"velocity\" does not match the face arrays", file.string()));
   for (std::size_t i = 0; i + 1 < xf.size(); ++i) s.xc.push_back(0.5 * (xf[i] + xf[i + 1]));
   for (std::size_t j = 0; j + 1 < yf.size(); ++j) s.yc.push_back(0.5 * (yf[j] + yf[j + 1]));
   s.nz = static_cast<int>(zf.size() - 1);

@@ -46,8 +46,10 @@ void JumpStatistics::add(double, const dem::Particles& p) {
         sum_ += len;
         max_ = std::max(max_, len);
         const long b = static_cast<long>(std::floor(std::max<real>(len, 0) / prm_.bin_width));
-        if (b >= prm_.bins) ++overflow_;
-        else ++counts_[static_cast<std::size_t>(b)];
+        if (b >= prm_.bins)
+          ++overflow_;
+        else
+          ++counts_[static_cast<std::size_t>(b)];
       }
       state_[s] = resting;
     }
@@ -56,7 +58,7 @@ void JumpStatistics::add(double, const dem::Particles& p) {
 
 void JumpStatistics::save(io::CheckpointWriter& w, const std::string& prefix) const {
   w.put(prefix + ".params", std::vector<real>{prm_.threshold, prm_.length, prm_.bin_width,
-                                               static_cast<real>(prm_.bins)});
+                                              static_cast<real>(prm_.bins)});
   w.put(prefix + ".id", id_);
   w.put(prefix + ".last_x", last_x_);
   w.put(prefix + ".unwrapped", unwrapped_);
@@ -71,9 +73,10 @@ void JumpStatistics::load(const io::CheckpointReader& r, const std::string& pref
   const std::vector<real> mine{prm_.threshold, prm_.length, prm_.bin_width,
                                static_cast<real>(prm_.bins)};
   if (r.get_vector<real>(prefix + ".params") != mine)
-    throw InputError(fmt::format("{}: the jump statistics saved under \"{}\" were set up with "
-                                 "another threshold, length or histogram",
-                                 r.path().string(), prefix));
+    throw InputError(
+        fmt::format("{}: the jump statistics saved under \"{}\" were set up with "
+                    "another threshold, length or histogram",
+                    r.path().string(), prefix));
   id_ = r.get_vector<std::int64_t>(prefix + ".id");
   last_x_ = r.get_vector<real>(prefix + ".last_x");
   unwrapped_ = r.get_vector<real>(prefix + ".unwrapped");
@@ -83,9 +86,9 @@ void JumpStatistics::load(const io::CheckpointReader& r, const std::string& pref
   const auto totals = r.get_vector<long>(prefix + ".totals");
   const auto sums = r.get_vector<real>(prefix + ".sums");
   const std::size_t n = id_.size();
-  if (last_x_.size() != n || unwrapped_.size() != n || start_.size() != n ||
-      state_.size() != n || counts_.size() != static_cast<std::size_t>(prm_.bins) ||
-      totals.size() != 2 || sums.size() != 2)
+  if (last_x_.size() != n || unwrapped_.size() != n || start_.size() != n || state_.size() != n ||
+      counts_.size() != static_cast<std::size_t>(prm_.bins) || totals.size() != 2 ||
+      sums.size() != 2)
     throw InputError(fmt::format("{}: the jump statistics under \"{}\" are inconsistent",
                                  r.path().string(), prefix));
   overflow_ = totals[0];

@@ -18,10 +18,10 @@
 namespace sandflow::analysis {
 
 struct JumpParams {
-  real threshold = 0;   // U_d [m/s]
-  real length = 0;      // periodic length L_x [m]
-  real bin_width = 0;   // histogram bin [m]
-  int bins = 0;         // lengths from 0 to bins * bin_width; beyond: `overflow`
+  real threshold = 0;  // U_d [m/s]
+  real length = 0;     // periodic length L_x [m]
+  real bin_width = 0;  // histogram bin [m]
+  int bins = 0;        // lengths from 0 to bins * bin_width; beyond: `overflow`
 };
 
 class JumpStatistics {

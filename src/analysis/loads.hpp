@@ -17,12 +17,12 @@ namespace sandflow::analysis {
 
 struct LoadProfiles {
   real eps_cr = 0;
-  std::vector<real> levels;  // the entrainment levels
+  std::vector<real> levels;                            // the entrainment levels
   std::vector<real> X, y_bed, y_cr, y_half, y_dilute;  // per column [m]
-  std::vector<real> q_t, q_b, q_s;                    // [m^2/s]
-  std::vector<real> delta_b, delta_s;                 // [m]
-  std::vector<real> u_layer;                          // [m/s]
-  std::vector<std::vector<real>> q_e, q_d;            // [level][column] [m/s]
+  std::vector<real> q_t, q_b, q_s;                     // [m^2/s]
+  std::vector<real> delta_b, delta_s;                  // [m]
+  std::vector<real> u_layer;                           // [m/s]
+  std::vector<std::vector<real>> q_e, q_d;             // [level][column] [m/s]
 };
 
 struct LoadSummary {

@@ -106,9 +106,9 @@ void MovingFrameAverage::add_fluid_centres(double time, const std::vector<real>&
 
 void MovingFrameAverage::save(io::CheckpointWriter& w, const std::string& prefix) const {
   w.put(prefix + ".y_edges", bins_.y_edges);
-  w.put(prefix + ".frame", std::vector<real>{bins_.length, bins_.width, bins_.velocity,
-                                              static_cast<real>(bins_.t0),
-                                              static_cast<real>(bins_.nx)});
+  w.put(prefix + ".frame",
+        std::vector<real>{bins_.length, bins_.width, bins_.velocity, static_cast<real>(bins_.t0),
+                          static_cast<real>(bins_.nx)});
   w.put(prefix + ".samples", std::vector<long>{samples_, fluid_samples_});
   w.put(prefix + ".vol", vol_);
   w.put(prefix + ".mx", mx_);
@@ -126,16 +126,18 @@ void MovingFrameAverage::load(const io::CheckpointReader& r, const std::string& 
   const std::vector<real> mine{bins_.length, bins_.width, bins_.velocity,
                                static_cast<real>(bins_.t0), static_cast<real>(bins_.nx)};
   if (edges != bins_.y_edges || frame != mine)
-    throw InputError(fmt::format("{}: the moving-frame bins saved under \"{}\" differ from the "
-                                 "configured ones",
-                                 r.path().string(), prefix));
+    throw InputError(
+        fmt::format("{}: the moving-frame bins saved under \"{}\" differ from the "
+                    "configured ones",
+                    r.path().string(), prefix));
   const auto s = r.get_vector<long>(prefix + ".samples");
-  if (s.size() != 2) throw InputError(fmt::format("{}: bad \"{}.samples\"", r.path().string(), prefix));
+  if (s.size() != 2)
+    throw InputError(fmt::format("{}: bad \"{}.samples\"", r.path().string(), prefix));
   samples_ = s[0];
   fluid_samples_ = s[1];
   const std::pair<const char*, std::vector<real>*> arrays[] = {
-      {".vol", &vol_}, {".mx", &mx_}, {".my", &my_}, {".up", &up_}, {".down", &down_},
-      {".uf", &uf_}, {".vf", &vf_}, {".nf", &nf_}};
+      {".vol", &vol_},   {".mx", &mx_}, {".my", &my_}, {".up", &up_},
+      {".down", &down_}, {".uf", &uf_}, {".vf", &vf_}, {".nf", &nf_}};
   for (const auto& [name, v] : arrays) {
     auto a = r.get_vector<real>(prefix + name);
     if (a.size() != v->size())
@@ -190,13 +192,13 @@ void write_frame_fields(const std::filesystem::path& dir, const FrameFields& f) 
                       f.flux_x[b], f.flux_up[b], f.flux_down[b], f.u_f[b], f.v_f[b]});
     }
   write_csv(dir / "moving_frame.csv",
-            {"i", "j", "X", "y_lo", "y_hi", "eps_s", "u_p", "v_p", "flux_x", "flux_up",
-             "flux_down", "u_f", "v_f"},
+            {"i", "j", "X", "y_lo", "y_hi", "eps_s", "u_p", "v_p", "flux_x", "flux_up", "flux_down",
+             "u_f", "v_f"},
             rows);
   write_csv(dir / "moving_frame_meta.csv",
             {"nx", "ny", "length", "width", "velocity", "t0", "samples", "fluid_samples"},
-            {{static_cast<double>(f.bins.nx), static_cast<double>(ny), f.bins.length,
-              f.bins.width, f.bins.velocity, f.bins.t0, static_cast<double>(f.samples),
+            {{static_cast<double>(f.bins.nx), static_cast<double>(ny), f.bins.length, f.bins.width,
+              f.bins.velocity, f.bins.t0, static_cast<double>(f.samples),
               static_cast<double>(f.fluid_samples)}});
 }
 
@@ -219,11 +221,11 @@ FrameFields read_frame_fields(const std::filesystem::path& dir) {
   if (f.bins.nx < 1 || ny < 1 || t.rows.size() != static_cast<std::size_t>(f.bins.nx * ny))
     throw InputError(fmt::format("{}: {} rows, the meta file says {} x {} bins", t.file.string(),
                                  t.rows.size(), f.bins.nx, ny));
-  const std::size_t c[] = {t.column("eps_s"), t.column("u_p"), t.column("v_p"),
+  const std::size_t c[] = {t.column("eps_s"),  t.column("u_p"),     t.column("v_p"),
                            t.column("flux_x"), t.column("flux_up"), t.column("flux_down"),
-                           t.column("u_f"), t.column("v_f")};
-  std::vector<real>* dst[] = {&f.eps, &f.u_p, &f.v_p, &f.flux_x, &f.flux_up, &f.flux_down,
-                              &f.u_f, &f.v_f};
+                           t.column("u_f"),    t.column("v_f")};
+  std::vector<real>* dst[] = {&f.eps,     &f.u_p,       &f.v_p, &f.flux_x,
+                              &f.flux_up, &f.flux_down, &f.u_f, &f.v_f};
   for (int q = 0; q < 8; ++q) dst[q]->resize(t.rows.size());
   const std::size_t ylo = t.column("y_lo"), yhi = t.column("y_hi");
   for (std::size_t r = 0; r < t.rows.size(); ++r)

@@ -60,40 +60,44 @@ void write_summary_tables(const fs::path& out, const BedformSummary& s) {
       {"mean_jump_over_d", "mean jump length / d_p", s.mean_jump / d},
   };
   std::string csv = "quantity,value\n", md, js = "{\n";
-  md += fmt::format("# Bedform analysis\n\nWindow t* in [{:.4g}, {:.4g}], skin friction from t* in "
-                    "[{:.4g}, {:.4g}]; grain statistics from {} ({} output times).\n\n",
-                    s.t_star_lo, s.t_star_hi, s.skin_t_star_lo, s.skin_t_star_hi,
-                    s.grain_source, s.grain_samples);
+  md += fmt::format(
+      "# Bedform analysis\n\nWindow t* in [{:.4g}, {:.4g}], skin friction from t* in "
+      "[{:.4g}, {:.4g}]; grain statistics from {} ({} output times).\n\n",
+      s.t_star_lo, s.t_star_hi, s.skin_t_star_lo, s.skin_t_star_hi, s.grain_source,
+      s.grain_samples);
   md += "| quantity | value |\n|---|---|\n";
   for (const auto& it : items) {
     csv += fmt::format("{},{}\n", it.key, it.value);
-    js += fmt::format("  \"{}\": {},\n", it.key, std::isfinite(it.value) ? fmt::format("{}", it.value) : "null");
+    js += fmt::format("  \"{}\": {},\n", it.key,
+                      std::isfinite(it.value) ? fmt::format("{}", it.value) : "null");
     md += fmt::format("| {} | {:.3g} |\n", it.label, it.value);
   }
   std::vector<real> qe, qd;
   for (std::size_t l = 0; l < s.levels.size(); ++l) {
     qe.push_back(s.q_e[l] / es);
     qd.push_back(s.q_d[l] / es);
-    csv += fmt::format("E_star_{},{}\nD_star_{},{}\n", s.levels[l], qe.back(), s.levels[l],
-                       qd.back());
-    md += fmt::format("| entrainment E* at eps_s = {} | {:.3g} |\n| deposition D* at eps_s = {} "
-                      "| {:.3g} |\n",
-                      s.levels[l], qe.back(), s.levels[l], qd.back());
+    csv +=
+        fmt::format("E_star_{},{}\nD_star_{},{}\n", s.levels[l], qe.back(), s.levels[l], qd.back());
+    md += fmt::format(
+        "| entrainment E* at eps_s = {} | {:.3g} |\n| deposition D* at eps_s = {} "
+        "| {:.3g} |\n",
+        s.levels[l], qe.back(), s.levels[l], qd.back());
   }
-  js += fmt::format("  \"levels\": {},\n  \"E_star\": {},\n  \"D_star\": {},\n", json_list(s.levels),
-                    json_list(qe), json_list(qd));
-  js += fmt::format("  \"jumps\": {},\n  \"waves\": {},\n  \"grain_source\": \"{}\",\n"
-                    "  \"grain_samples\": {},\n  \"t_star_window\": [{}, {}],\n"
-                    "  \"skin_t_star_window\": [{}, {}],\n  \"d_p\": {},\n  \"rho_s\": {},\n"
-                    "  \"rho_f\": {},\n  \"nu\": {},\n  \"U_b\": {},\n  \"H_b\": {},\n"
-                    "  \"initial_bed\": {}\n}}\n",
-                    s.jumps, s.waves, s.grain_source, s.grain_samples, s.t_star_lo, s.t_star_hi,
-                    s.skin_t_star_lo, s.skin_t_star_hi, d, s.sediment.rho_s, s.sediment.rho_f,
-                    s.sediment.nu, s.u_bulk, s.h_b, s.initial_bed);
-  md += fmt::format("\nInputs: d_p = {} m, rho_s = {} kg/m^3, rho_f = {} kg/m^3, nu = {} m^2/s, "
-                    "U_b = {} m/s, H_b = {} m; {} jumps counted.\n",
-                    d, s.sediment.rho_s, s.sediment.rho_f, s.sediment.nu, s.u_bulk, s.h_b,
-                    s.jumps);
+  js += fmt::format("  \"levels\": {},\n  \"E_star\": {},\n  \"D_star\": {},\n",
+                    json_list(s.levels), json_list(qe), json_list(qd));
+  js += fmt::format(
+      "  \"jumps\": {},\n  \"waves\": {},\n  \"grain_source\": \"{}\",\n"
+      "  \"grain_samples\": {},\n  \"t_star_window\": [{}, {}],\n"
+      "  \"skin_t_star_window\": [{}, {}],\n  \"d_p\": {},\n  \"rho_s\": {},\n"
+      "  \"rho_f\": {},\n  \"nu\": {},\n  \"U_b\": {},\n  \"H_b\": {},\n"
+      "  \"initial_bed\": {}\n}}\n",
+      s.jumps, s.waves, s.grain_source, s.grain_samples, s.t_star_lo, s.t_star_hi, s.skin_t_star_lo,
+      s.skin_t_star_hi, d, s.sediment.rho_s, s.sediment.rho_f, s.sediment.nu, s.u_bulk, s.h_b,
+      s.initial_bed);
+  md += fmt::format(
+      "\nInputs: d_p = {} m, rho_s = {} kg/m^3, rho_f = {} kg/m^3, nu = {} m^2/s, "
+      "U_b = {} m/s, H_b = {} m; {} jumps counted.\n",
+      d, s.sediment.rho_s, s.sediment.rho_f, s.sediment.nu, s.u_bulk, s.h_b, s.jumps);
   write_file_atomic(out / "summary.csv", csv);
   write_file_atomic(out / "summary.json", js);
   write_file_atomic(out / "summary.md", md);

@@ -30,7 +30,8 @@ TrackedGrains select_tracked(const dem::Particles& p, const std::vector<real>& e
     if (x < 0) x += length;
     const long i = std::min(n - 1, static_cast<long>(x / dx));
     const real slope = (eta[static_cast<std::size_t>((i + 1) % n)] -
-                        eta[static_cast<std::size_t>((i + n - 1) % n)]) / (2 * dx);
+                        eta[static_cast<std::size_t>((i + n - 1) % n)]) /
+                       (2 * dx);
     const real h = eta[static_cast<std::size_t>(i)];
     if (slope > 0 && p.vx[g] > rule.speed) fast.push_back(p.id[g]);
     if (std::abs(p.y[g] - h) < d) surface.push_back(p.id[g]);

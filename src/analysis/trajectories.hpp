@@ -13,10 +13,10 @@
 namespace sandflow::analysis {
 
 struct TrajectoryRule {
-  real speed = 0.1;         // [m/s]
+  real speed = 0.1;  // [m/s]
   int fast_count = 20;
   int surface_count = 100;
-  std::uint64_t seed = 1;   // the random choice is reproducible
+  std::uint64_t seed = 1;  // the random choice is reproducible
 };
 
 struct TrackedGrains {

@@ -11,10 +11,10 @@ namespace sandflow::analysis {
 inline constexpr real gravity = 9.81;  // [m/s^2]
 
 struct Sediment {
-  real d = 0;      // grain diameter d_p [m]
-  real rho_s = 0;  // grain density [kg/m^3]
-  real rho_f = 0;  // fluid density [kg/m^3]
-  real nu = 0;     // kinematic viscosity [m^2/s]
+  real d = 0;                                         // grain diameter d_p [m]
+  real rho_s = 0;                                     // grain density [kg/m^3]
+  real rho_f = 0;                                     // fluid density [kg/m^3]
+  real nu = 0;                                        // kinematic viscosity [m^2/s]
   real R() const { return (rho_s - rho_f) / rho_f; }  // submerged specific gravity R_s
   real sqrt_gRd() const;                              // velocity scale of q* [m/s]
   real Re_p() const;                                  // d sqrt(g R_s d) / nu

@@ -58,8 +58,9 @@ TEST(AnalyzeBedforms, SyntheticRunGivesTheKnownBedformsTransportAndJumps) {
   const auto known = analysis::test::write_synthetic_run(run);
   const auto before = run_data(run);
   const bool plots = io::test::python_has("matplotlib") && io::test::python_has("numpy");
-  const auto r = cli_support::sandflow("analyze bedforms " + run.string() +
-                                       " --plot-script " SANDFLOW_SOURCE_DIR "/scripts/plot_bedforms.py");
+  const auto r =
+      cli_support::sandflow("analyze bedforms " + run.string() +
+                            " --plot-script " SANDFLOW_SOURCE_DIR "/scripts/plot_bedforms.py");
   ASSERT_EQ(r.code, 0) << r.output;
   const fs::path out = run / "analysis";
   const std::string js = io::test::slurp(out / "summary.json");
@@ -85,16 +86,16 @@ TEST(AnalyzeBedforms, SyntheticRunGivesTheKnownBedformsTransportAndJumps) {
   for (std::size_t b = 0; b < h.rows.size(); ++b)
     EXPECT_EQ(static_cast<long>(h.rows[b][2]), known.jump_counts[b]) << "bin " << b;
   // Every table of the figures, and the figures themselves when matplotlib is there.
-  for (const char* f : {"summary.csv", "summary.md", "space_time.csv", "bed_profiles.csv",
-                        "displacement.csv", "moving_frame.csv", "moving_frame_meta.csv",
-                        "loads_profile.csv", "trajectories.csv", "shields_diagram.csv",
-                        "entrainment_functions.csv"})
+  for (const char* f :
+       {"summary.csv", "summary.md", "space_time.csv", "bed_profiles.csv", "displacement.csv",
+        "moving_frame.csv", "moving_frame_meta.csv", "loads_profile.csv", "trajectories.csv",
+        "shields_diagram.csv", "entrainment_functions.csv"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   if (plots) {
-    for (const char* f : {"space_time.png", "bed_profiles.png", "concentration.png",
-                          "fluid_velocity.png", "trajectories.png", "jump_pdf.png",
-                          "entrainment.png", "vertical_flux.png", "loads.png", "thickness.png",
-                          "shields.png"})
+    for (const char* f :
+         {"space_time.png", "bed_profiles.png", "concentration.png", "fluid_velocity.png",
+          "trajectories.png", "jump_pdf.png", "entrainment.png", "vertical_flux.png", "loads.png",
+          "thickness.png", "shields.png"})
       EXPECT_TRUE(fs::exists(out / "figures" / f)) << f;
   } else {
     EXPECT_NE(r.output.find("figures skipped"), std::string::npos) << r.output;
@@ -105,7 +106,8 @@ TEST(AnalyzeBedforms, SyntheticRunGivesTheKnownBedformsTransportAndJumps) {
   // A window of the later half (t* from 40): fewer rows and snapshots, the same bedforms. Its
   // first row no longer has a crest on a cell centre: crest minus trough of the samples of a
   // sinusoid with 16 cells per wavelength lies in [2 A cos(pi/16), 2 A].
-  const auto w = cli_support::sandflow("analyze bedforms --no-plots " + run.string() + " --window 40:100");
+  const auto w =
+      cli_support::sandflow("analyze bedforms --no-plots " + run.string() + " --window 40:100");
   ASSERT_EQ(w.code, 0) << w.output;
   const std::string jw = io::test::slurp(out / "summary.json");
   EXPECT_NEAR(json_number(jw, "U_d_over_U_b"), 0.017, 0.017e-9);
@@ -132,8 +134,8 @@ TEST(AnalyzeBedforms, BatchAndInPlaceAccumulatorsAgree) {
   ASSERT_EQ(b.code, 0) << b.output;
   EXPECT_NE(a.output.find("from snapshots"), std::string::npos) << a.output;
   EXPECT_NE(b.output.find("from accumulated"), std::string::npos) << b.output;
-  for (const char* file : {"loads_profile.csv", "moving_frame.csv", "jump_lengths.csv",
-                           "jump_lengths_meta.csv"}) {
+  for (const char* file :
+       {"loads_profile.csv", "moving_frame.csv", "jump_lengths.csv", "jump_lengths_meta.csv"}) {
     const auto ta = analysis::read_csv(batch / "analysis" / file);
     const auto tb = analysis::read_csv(inplace / "analysis" / file);
     ASSERT_EQ(ta.names, tb.names) << file;
@@ -172,36 +174,49 @@ TEST(AnalyzeBedforms, MissingOrCorruptFilesAreNamedAndNothingIsOverwritten) {
     const auto before = run_data(run);
     const auto r = cli_support::sandflow("analyze bedforms --no-plots " + run.string() + extra);
     EXPECT_EQ(r.code, 2) << r.output;
-    for (const auto& w : words) EXPECT_NE(r.output.find(w), std::string::npos) << w << "\n" << r.output;
+    for (const auto& w : words)
+      EXPECT_NE(r.output.find(w), std::string::npos) << w << "\n" << r.output;
     EXPECT_TRUE(run_data(run) == before) << r.output;
   };
   expect_error([](const fs::path& r) { fs::remove(r / "bed_surface.csv"); },
                {"bed_surface.csv does not exist"});
-  expect_error([](const fs::path& r) {
-    write_file_atomic(r / "diagnostics.csv", "time,u_bulk,dpdx\n0,0.39,-0.1\n0.01,0.39,x\n");
-  }, {"diagnostics.csv line 3", "\"dpdx\""});
-  expect_error([](const fs::path& r) {
-    write_file_atomic(r / "diagnostics.csv", "time,u_bulk\n0,0.39\n0.5,0.39\n");
-  }, {"diagnostics.csv: no column \"dpdx\""});
-  expect_error([](const fs::path& r) { write_file_atomic(r / "snapshots" / "particles_000003.h5", "junk"); },
-               {"particles_000003.h5 is not a readable HDF5 file"});
-  expect_error([](const fs::path& r) {
-    write_file_atomic(r / "config.toml", "[material]\ndensity = 2500.0\n[fluid]\nrho = 1000.0\n"
-                                         "u_bulk = 0.39\n[bed.mobile]\ndiameter = 0.0005\n");
-  }, {"config.toml: no [fluid] nu; pass --nu"});
+  expect_error(
+      [](const fs::path& r) {
+        write_file_atomic(r / "diagnostics.csv", "time,u_bulk,dpdx\n0,0.39,-0.1\n0.01,0.39,x\n");
+      },
+      {"diagnostics.csv line 3", "\"dpdx\""});
+  expect_error(
+      [](const fs::path& r) {
+        write_file_atomic(r / "diagnostics.csv", "time,u_bulk\n0,0.39\n0.5,0.39\n");
+      },
+      {"diagnostics.csv: no column \"dpdx\""});
+  expect_error(
+      [](const fs::path& r) { write_file_atomic(r / "snapshots" / "particles_000003.h5", "junk"); },
+      {"particles_000003.h5 is not a readable HDF5 file"});
+  expect_error(
+      [](const fs::path& r) {
+        write_file_atomic(r / "config.toml",
+                          "[material]\ndensity = 2500.0\n[fluid]\nrho = 1000.0\n"
+                          "u_bulk = 0.39\n[bed.mobile]\ndiameter = 0.0005\n");
+      },
+      {"config.toml: no [fluid] nu; pass --nu"});
   expect_error([](const fs::path& r) { write_file_atomic(r / "config.toml", "[fluid\nnu = "); },
                {"config.toml"});
   expect_error([](const fs::path& r) { fs::remove(r / "config.toml"); },
                {"config.toml does not exist"});
   expect_error([](const fs::path&) {}, {"--window 5:2", "start < end"}, " --window 5:2");
-  expect_error([](const fs::path& r) {
-    fs::remove_all(r / "snapshots");
-    fs::remove_all(r / "analysis");
-  }, {"no particle snapshot", "accumulated/moving_frame.csv"});
-  expect_error([](const fs::path& r) {
-    fs::remove_all(r / "snapshots");
-    write_file_atomic(r / "analysis" / "accumulated" / "moving_frame_meta.csv", "nx,ny\n");
-  }, {"moving_frame_meta.csv: expected one row"});
+  expect_error(
+      [](const fs::path& r) {
+        fs::remove_all(r / "snapshots");
+        fs::remove_all(r / "analysis");
+      },
+      {"no particle snapshot", "accumulated/moving_frame.csv"});
+  expect_error(
+      [](const fs::path& r) {
+        fs::remove_all(r / "snapshots");
+        write_file_atomic(r / "analysis" / "accumulated" / "moving_frame_meta.csv", "nx,ny\n");
+      },
+      {"moving_frame_meta.csv: expected one row"});
   // The run's parameters on the command line instead of a missing config: it runs.
   const fs::path run = dir.path() / "noconfig";
   fs::copy(clean, run, fs::copy_options::recursive);

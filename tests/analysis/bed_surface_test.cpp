@@ -17,7 +17,9 @@ namespace {
 // A stretched grid (refined at the bottom, as the paper's) and a field linear in y in every
 // column, 0.6 at y = 0 falling to 0 at y = h(i, k): the linear interpolation between the two
 // straddling centres is then exact, eta(i, k) = h (1 - 0.1 / 0.6).
-grid::Grid test_grid() { return grid::Grid(6, 40, 3, 0.012, 0.016, 0.003, grid::Stretch::tanh_bottom, 1.5); }
+grid::Grid test_grid() {
+  return grid::Grid(6, 40, 3, 0.012, 0.016, 0.003, grid::Stretch::tanh_bottom, 1.5);
+}
 
 real column_top(int i, int k) { return 0.004 + 0.0007 * i + 0.0003 * k; }
 
@@ -90,7 +92,8 @@ TEST(BedSurface, RecorderWritesNamedColumnsAndCutsBackOnRestart) {
   for (int i = 0; i < g.nx; ++i) EXPECT_EQ(s.x[static_cast<std::size_t>(i)], g.xc(i));
   EXPECT_NEAR(s.length(), g.lx, 1e-15);
   const auto eta = bed_surface(f, g);
-  for (std::size_t i = 0; i < eta.size(); ++i) EXPECT_EQ(s.eta[2][i], eta[i]);  // exact text round trip
+  for (std::size_t i = 0; i < eta.size(); ++i)
+    EXPECT_EQ(s.eta[2][i], eta[i]);  // exact text round trip
 }
 
 TEST(BedSurface, MalformedFilesNameTheFileAndLine) {

@@ -49,7 +49,9 @@ TEST(Bedforms, LagOfAShiftedProfileIsExactBetweenSamples) {
   const real s = 0.37 * Lx / nx;
   for (int i = 0; i < nx; ++i) {
     const real x = (i + 0.5) * Lx / nx;
-    auto f = [](real y) { return std::sin(2 * pi * 2 * y / Lx) + 0.3 * std::cos(2 * pi * 5 * y / Lx); };
+    auto f = [](real y) {
+      return std::sin(2 * pi * 2 * y / Lx) + 0.3 * std::cos(2 * pi * 5 * y / Lx);
+    };
     a.push_back(f(x));
     b.push_back(f(x - s));
     c.push_back(f(x + 3.2 * s));
@@ -57,7 +59,8 @@ TEST(Bedforms, LagOfAShiftedProfileIsExactBetweenSamples) {
   EXPECT_NEAR(periodic_lag(a, b, Lx, 0, 0.5 * Lx), s, 1e-12 * Lx);
   EXPECT_NEAR(periodic_lag(a, c, Lx, 0, 0.5 * Lx), -3.2 * s, 1e-12 * Lx);
   const auto back = periodic_shift(b, s, Lx);  // b(x + s) = a(x)
-  for (int i = 0; i < nx; ++i) EXPECT_NEAR(back[static_cast<std::size_t>(i)], a[static_cast<std::size_t>(i)], 1e-12);
+  for (int i = 0; i < nx; ++i)
+    EXPECT_NEAR(back[static_cast<std::size_t>(i)], a[static_cast<std::size_t>(i)], 1e-12);
 }
 
 TEST(Bedforms, MigratingSinusoidWithNoise) {

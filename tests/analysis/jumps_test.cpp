@@ -21,7 +21,8 @@ struct Sample {
 
 dem::Particles frame(const std::vector<Sample>& s) {
   dem::Particles p;
-  for (const auto& g : s) p.add(g.id, dem::Kind::mobile, 0, 0.25e-3, 2500, {g.x, 1e-3, 0}, {g.u, 0, 0});
+  for (const auto& g : s)
+    p.add(g.id, dem::Kind::mobile, 0, 0.25e-3, 2500, {g.x, 1e-3, 0}, {g.u, 0, 0});
   p.add(999, dem::Kind::fixed, 0, 0.25e-3, 2500, {1e-3, 0, 0}, {1.0, 0, 0});  // ignored
   return p;
 }
@@ -43,7 +44,8 @@ TEST(Jumps, HandMadeTrajectories) {
       {{1, 1.0e-3, fast}, {2, 9.5e-3, fast}, {3, 1.5e-3, slow}, {4, 4.0e-3, slow}},
       {{1, 2.0e-3, slow}, {2, 0.5e-3, fast}, {3, 1.6e-3, slow}, {4, 4.0e-3, slow}},
   };
-  for (std::size_t n = 0; n < times.size(); ++n) j.add(0.1 * static_cast<double>(n), frame(times[n]));
+  for (std::size_t n = 0; n < times.size(); ++n)
+    j.add(0.1 * static_cast<double>(n), frame(times[n]));
   EXPECT_EQ(j.jumps(), 3);
   EXPECT_NEAR(j.mean_length(), (3.0e-3 + 2.5e-3 + 1.5e-3) / 3, 1e-18);
   EXPECT_NEAR(j.max_length(), 3.0e-3, 1e-18);
@@ -77,7 +79,7 @@ TEST(Jumps, RandomJumpsRecoveredExactlyThroughACheckpoint) {
       }
       const real l = len(rng);
       const int k = 1 + static_cast<int>(l / 4e-3);  // steps of < 4 mm < L/2
-      if (n + k >= samples) break;                    // would end after the window: cut
+      if (n + k >= samples) break;                   // would end after the window: cut
       for (int s = 0; s < k; ++s, ++n) {
         x[g][n] = pos + l * s / k;
         u[g][n] = 3 * U_d;

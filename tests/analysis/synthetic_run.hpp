@@ -8,8 +8,8 @@
 //        centre at t0; the solid fraction ramps linearly from 0.55 to 0 over 4 d_p around
 //        eta (so the 0.1 level always lies between two centres on the ramp);
 //   grains: a cubic lattice jittered in y by up to 0.3 d_p below eta (at rest; centre binning
-//        on bins of d_p / 2 then gives a smooth solid fraction), and 40 saltating grains one d_p above
-//        it, hopping 5.5 mm per snapshot at 0.11 m/s for k = 1..6 snapshots between rests of
+//        on bins of d_p / 2 then gives a smooth solid fraction), and 40 saltating grains one d_p
+//        above it, hopping 5.5 mm per snapshot at 0.11 m/s for k = 1..6 snapshots between rests of
 //        two snapshots (jumps of k x 5.5 mm), rising at 0.02 m/s then settling;
 //   diagnostics: dp/dx for u*' = 0.032 m/s up to t = 0.1 s (the frozen bed), for u* = 0.037
 //        m/s after.
@@ -40,7 +40,7 @@ struct SyntheticRun {
   static constexpr double t0 = 0.2, t_end = 1.0, bed_dt = 0.02, snap_dt = 0.05;
   static constexpr real hop = 5.5e-3;  // per snapshot, 0.11 m/s
   // Known answers.
-  real h_b = 0;                 // top - initial bed surface
+  real h_b = 0;                   // top - initial bed surface
   std::vector<long> jump_counts;  // histogram of bin 10 d_p, 60 bins
   long jumps = 0;
 
@@ -48,8 +48,8 @@ struct SyntheticRun {
   static Vec3 water(real x, real y, double t) {
     const real e = eta(x, t), h = (y - e) / (top - e);
     if (h <= 0) return {};
-    const real slope = 2 * pi * 2 / Lx * A *
-                       std::cos(2 * pi * 2 * (x - U_d * (t - t0)) / Lx + phase());
+    const real slope =
+        2 * pi * 2 / Lx * A * std::cos(2 * pi * 2 * (x - U_d * (t - t0)) / Lx + phase());
     const real u = 1.2 * U_b * std::pow(h, 1.0 / 7.0);
     return {u, u * slope * (1 - h), 0};
   }
@@ -155,16 +155,19 @@ inline SyntheticRun write_synthetic_run(const std::filesystem::path& dir, bool s
         for (int j = 0; j < 20; ++j, ++id) {
           const real dy = 0.6 * (static_cast<real>(jitter() % 1000) / 1000 - 0.5) * R::d;
           const real x = (i + 0.5) * R::d, y = (j + 0.5) * R::d + dy, z = (k + 0.5) * R::d;
-          if (y + 0.5 * R::d < R::eta(x, t)) p.add(id, dem::Kind::mobile, 0, 0.5 * R::d, 2500, {x, y, z});
+          if (y + 0.5 * R::d < R::eta(x, t))
+            p.add(id, dem::Kind::mobile, 0, 0.5 * R::d, 2500, {x, y, z});
         }
     for (int s = 0; s < salt; ++s) {
       const real x = std::fmod(sx[s][static_cast<std::size_t>(n)], R::Lx);
       p.add(100000 + s, dem::Kind::mobile, 0, 0.5 * R::d, 2500,
-            {x, R::eta(x, t) + R::d, (s % 8 + 0.5) * R::d}, {su[s][static_cast<std::size_t>(n)], sv[s][static_cast<std::size_t>(n)], 0});
+            {x, R::eta(x, t) + R::d, (s % 8 + 0.5) * R::d},
+            {su[s][static_cast<std::size_t>(n)], sv[s][static_cast<std::size_t>(n)], 0});
     }
     // The water on the faces (in place) and at the centres (its snapshot), the centre the mean
     // of two faces in both.
-    field::Field u(R::nx, R::ny, R::nz, field::Loc::face_x), v(R::nx, R::ny, R::nz, field::Loc::face_y);
+    field::Field u(R::nx, R::ny, R::nz, field::Loc::face_x),
+        v(R::nx, R::ny, R::nz, field::Loc::face_y);
     for (int k = -1; k <= R::nz; ++k)
       for (int j = -1; j <= R::ny; ++j)
         for (int i = -1; i <= R::nx; ++i) {
@@ -182,7 +185,8 @@ inline SyntheticRun write_synthetic_run(const std::filesystem::path& dir, bool s
             vel[3 * q + 1] = 0.5 * (v(i, j, k) + v(i, j - 1, k));
           }
       io::write_field_snapshot(dir / "snapshots", "fluid", n, t, g.x_faces(), g.y_faces(),
-                               g.z_faces(), R::nx, R::ny, R::nz, {{"velocity", 3, vel.data(), "m/s"}});
+                               g.z_faces(), R::nx, R::ny, R::nz,
+                               {{"velocity", 3, vel.data(), "m/s"}});
     }
     frame->add(t, p);
     frame->add_fluid(t, u, v, g);

@@ -25,7 +25,8 @@ TEST(Trajectories, StossSideFastGrainsAndSurfaceGrains) {
   for (int i = 0; i < 400; ++i)
     for (int h = 0; h < 3; ++h)
       for (int s = 0; s < 2; ++s, ++id) {
-        const real x = (i + 0.5) * L / 400, y = bed(x) + (h == 0 ? 0.2 * d : (h == 1 ? 3 * d : -3 * d));
+        const real x = (i + 0.5) * L / 400,
+                   y = bed(x) + (h == 0 ? 0.2 * d : (h == 1 ? 3 * d : -3 * d));
         p.add(id, dem::Kind::mobile, 0, 0.5 * d, 2500, {x, y, 0}, {s ? 0.2 : 0.05, 0, 0});
       }
   p.add(id, dem::Kind::fixed, 0, 0.5 * d, 2500, {0.001, bed(0.001), 0}, {1, 0, 0});  // never chosen

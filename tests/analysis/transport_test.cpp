@@ -35,8 +35,8 @@ TEST(Transport, TableTwoFromItsSkinFrictionShearVelocities) {
   // theta = 0.15 and theta/theta_cr = 4.6 need u*' = 0.0332 m/s: with the printed 0.032 the
   // same formulas give 0.14 and 4.3 (a rounding or transcription slip in the table).
   const real u_skin[4] = {0.032, 0.045, 0.057, 0.069};
-  const real theta[4] = {0.14, 0.28, 0.44, 0.65};   // case 1: the paper prints 0.15
-  const real ratio[4] = {4.3, 8.5, 13.6, 20.0};     // case 1: the paper prints 4.6
+  const real theta[4] = {0.14, 0.28, 0.44, 0.65};  // case 1: the paper prints 0.15
+  const real ratio[4] = {4.3, 8.5, 13.6, 20.0};    // case 1: the paper prints 4.6
   const real ws_u[4] = {1.88, 1.33, 1.05, 0.87};
   const auto s = paper();
   const real tcr = shields_critical(s.Re_p());
