@@ -8,6 +8,7 @@
 #include "cases/initial_condition.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "driver/schedule.hpp"
 #include "coupling/settling.hpp"
 #include "io/field_snapshot.hpp"
 #include "io/particle_snapshot.hpp"
@@ -21,6 +22,7 @@ CoupledSimulation::CoupledSimulation(Config& cfg) : cfg_(&cfg) {
   bed_.settle = read_settle(cfg.section("bed").sub("settle"));
   spec_ = read_coupled_spec(cfg, dem, plan_.mobile_diameter);
   grid_ = std::make_unique<grid::Grid>(spec_.fluid.grid.make());
+  bed_interval_ = cfg.section("output").real("bed_interval", 20 * spec_.fluid.flow.dt, positive());
   if (plan_.from.empty()) phases_.push_back(Phase::settle);
   if (spec_.coupling.frozen_duration > 0) phases_.push_back(Phase::frozen);
   phases_.push_back(Phase::release);
@@ -115,7 +117,10 @@ void CoupledSimulation::advance() {
     monitor_.after_step(sys_, "bed.settle");
   } else {
     step_->step(ph == Phase::release);
+    const double t_prev = time_;
     time_ += spec_.fluid.flow.dt;
+    if (bed_surface_ && crossed(t_prev - stage_t0_, time_ - stage_t0_, bed_interval_))
+      bed_surface_->record(time_, step_->eps_s());
     sys_.set_time(time_);
     if (ph == Phase::frozen && time_ - stage_t0_ > 0.5 * spec_.coupling.frozen_duration) {
       drive_sum_ += flow_->driving() * spec_.fluid.flow.dt;
@@ -224,6 +229,13 @@ void CoupledSimulation::load(const io::CheckpointReader& r) {
   sys_.load(r);
   flow_->load(r, "fluid.");
   if (phase() != Phase::settle) step_->grains_to_grid();
+}
+
+void CoupledSimulation::open_records(const std::filesystem::path& run_dir, bool resumed,
+                                     double time) {
+  bed_surface_ = std::make_unique<analysis::BedSurfaceRecorder>(*grid_);
+  if (resumed) bed_surface_->open(run_dir, time);
+  else bed_surface_->create(run_dir);
 }
 
 std::string CoupledSimulation::status() {

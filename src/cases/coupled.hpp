@@ -14,6 +14,7 @@
 #include "cases/coupled_config.hpp"
 #include "cases/coupled_step.hpp"
 #include "cases/settle.hpp"
+#include "analysis/bed_surface.hpp"
 #include "driver/simulation.hpp"
 
 namespace sandflow::cases {
@@ -39,6 +40,9 @@ class CoupledSimulation final : public Simulation {
   void save(io::CheckpointWriter& w) const override;
   void load(const io::CheckpointReader& r) override;
   std::string status() override;
+  /// RUN/bed_surface.csv: eta(x, t) at the eps_s = 0.1 iso-surface every [output] bed_interval
+  /// in the wet stages (the space-time diagram of the bed).
+  void open_records(const std::filesystem::path& run_dir, bool resumed, double time) override;
 
   dem::System& system() { return sys_; }
   fluid::FlowSolver& flow() { return *flow_; }
@@ -72,6 +76,8 @@ class CoupledSimulation final : public Simulation {
   long steps_ = 0;
   double drive_sum_ = 0;  // sum of f_drive dt over the frozen stage's second half
   double drive_time_ = 0;
+  double bed_interval_ = 0;  // [s]
+  std::unique_ptr<analysis::BedSurfaceRecorder> bed_surface_;
 };
 
 std::unique_ptr<Simulation> make_coupled(Config& cfg);

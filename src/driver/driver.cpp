@@ -142,6 +142,7 @@ RunOutcome Driver::run(bool resumed) {
     series_.create(dir_.diagnostics_file());
     stages_.create(dir_.stages_file());
   }
+  sim_.open_records(dir_.root(), resumed, sim_.time());
   if (resumed) {
     log::info("resuming at t = {:.9g} s, step {}, stage {}", sim_.time(), sim_.step_count(),
               stage_ + 1);

@@ -50,6 +50,10 @@ class Simulation {
   virtual void write_snapshot(const std::filesystem::path& dir, int index) = 0;
   virtual void save(io::CheckpointWriter& w) const = 0;
   virtual void load(const io::CheckpointReader& r) = 0;
+  /// Opens the case's own records in the run directory (e.g. the bed surface eta(x, t)) before
+  /// the run; `resumed`: a restart from a checkpoint at `time`, whose later rows are dropped.
+  virtual void open_records(const std::filesystem::path& /*run_dir*/, bool /*resumed*/,
+                            double /*time*/) {}
   /// A short status for progress lines ("KE 1.2e-7 J, 3400 contacts").
   virtual std::string status() { return ""; }
 };

@@ -2,6 +2,7 @@
 // What the command-line tests share: running the built CLI, a scratch directory per test, and a
 // small granular case to run.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -29,7 +30,9 @@ inline Result sandflow(const std::string& args) {
 }
 
 inline fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sandflow_cli_" + name);
+  // One folder per process: several checkouts may run their suites on one machine at once.
+  const fs::path d =
+      fs::temp_directory_path() / ("sandflow_cli_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

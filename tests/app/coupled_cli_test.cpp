@@ -1,0 +1,111 @@
+// The coupled case end to end through the command line: its stages run, a run stopped in the
+// release stage and restarted ends in the uninterrupted run's state byte for byte, and bad
+// coupled configs stop before any work with a message naming the key.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cli_support.hpp"
+
+using namespace cli_support;
+
+namespace {
+
+// 545 grains (132 fixed) in a 10 x 8.3 x 3 mm channel, 8 x 24 x 4 cells, 200 DEM steps per
+// fluid step: settling (5,000 DEM steps), 20 fluid steps over the frozen bed, 20 released.
+const char* const coupled_case = R"(
+[case]
+type = "coupled"
+name = "tiny_coupled"
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [0.010, 0.0083, 0.003]
+[dem]
+dt = 1e-6
+[material]
+density = 2500.0
+k_n = 200.0
+restitution = 0.3
+friction = 0.4
+[bed.fixed]
+layers = 1
+diameter = 0.5e-3
+[bed.mobile]
+diameter = 0.5e-3
+thickness = 1.5e-3
+region_hi = [0.010, 0.0065, 0.003]
+[bed.settle]
+t_max = 0.005
+[grid]
+nx = 8
+ny = 24
+nz = 4
+stretching = "tanh_bottom"
+beta = 1.5
+[fluid]
+nu = 1.0e-6
+u_bulk = 0.5
+dt = 2e-4
+[coupling]
+flow_depth = 0.0058
+frozen_duration = 0.004
+[run]
+t_end = 0.004
+[output]
+checkpoint_interval = 0.002
+snapshot_interval = 0.002
+diagnostics_every = 5
+bed_interval = 0.001
+progress_interval = 100
+)";
+
+}  // namespace
+
+TEST(CoupledCli, StagesRunAndRestartReproducesTheUninterruptedRun) {
+  const auto dir = scratch("coupled_restart");
+  const std::string c = write_case(dir, coupled_case).string();
+  const auto whole = dir / "whole", split = dir / "split";
+  const Result w = sandflow("run " + c + " --threads 1 --out " + whole.string());
+  ASSERT_EQ(w.code, 0) << w.output;
+  for (const char* stage : {"stage 1 of 3: settle", "stage 2 of 3: frozen_flow", "stage 3 of 3: release"})
+    EXPECT_NE(w.output.find(stage), std::string::npos) << stage << "\n" << w.output;
+  // 5,000 settling steps, 20 frozen, then stop 7 fluid steps into the release.
+  ASSERT_EQ(sandflow("run " + c + " --threads 1 --out " + split.string() +
+                     " --set run.max_steps=5027").code, 0);
+  const Result r = sandflow("restart " + split.string() + " --threads 1 --set run.max_steps=0");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string final_ckpt = "checkpoints/checkpoint_000005040.bin";
+  ASSERT_TRUE(fs::exists(whole / final_ckpt)) << w.output;
+  ASSERT_TRUE(fs::exists(split / final_ckpt)) << r.output;
+  // Grains, contact history, fluid fields, AB2 history, coupling inputs: byte for byte.
+  EXPECT_TRUE(slurp(whole / final_ckpt) == slurp(split / final_ckpt));
+  EXPECT_EQ(slurp(whole / "stages.csv"), slurp(split / "stages.csv"));
+  EXPECT_EQ(slurp(whole / "bed_surface.csv"), slurp(split / "bed_surface.csv"));
+  // What the run leaves: the bed surface, fluid and particle snapshots for ParaView.
+  for (const char* f : {"bed_surface.csv", "snapshots/particles.xmf", "snapshots/fluid.xmf"})
+    EXPECT_TRUE(fs::exists(whole / f)) << f;
+}
+
+TEST(CoupledCli, BadConfigsNameTheirKey) {
+  const auto dir = scratch("coupled_bad");
+  const std::string c = write_case(dir, coupled_case).string();
+  struct Case {
+    std::string set, expect;
+  };
+  for (const Case& k : std::vector<Case>{
+           {"coupling.bandwidth=0", "bandwidth"},
+           {"coupling.bandwidth_vertical=-1", "bandwidth_vertical"},
+           {"fluid.dt=2.5e-6", "whole multiple"},
+           {"coupling.flow_depth=0.02", "flow_depth"},
+           {"coupling.drag=\\\"stokes\\\"", "syamlal_obrien"},
+           {"coupling.eps_s_max=1.5", "eps_s_max"},
+           {"domain.lo=[0.001,0.0,0.0]", "lo"},
+           {"grid.lx=0.01", "lx"},
+       }) {
+    const auto out = dir / "run";
+    const Result r = sandflow("run " + c + " --out " + out.string() + " --overwrite --set " + k.set);
+    EXPECT_EQ(r.code, 2) << k.set << "\n" << r.output;
+    EXPECT_NE(r.output.find(k.expect), std::string::npos) << k.set << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(out / "checkpoints")) << k.set;  // stopped before any work
+  }
+}
