@@ -98,7 +98,29 @@ void CoupledSimulation::begin_stage(int k) {
   if (ph == Phase::frozen)  // frozen: the grains rest where they settled
     for (auto* a : {&p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz}) std::fill(a->begin(), a->end(), 0.0);
   step_->grains_to_grid();
+  check_solid_fraction();
   set_initial_condition(*flow_, spec_.fluid.initial);
+}
+
+void CoupledSimulation::check_solid_fraction() const {
+  // A bed denser than the cap would be seen by the fluid as a looser one: say so before the
+  // flow starts (the settled bed is in the stage-boundary checkpoint: a restart with another
+  // eps_s_max or bandwidth goes on from it).
+  const auto& e = step_->eps_s();
+  real worst = 0;
+  Vec3 at{};
+  for (int k = 0; k < grid_->nz; ++k)
+    for (int j = 0; j < grid_->ny; ++j)
+      for (int i = 0; i < grid_->nx; ++i)
+        if (e(i, j, k) > worst) {
+          worst = e(i, j, k);
+          at = {grid_->xc(i), grid_->yc(j), grid_->zc(k)};
+        }
+  if (worst > spec_.coupling.eps_s_max)
+    throw InputError(fmt::format(
+        "[coupling] eps_s_max = {:.3g}: the averaged solid fraction of the initial bed reaches "
+        "{:.3g} (at x, y, z = {:.4g}, {:.4g}, {:.4g} m); raise eps_s_max or widen the kernel "
+        "(bandwidth, bandwidth_vertical)", spec_.coupling.eps_s_max, worst, at.x, at.y, at.z));
 }
 
 bool CoupledSimulation::stage_done(int k) const {

@@ -61,6 +61,7 @@ class CoupledSimulation final : public Simulation {
   Phase phase() const { return phases_[stage_]; }
   void build();
   void check_grains_in_domain() const;
+  void check_solid_fraction() const;
   Config* cfg_;
   dem::System sys_;
   BedReport plan_;

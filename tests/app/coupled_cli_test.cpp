@@ -109,3 +109,29 @@ TEST(CoupledCli, BadConfigsNameTheirKey) {
     EXPECT_FALSE(fs::exists(out / "checkpoints")) << k.set;  // stopped before any work
   }
 }
+
+// A bed read from a file is checked against the fluid domain and the solid-fraction cap before
+// the flow starts.
+TEST(CoupledCli, InitialBedOutsideTheFluidOrAboveTheCapIsRefused) {
+  const auto dir = scratch("coupled_bed");
+  const std::string c = write_case(dir, coupled_case).string();
+  // A settled bed from a short run (its stage-boundary snapshot), then the same grains with
+  // one lifted above the top of the domain.
+  const auto settle = dir / "settle";
+  ASSERT_EQ(sandflow("run " + c + " --threads 1 --out " + settle.string() +
+                     " --set run.max_steps=5001 --set output.snapshot_interval=0").code, 0);
+  const auto bed = settle / "snapshots/particles_000001.h5";
+  ASSERT_TRUE(fs::exists(bed));
+  const Result tight = sandflow("run " + c + " --out " + (dir / "a").string() +
+                                " --set bed.initial.from=\\\"" + bed.string() +
+                                "\\\" --set coupling.eps_s_max=0.2");
+  EXPECT_EQ(tight.code, 2) << tight.output;
+  EXPECT_NE(tight.output.find("[coupling] eps_s_max"), std::string::npos) << tight.output;
+  const Result high = sandflow("run " + c + " --out " + (dir / "b").string() +
+                               " --set bed.initial.from=\\\"" + bed.string() +
+                               "\\\" --set domain.hi=[0.010,0.0015,0.003]"
+                               " --set bed.mobile.region_hi=[0.010,0.0015,0.003]"
+                               " --set coupling.flow_depth=0.001");
+  EXPECT_EQ(high.code, 2) << high.output;
+  EXPECT_NE(high.output.find("outside the fluid domain"), std::string::npos) << high.output;
+}
