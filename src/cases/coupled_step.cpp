@@ -93,7 +93,8 @@ void CoupledStep::grains_to_grid() {
 void CoupledStep::fluid_to_grains() {
   // The pressure the grains feel: the resolved kinematic p plus the imposed driving gradient
   // dP/dx / rho = -f_drive, times rho_f (the hydrostatic part comes as the buoyancy).
-  coupling::pressure_gradient(g_, flow_.p, {-flow_.driving(), 0, 0}, gpx_, gpy_, gpz_);
+  coupling::pressure_gradient(g_, flow_.p, {-flow_.driving(), -flow_.driving_y(), 0}, gpx_, gpy_,
+                              gpz_);
   coupling::vorticity(g_, flow_.u, flow_.v, flow_.w, ox_, oy_, oz_);
   coupling::interpolate_to_grains(
       g_, {flow_.u, flow_.v, flow_.w, flow_.eps_f, gpx_, gpy_, gpz_, ox_, oy_, oz_},
@@ -130,6 +131,12 @@ void CoupledStep::reaction_on_fluid() {
 }
 
 void CoupledStep::advance_fluid() {
+  if (flow_.params().hold_vertical_flux) {  // zero mixture flux: the fluid's is minus the grains'
+    const dem::Particles& p = dem_.particles();
+    real s = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) s += vol_[i] * p.vy[i];
+    flow_.set_vertical_flux_target(-s / (g_.lx * g_.ly * g_.lz));
+  }
   u0_ = flow_.u;
   v0_ = flow_.v;
   w0_ = flow_.w;

@@ -31,6 +31,8 @@ FlowSolver::FlowSolver(const grid::Grid& g, FlowParams prm)
       poisson_(g, {0, 1, 1, 1}), dt_(prm.dt) {
   if (g.periodic_y != p_.walls.periodic())
     throw InputError("a periodic y direction needs periodic walls and a periodic grid");
+  if (p_.hold_vertical_flux && !g.periodic_y)
+    throw InputError("holding the vertical flux needs an all-periodic box (walls carry the weight)");
   if (p_.forcing == Forcing::pressure_gradient) f_drive_ = p_.f_fixed;
   eps_f.fill(1.0);
   scratch_.reserve(column_scratch_size(g.ny, g.nx, g.periodic_y));
@@ -264,7 +266,7 @@ void FlowSolver::begin_step() {
 void FlowSolver::predict() {
   f_in_ = p_.forcing == Forcing::pressure_gradient ? p_.f_fixed : f_drive_;
   momentum_predictor(g_, p_.nu, eps_f, u, v, w, p, nut, fx, fy, fz, eu_, ev_, ew_, us_, vs_, ws_,
-                     {dt_, a1_, a0_, f_in_});
+                     {dt_, a1_, a0_, f_in_, f_drive_y_});
   implicit_diffusion_y(g_, p_.nu, nut, p_.walls, 0.5 * dt_, us_, vs_, ws_, scratch_);
   fill_velocity_halo(us_, vs_, ws_, p_.walls);
 }
@@ -309,6 +311,28 @@ void FlowSolver::control_discharge() {
         for (int i = 0; i < nx; ++i) u(i, j, kk) += du / ex(i, j, kk);
     const real dti = 1 / dt_;
     f_drive_ = f_in_ + du * dti;
+  }
+  if (p_.hold_vertical_flux) {
+    // As for the discharge: the predictor applied the last step's vertical driving, and the
+    // uniform correction that returns mean(eps_f v) to its target adjusts it; the driving is the
+    // mean pressure gradient that carries the suspended grains' weight.
+    const int nx = g_.nx, ny = g_.ny, nz = g_.nz;
+    std::vector<real> rows(ny);
+#pragma omp parallel for schedule(static)
+    for (int j = 0; j < ny; ++j) {
+      real r = 0;
+      for (int kk = 0; kk < nz; ++kk)
+        for (int i = 0; i < nx; ++i) r += ey(i, j, kk) * v(i, j, kk);
+      rows[j] = r;
+    }
+    real sum = 0;
+    for (real r : rows) sum += r;
+    const real dv = v_target_ - sum / static_cast<real>(g_.cells());
+#pragma omp parallel for schedule(static)
+    for (int kk = 0; kk < nz; ++kk)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) v(i, j, kk) += dv / ey(i, j, kk);
+    f_drive_y_ += dv / dt_;  // the last step's driving was in the predictor: dv corrects it
   }
 }
 
@@ -357,6 +381,7 @@ void FlowSolver::save(io::CheckpointWriter& wr, const std::string& pre) const {
   wr.put(pre + "dt", dt_);
   wr.put(pre + "dt_old", dt_old_);
   wr.put(pre + "f_drive", f_drive_);
+  wr.put(pre + "f_drive_y", f_drive_y_);
   wr.put(pre + "history", static_cast<int>(history_));
 }
 
@@ -393,6 +418,7 @@ void FlowSolver::load(const io::CheckpointReader& rd, const std::string& pre) {
   dt_ = rd.get<real>(pre + "dt");
   dt_old_ = rd.get<real>(pre + "dt_old");
   f_drive_ = rd.get<real>(pre + "f_drive");
+  f_drive_y_ = rd.has(pre + "f_drive_y") ? rd.get<real>(pre + "f_drive_y") : 0.0;
   history_ = rd.get<int>(pre + "history") != 0;
 }
 

@@ -45,6 +45,9 @@ struct FlowParams {
   bool adapt_dt = false;
   real cfl = 0.5;      // target CFL number when adapting
   real cfl_max = 1.0;  // a larger CFL number (or diffusion number) is a blown run
+  // All-periodic boxes with grains: hold the mean vertical mixture flux at zero by a uniform
+  // vertical driving (the mean pressure gradient that carries the suspension's weight).
+  bool hold_vertical_flux = false;
   // Projection with implicit drag (variable coefficient, PCG): relative tolerance, iterations.
   real pcg_tol = 1e-10;
   int pcg_max_iter = 200;
@@ -101,6 +104,11 @@ class FlowSolver {
   void set_dt(real dt) { dt_ = dt; }
   /// Driving acceleration -dP/dx / rho applied in the last step [m/s^2].
   real driving() const { return f_drive_; }
+  /// Vertical driving -dP/dy / rho of the last step (hold_vertical_flux) [m/s^2].
+  real driving_y() const { return f_drive_y_; }
+  /// The mean superficial vertical fluid velocity that hold_vertical_flux keeps: minus the
+  /// grains' mean flux eps_s v_s, set by the coupled step before each fluid step [m/s].
+  void set_vertical_flux_target(real target) { v_target_ = target; }
   /// Superficial bulk velocity: volume mean of eps_f u [m/s].
   real bulk_velocity() const;
   /// Largest |div(eps_f U) + div(eps_s U_s)| over the cells [1/s].
@@ -142,6 +150,7 @@ class FlowSolver {
   PcgResult last_pcg_;
   real time_ = 0, dt_, dt_old_ = 0, f_drive_ = 0;
   real a1_ = 1, a0_ = 0, f_in_ = 0;  // AB2 weights and driving of the step in progress
+  real f_drive_y_ = 0, v_target_ = 0;
   long steps_ = 0;
   bool history_ = false;  // AB2 history present (false before the first step)
   bool drag_active_ = false;  // implicit_drag() ran in this step

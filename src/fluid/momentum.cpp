@@ -22,7 +22,7 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& eps, const Fi
                         Field& us, Field& vs, Field& ws, const PredictorStep& s) {
   const int nx = g.nx, ny = g.ny, nz = g.nz;
   const real dxi = g.dxi, dzi = g.dzi, dxi2 = dxi * dxi, dzi2 = dzi * dzi;
-  const real dt = s.dt, a1 = s.a1, a0 = s.a0, fd = s.f_drive;
+  const real dt = s.dt, a1 = s.a1, a0 = s.a0, fd = s.f_drive, fdy = s.f_drive_y;
   const real hy = 0.5 * dt;  // weight of Dy q^n on the right-hand side (Crank-Nicolson)
   const int nyv = g.periodic_y ? ny : ny - 1;     // v unknowns: wall faces excluded
 #pragma omp parallel for schedule(static)
@@ -148,7 +148,7 @@ void momentum_predictor(const grid::Grid& g, real nu, const Field& eps, const Fi
           const real dy = ((nu + 2 * Nn[i]) * (vn[i] - vc[i]) * dyfn -
                            (nu + 2 * N[i]) * (vc[i] - vS[i]) * dyfi) * dyc;
           const real en = -conv + ef * (dfx + dfz);
-          o[i] = vc[i] + (dt * (a1 * en - a0 * e[i]) + dt * (-(pn[i] - pc[i]) * dyc + f[i])) / ef + hy * dy;
+          o[i] = vc[i] + (dt * (a1 * en - a0 * e[i]) + dt * (-(pn[i] - pc[i]) * dyc + fdy + f[i])) / ef + hy * dy;
           e[i] = en;
         }
       }

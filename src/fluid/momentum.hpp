@@ -16,6 +16,7 @@ struct PredictorStep {
   real dt;           // this step
   real a1, a0;       // AB2 weights of E^n and E^{n-1}: 1 + r/2, r/2 with r = dt/dt_old
   real f_drive;      // uniform streamwise driving acceleration (mean pressure gradient / rho)
+  real f_drive_y = 0;  // uniform vertical driving (all-periodic suspensions), likewise
 };
 
 /// Volume-filtered form (paper eq. 2, model B) for m = eps_f U on the faces:

@@ -206,3 +206,67 @@ TEST(CoupledStep, PackedBedPressureDropIsTheDragLaws) {
     }
   }
 }
+
+// Hindered settling of a homogeneous suspension: a simple cubic lattice of free grains, one per
+// cell of an all-periodic box whose mean vertical mixture flux is held at zero (the mean
+// pressure gradient then carries the suspension's weight, and the grains feel it, model A). The
+// analytic prediction (docs/coupling.md): the slip w solves K_B(eps_f, w) w = (rho_s - rho_f)
+// V_p g, the drag law's own balance with the fluid's buoyancy, and zero net flux gives the
+// grains u_p = -eps_f w. The lattice stays uniform, so the numerical state is the analytic one
+// up to the approach to steady state (15 relaxation times): 5 % allowed (the issue's; observed
+// below 0.01 %).
+TEST(CoupledStep, HinderedSettlingOfAHomogeneousSuspension) {
+  using coupling::DragLaw;
+  const real w_t = coupling::settling_velocity(DragLaw::syamlal_obrien, 1.0, {d_p, rho_s}, {rho_f, nu}, 9.81);
+  for (real eps_s : {0.05, 0.1, 0.2, 0.3}) {
+    const real a = d_p * std::cbrt(pi / (6 * eps_s));
+    const int n = 4;
+    grid::Grid g(n, n, n, n * a, n * a, n * a, grid::Stretch::uniform, 0, true);
+    fluid::FlowParams f;
+    f.nu = nu;
+    f.walls = {fluid::Wall::periodic, fluid::Wall::periodic};
+    f.sgs.model = fluid::SgsModel::none;
+    f.forcing = fluid::Forcing::pressure_gradient;
+    f.hold_vertical_flux = true;
+    f.dt = 2e-4;
+    fluid::FlowSolver flow(g, f);
+    dem::System dem;
+    dem::Material m;
+    m.density = rho_s;
+    dem.materials().add(m);
+    dem::Domain dom;
+    dom.lo = {0, -1, 0};  // grains leave the fluid box through its periodic y: no DEM walls
+    dom.hi = {n * a, 1, n * a};
+    dom.wall_bottom = false;
+    dem.set_domain(dom);
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          dem.particles().add((k * n + j) * n + i, dem::Kind::mobile, 0, d_p / 2, rho_s,
+                              {(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a});
+    dem.init();
+    cases::CouplingParams prm;
+    prm.bandwidth_h = prm.bandwidth_v = 2 * a;
+    prm.forces.model_a = true;
+    prm.substeps = 200;
+    cases::CoupledStep step(g, flow, dem, prm, rho_f);
+    const real eps_f = 1 - eps_s;
+    const real w = coupling::settling_velocity(DragLaw::syamlal_obrien, eps_f, {d_p, rho_s}, {rho_f, nu}, 9.81);
+    // Relaxation time of the grain's velocity: at most w_t / g.
+    const int steps = static_cast<int>(std::ceil(15 * w_t / 9.81 / 2e-4));
+    for (int s = 0; s < steps; ++s) {
+      // Periodic in y for the grains too: the lattice falls through the box.
+      auto& p = dem.particles();
+      for (auto& y : p.y) y -= n * a * std::floor(y / (n * a));
+      step.step(true);
+    }
+    const auto& p = dem.particles();
+    real up = 0;
+    for (real v : p.vy) up += v;
+    up /= static_cast<real>(p.size());
+    EXPECT_NEAR(up, -eps_f * w, 0.05 * eps_f * w) << "eps_s " << eps_s;
+    std::printf("hindered settling eps_s %.2f: u_p %.5f m/s, predicted %.5f (%+.2f %%), "
+                "Richardson-Zaki n = %.2f\n", eps_s, -up, eps_f * w, 100 * (-up / (eps_f * w) - 1),
+                std::log(-up / w_t) / std::log(eps_f));
+  }
+}
