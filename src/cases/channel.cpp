@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "cases/fluid_output.hpp"
 #include "cases/initial_condition.hpp"
 #include "io/field_snapshot.hpp"
 
@@ -96,27 +97,13 @@ std::string ChannelFlow::status() {
 
 void ChannelFlow::write_snapshot(const std::filesystem::path& dir, int index) {
   const FlowSolver& s = *flow_;
-  const int nx = grid_.nx, ny = grid_.ny, nz = grid_.nz;
-  const std::size_t n = static_cast<std::size_t>(nx) * ny * nz;
-  std::vector<real> vel(3 * n), pres(n), nut(n), k(n);
-#pragma omp parallel for schedule(static)
-  for (int kk = 0; kk < nz; ++kk)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const std::size_t q = (static_cast<std::size_t>(kk) * ny + j) * nx + i;
-        vel[3 * q] = 0.5 * (s.u(i, j, kk) + s.u(i - 1, j, kk));
-        vel[3 * q + 1] = 0.5 * (s.v(i, j, kk) + s.v(i, j - 1, kk));
-        vel[3 * q + 2] = 0.5 * (s.w(i, j, kk) + s.w(i, j, kk - 1));
-        pres[q] = spec_.rho * s.p(i, j, kk);
-        nut[q] = s.nut(i, j, kk);
-        k[q] = s.k(i, j, kk);
-      }
+  const CellCentredFluid c = cell_centred(s, spec_.rho);
   io::write_field_snapshot(dir, "fluid", index, s.time(), grid_.x_faces(), grid_.y_faces(),
-                           grid_.z_faces(), nx, ny, nz,
-                           {{"velocity", 3, vel.data(), "m/s"},
-                            {"pressure", 1, pres.data(), "Pa"},
-                            {"nu_t", 1, nut.data(), "m^2/s"},
-                            {"k_sgs", 1, k.data(), "m^2/s^2"}});
+                           grid_.z_faces(), grid_.nx, grid_.ny, grid_.nz,
+                           {{"velocity", 3, c.velocity.data(), "m/s"},
+                            {"pressure", 1, c.pressure.data(), "Pa"},
+                            {"nu_t", 1, c.nu_t.data(), "m^2/s"},
+                            {"k_sgs", 1, c.k.data(), "m^2/s^2"}});
   if (stats_->samples() > 0) stats_->write_csv(dir / "fluid_profiles.csv", grid_, spec_.flow.nu);
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cases/fluid_output.hpp"
 #include "cases/initial_condition.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -197,30 +198,16 @@ std::vector<std::pair<std::string, double>> CoupledSimulation::diagnostics() {
 
 void CoupledSimulation::write_snapshot(const std::filesystem::path& dir, int index) {
   io::write_particle_snapshot(dir, index, time_, sys_.particles());
-  const fluid::FlowSolver& s = *flow_;
   const grid::Grid& g = *grid_;
-  const int nx = g.nx, ny = g.ny, nz = g.nz;
-  const std::size_t n = static_cast<std::size_t>(nx) * ny * nz;
-  std::vector<real> vel(3 * n), pres(n), eps(n), nut(n);
-  const auto& es = step_->eps_s();
-#pragma omp parallel for schedule(static)
-  for (int kk = 0; kk < nz; ++kk)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const std::size_t q = (static_cast<std::size_t>(kk) * ny + j) * nx + i;
-        vel[3 * q] = 0.5 * (s.u(i, j, kk) + s.u(i - 1, j, kk));
-        vel[3 * q + 1] = 0.5 * (s.v(i, j, kk) + s.v(i, j - 1, kk));
-        vel[3 * q + 2] = 0.5 * (s.w(i, j, kk) + s.w(i, j, kk - 1));
-        pres[q] = spec_.fluid.rho * s.p(i, j, kk);
-        eps[q] = es(i, j, kk);
-        nut[q] = s.nut(i, j, kk);
-      }
-  io::write_field_snapshot(dir, "fluid", index, time_, g.x_faces(), g.y_faces(), g.z_faces(), nx,
-                           ny, nz,
-                           {{"velocity", 3, vel.data(), "m/s"},
-                            {"pressure", 1, pres.data(), "Pa"},
+  const CellCentredFluid c = cell_centred(*flow_, spec_.fluid.rho);
+  const std::vector<real> eps = flat(step_->eps_s());
+  io::write_field_snapshot(dir, "fluid", index, time_, g.x_faces(), g.y_faces(), g.z_faces(), g.nx,
+                           g.ny, g.nz,
+                           {{"velocity", 3, c.velocity.data(), "m/s"},
+                            {"pressure", 1, c.pressure.data(), "Pa"},
                             {"eps_s", 1, eps.data(), ""},
-                            {"nu_t", 1, nut.data(), "m^2/s"}});
+                            {"nu_t", 1, c.nu_t.data(), "m^2/s"},
+                            {"k_sgs", 1, c.k.data(), "m^2/s^2"}});
 }
 
 void CoupledSimulation::save(io::CheckpointWriter& w) const {

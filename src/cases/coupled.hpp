@@ -35,7 +35,7 @@ class CoupledSimulation final : public Simulation {
   double dt() const override;
   void advance() override;
   std::vector<std::pair<std::string, double>> diagnostics() override;
-  /// particles_NNNNNN and fluid_NNNNNN (velocity, pressure [Pa], eps_s, nu_t at cell centres).
+  /// particles_NNNNNN and fluid_NNNNNN (velocity, pressure [Pa], eps_s, nu_t, k at cell centres).
   void write_snapshot(const std::filesystem::path& dir, int index) override;
   void save(io::CheckpointWriter& w) const override;
   void load(const io::CheckpointReader& r) override;
