@@ -5,8 +5,11 @@
 
 #include "case_factory.hpp"
 #include "command.hpp"
+#include "core/atomic_file.hpp"
 #include "core/log.hpp"
+#include "core/memory.hpp"
 #include "driver/driver.hpp"
+#include "driver/memory_budget.hpp"
 
 namespace sandflow::app {
 
@@ -19,6 +22,9 @@ struct RunOptions {
   bool overwrite = false;
   int threads = 0;
 };
+
+// --threads: 0 (not given) leaves OpenMP's default (OMP_NUM_THREADS or all cores).
+constexpr int max_threads = 1024;
 
 void set_threads(int threads) {
   if (threads > 0) omp_set_num_threads(threads);
@@ -33,24 +39,55 @@ std::string case_name(Config& cfg, const std::string& file) {
   return cfg.section("case").string("name", std::filesystem::path(file).stem().string());
 }
 
+// What `check`, `run` and `restart` all read and check, before anything is created.
+struct Setup {
+  Schedule schedule;
+  std::unique_ptr<Simulation> sim;
+  std::string memory;  // the estimate against what is available, for the log
+};
+
+Setup set_up(Config& cfg) {
+  Setup s;
+  s.schedule = Schedule::from_config(cfg);
+  const MemoryBudget budget = MemoryBudget::from_config(cfg);
+  s.sim = make_simulation(cfg);
+  cfg.finish();
+  // A step so small that t_end is never reached (e.g. dt = 1e-300) is a typo, not a run.
+  const double steps = s.schedule.t_end / s.sim->dt();
+  if (!(steps <= 1e12))
+    throw InputError(fmt::format("[run] t_end = {:.6g} s at a time step of {:.6g} s is {:.3g} "
+                                 "steps (more than 1e12): check the time step and t_end",
+                                 s.schedule.t_end, s.sim->dt(), steps));
+  s.memory = budget.check(s.sim->memory_bytes());
+  return s;
+}
+
+// The end of a run in the log: how it ended, and the memory it took against the estimate.
+int finish_run(RunOutcome outcome, const Setup& s) {
+  log::info("peak resident memory {} (estimate {})",
+            format_bytes(static_cast<double>(peak_resident_bytes())),
+            format_bytes(static_cast<double>(s.sim->memory_bytes())));
+  log::close_file();
+  return outcome == RunOutcome::interrupted ? exit_interrupted : 0;
+}
+
 int run_case(const RunOptions& o) {
   set_threads(o.threads);
   Config cfg = Config::from_file(o.case_file, o.sets);
   const std::string name = case_name(cfg, o.case_file);
-  const Schedule schedule = Schedule::from_config(cfg);
-  auto sim = make_simulation(cfg);
-  cfg.finish();
+  Setup s = set_up(cfg);
   io::RunDir dir = io::RunDir::create(o.out.empty() ? "runs/" + name : o.out, o.overwrite);
   dir.write_config(cfg.resolved_toml());
   log::open_file(dir.log_file());
   log::info("sandflow {}: case '{}' from {}, {} thread(s), output in {}", SANDFLOW_VERSION, name,
             o.case_file, omp_get_max_threads(), dir.root().string());
-  log_setup(*sim);
-  sim->prepare();
-  Driver driver(*sim, schedule, dir);
-  driver.run(false);
-  log::close_file();
-  return 0;
+  if (!dir.lock_note().empty()) log::info("{}", dir.lock_note());
+  log::info("  {:<34} {}", "memory estimate", s.memory);
+  log_setup(*s.sim);
+  s.sim->prepare();
+  install_stop_handlers();
+  Driver driver(*s.sim, s.schedule, dir);
+  return finish_run(driver.run(false), s);
 }
 
 int restart_run(const std::string& run_dir, const std::vector<std::string>& sets, int threads) {
@@ -58,32 +95,40 @@ int restart_run(const std::string& run_dir, const std::vector<std::string>& sets
   io::RunDir dir = io::RunDir::open(run_dir);
   Config cfg = Config::from_file(dir.config_file(), sets);
   case_name(cfg, run_dir);
-  const Schedule schedule = Schedule::from_config(cfg);
-  auto sim = make_simulation(cfg);
-  cfg.finish();
-  const auto reader = dir.newest_checkpoint();
-  if (!reader) throw InputError("no complete checkpoint in " + dir.checkpoint_dir().string());
+  Setup s = set_up(cfg);
   log::open_file(dir.log_file());
-  log::info("sandflow {}: restart of {} from {}", SANDFLOW_VERSION, dir.root().string(),
-            reader->path().string());
-  if (!sets.empty()) dir.write_config(cfg.resolved_toml());
-  sim->load(*reader);
-  Driver driver(*sim, schedule, dir);
+  if (!dir.lock_note().empty()) log::info("{}", dir.lock_note());
+  const auto reader = dir.newest_checkpoint();
+  if (!reader)
+    throw InputError(fmt::format(
+        "no complete checkpoint in {}: the run stopped before its first one (during the bed "
+        "preparation?, see {}); start it again with `sandflow run CASE --out {} --overwrite`",
+        dir.checkpoint_dir().string(), dir.log_file().string(), dir.root().string()));
+  log::info("sandflow {}: restart of {} from {}, {} thread(s)", SANDFLOW_VERSION,
+            dir.root().string(), reader->path().string(), omp_get_max_threads());
+  for (const auto& set : sets) log::info("  --set {}", set);
+  log::info("  {:<34} {}", "memory estimate", s.memory);
+  // The checkpoint is loaded with the new configuration before config.toml changes: a --set
+  // the state does not fit (another grid, other grains) fails here and leaves it as it was.
+  s.sim->load(*reader);
+  Driver driver(*s.sim, s.schedule, dir);
   driver.load(*reader);
-  driver.run(true);
-  log::close_file();
-  return 0;
+  if (!sets.empty()) {
+    log::info("config.toml before this restart:\n{}", read_file(dir.config_file()));
+    dir.write_config(cfg.resolved_toml());
+  }
+  install_stop_handlers();
+  return finish_run(driver.run(true), s);
 }
 
 int check_case(const std::string& file, const std::vector<std::string>& sets) {
   Config cfg = Config::from_file(file, sets);
   const std::string name = case_name(cfg, file);
-  const Schedule schedule = Schedule::from_config(cfg);
-  auto sim = make_simulation(cfg);
-  cfg.finish();
+  const Setup s = set_up(cfg);
   log::info("{}: case '{}' is valid", file, name);
-  log::info("  {:<34} {} s", "run until t_end", schedule.t_end);
-  log_setup(*sim);
+  log::info("  {:<34} {} s", "run until t_end", s.schedule.t_end);
+  log::info("  {:<34} {}", "memory estimate", s.memory);
+  log_setup(*s.sim);
   return 0;
 }
 
@@ -97,7 +142,8 @@ void add(CLI::App& root, int& exit_code) {
   run->add_option("--set", opts->sets,
                   "Override a config value: section.key=value (TOML syntax), repeatable");
   run->add_flag("--overwrite", opts->overwrite, "Replace an existing run directory");
-  run->add_option("--threads", opts->threads, "OpenMP threads (default: OMP_NUM_THREADS or all)");
+  run->add_option("--threads", opts->threads, "OpenMP threads (default: OMP_NUM_THREADS or all)")
+      ->check(CLI::Range(1, max_threads));
   run->callback([opts, &exit_code] { exit_code = run_case(*opts); });
 
   auto ropts = std::make_shared<RunOptions>();
@@ -108,7 +154,8 @@ void add(CLI::App& root, int& exit_code) {
       ->check(CLI::ExistingDirectory);
   restart->add_option("--set", ropts->sets,
                       "Override a value of the run's config, e.g. run.t_end=2.0 to extend it");
-  restart->add_option("--threads", ropts->threads, "OpenMP threads");
+  restart->add_option("--threads", ropts->threads, "OpenMP threads")
+      ->check(CLI::Range(1, max_threads));
   restart->callback([ropts, &exit_code] {
     exit_code = restart_run(ropts->case_file, ropts->sets, ropts->threads);
   });

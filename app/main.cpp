@@ -1,9 +1,12 @@
 // sandflow: LES-DEM of sediment transport. The command line only; every subcommand lives in its
-// own app/cmd_*.cpp.
-#include <cstdio>
+// own app/cmd_*.cpp. Every fatal message goes to stderr and, once a run has its log, to log.txt.
+#include <fmt/format.h>
+
+#include <new>
 
 #include "command.hpp"
 #include "core/error.hpp"
+#include "core/log.hpp"
 
 namespace sandflow::app {
 std::vector<Registrar>& command_registry() {
@@ -26,13 +29,17 @@ int main(int argc, char** argv) {
     const int rc = root.exit(e);
     return rc == 0 ? 0 : exit_input_error;
   } catch (const InputError& e) {
-    std::fprintf(stderr, "sandflow: %s\n", e.what());
+    log::fatal(fmt::format("sandflow: {}", e.what()));
     return exit_input_error;
   } catch (const RunError& e) {
-    std::fprintf(stderr, "sandflow: run stopped: %s\n", e.what());
+    log::fatal(fmt::format("sandflow: run stopped: {}", e.what()));
+    return exit_run_error;
+  } catch (const std::bad_alloc&) {
+    log::fatal("sandflow: run stopped: out of memory (the estimate of `sandflow check` and "
+               "[run] memory_limit_gib: docs/running.md)");
     return exit_run_error;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "sandflow: internal error: %s\n", e.what());
+    log::fatal(fmt::format("sandflow: internal error: {}", e.what()));
     return exit_run_error;
   }
   return exit_code;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "cases/bed_preparation.hpp"
 #include "core/log.hpp"
 #include "io/particle_snapshot.hpp"
@@ -91,9 +93,6 @@ std::vector<std::pair<std::string, std::string>> GranularSimulation::derived() c
   const real tc = dem::contact_time(m, mass / 2);
   const real tc_fixed = dem::contact_time(m, mass);
   const long grains = plan_.fixed + plan_.mobile;
-  // Per grain: 24 reals and 11 bytes of grain arrays, ~8 neighbour slots of 84 bytes (index,
-  // tangential history, pair force, damping), cell list; measured runs stay below this.
-  const double bytes_per_grain = 24 * 8 + 11 + 8 * 84 + 16;
   return {{"grains (fixed + mobile)", fmt::format("{} + {} = {}", plan_.fixed, plan_.mobile, grains)},
           {"mobile grain diameter", fmt::format("{:.4g} m", d)},
           {"mobile grain mass", fmt::format("{:.4g} kg", mass)},
@@ -102,9 +101,23 @@ std::vector<std::pair<std::string, std::string>> GranularSimulation::derived() c
           {"dt_p", fmt::format("{:.4g} s", sys_.dt())},
           {"dt_p / t_c", fmt::format("{:.4g} (limit 1/50 = 0.02)", sys_.dt() / tc)},
           {"steps per contact", fmt::format("{:.1f}", tc / sys_.dt())},
-          {"memory estimate", fmt::format("{:.1f} MiB", static_cast<double>(grains) * bytes_per_grain / 1048576.0)},
           {"stop criterion", fmt::format("every mobile |u| < {:.3g} m/s after t = {:.3g} s",
                                          rest_.stop_speed, rest_.min_time)}};
+}
+
+std::uint64_t GranularSimulation::memory_bytes() const {
+  // Per grain: 24 reals and 11 bytes of grain arrays (dem::Particles), 27 reals of the
+  // engine's copies (reference positions, inverse masses, packed position, velocity and
+  // accumulator), ids and cell indices; ~8 neighbour slots of 90 bytes (index, tangential
+  // history, pair force, damping, cross-block index); a checkpoint's state (grains and
+  // history) held twice while it is written. One cell index per cell of the grid (cells of one
+  // largest diameter). A test checks the estimate against a measured peak.
+  const double grains = static_cast<double>(plan_.fixed + plan_.mobile);
+  const double per_grain = 24 * 8 + 11 + 27 * 8 + 16 + 8 * 90 + 2 * (24 * 8 + 8 * 24);
+  const Vec3 len = sys_.domain().length();
+  const double d = std::max(plan_.mobile_diameter, plan_.min_diameter);
+  const double cells = d > 0 ? (len[0] / d + 1) * (len[1] / d + 1) * (len[2] / d + 1) : 0;
+  return static_cast<std::uint64_t>(grains * per_grain + 4 * cells);
 }
 
 std::vector<std::string> GranularSimulation::warnings() const {

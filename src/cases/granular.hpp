@@ -27,6 +27,7 @@ class GranularSimulation final : public Simulation {
   /// Runs the bed preparation stages (prepare_bed): fresh runs only; a restart calls load().
   void prepare() override;
   std::vector<std::pair<std::string, std::string>> derived() const override;
+  std::uint64_t memory_bytes() const override;
   std::vector<std::string> warnings() const override;
   double time() const override { return sys_.time(); }
   long step_count() const override { return sys_.step_count() - step0_; }

@@ -1,6 +1,7 @@
 #include "core/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -32,13 +33,29 @@ void fsync_path(const std::filesystem::path& p) {
 }  // namespace
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
+  // Plain POSIX calls, so that a failure (a full disk, a quota) is reported with its reason.
   AtomicPath ap(path);
-  {
-    std::ofstream out(ap.tmp(), std::ios::binary | std::ios::trunc);
-    if (!out) throw RunError("cannot write " + ap.tmp().string() + ": " + std::strerror(errno));
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    if (!out) throw RunError("write failed: " + ap.tmp().string());
+  const auto fail = [&](const char* what) {
+    return RunError(fmt::format("cannot {} {}: {}", what, ap.tmp().string(), std::strerror(errno)));
+  };
+  const int fd = ::open(ap.tmp().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw fail("create");
+  for (std::size_t done = 0; done < content.size();) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const RunError e = fail("write");
+      ::close(fd);
+      throw e;
+    }
+    done += static_cast<std::size_t>(n);
   }
+  if (::fsync(fd) != 0) {
+    const RunError e = fail("write");
+    ::close(fd);
+    throw e;
+  }
+  if (::close(fd) != 0) throw fail("write");
   ap.commit();
 }
 
@@ -63,7 +80,7 @@ void AtomicPath::commit() {
 
 std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot open " + path.string());
+  if (!in) throw InputError(fmt::format("cannot open {}: {}", path.string(), std::strerror(errno)));
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

@@ -35,4 +35,12 @@ void line(const std::string& text) {
   if (file.is_open()) file << text << '\n' << std::flush;
 }
 
+void fatal(const std::string& text) {
+  std::lock_guard lock(mutex);
+  std::fputs(text.c_str(), stderr);
+  std::fputc('\n', stderr);
+  std::fflush(stderr);
+  if (file.is_open()) file << text << '\n' << std::flush;
+}
+
 }  // namespace sandflow::log

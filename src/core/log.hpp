@@ -13,6 +13,8 @@ void close_file();
 /// Silence stdout (tests, benchmarks); the log file, if open, still gets every line.
 void set_quiet(bool quiet);
 void line(const std::string& text);
+/// A message that ends the program: to stderr and, when one is open, to the log file.
+void fatal(const std::string& text);
 
 template <class... Args>
 void info(fmt::format_string<Args...> f, Args&&... args) {

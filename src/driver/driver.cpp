@@ -1,8 +1,12 @@
 #include "driver/driver.hpp"
 
+#include <signal.h>
+
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
+#include <cstring>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -11,13 +15,44 @@
 namespace sandflow {
 
 namespace {
-std::atomic<bool> stop_requested{false};
-extern "C" void on_stop_signal(int) { stop_requested = true; }
+// Set by the handlers, read by the driver after each step (lock-free atomics: signal-safe).
+std::atomic<int> stop_signal{0};
+std::atomic<bool> checkpoint_requested{false};
+
+extern "C" void on_stop_signal(int sig) {
+  // The first SIGINT/SIGTERM asks for a stop after the step; a second one stops at once, by the
+  // default action (the exit status then says which signal).
+  if (stop_signal.exchange(sig) != 0) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+  }
+}
+extern "C" void on_checkpoint_signal(int) { checkpoint_requested = true; }
+
+const char* signal_name(int sig) {
+  switch (sig) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGUSR1: return "SIGUSR1";
+  }
+  return "a signal";
+}
+
+void handle(int sig, void (*handler)(int)) {
+  struct sigaction sa {};
+  sa.sa_handler = handler;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;  // interrupted reads and writes go on
+  if (sigaction(sig, &sa, nullptr) != 0)
+    throw RunError(fmt::format("cannot install the handler of {}: {}", signal_name(sig),
+                               std::strerror(errno)));
+}
 }  // namespace
 
 void install_stop_handlers() {
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
+  handle(SIGINT, on_stop_signal);
+  handle(SIGTERM, on_stop_signal);
+  handle(SIGUSR1, on_checkpoint_signal);
 }
 
 const char* describe(RunOutcome o) {
@@ -46,8 +81,10 @@ void Driver::write_checkpoint() {
 
 void Driver::load(const io::CheckpointReader& r) {
   snapshot_index_ = r.get<int>("driver/snapshot_index");
-  // Nothing is written again for the checkpoint's own step.
-  last_snapshot_step_ = last_checkpoint_step_ = r.get<long>("driver/step");
+  // Nothing is written again for the checkpoint's own step: its row of diagnostics.csv, its
+  // snapshot and the checkpoint itself are there.
+  last_snapshot_step_ = last_checkpoint_step_ = last_diagnostics_step_ =
+      r.get<long>("driver/step");
 }
 
 void Driver::write_snapshot(bool provisional) {
@@ -57,6 +94,8 @@ void Driver::write_snapshot(bool provisional) {
 }
 
 void Driver::record_diagnostics() {
+  if (sim_.step_count() == last_diagnostics_step_) return;
+  last_diagnostics_step_ = sim_.step_count();
   auto cols = sim_.diagnostics();
   for (const auto& [name, v] : cols)
     if (!std::isfinite(v))
@@ -68,7 +107,20 @@ void Driver::record_diagnostics() {
   series_.append(sim_.time(), cols);
 }
 
+bool Driver::ended() const {
+  // Half a step of slack: the step closest to t_end is the last (no extra step from rounding).
+  return sim_.time() + 0.5 * sim_.dt() >= sched_.t_end;
+}
+
 RunOutcome Driver::run(bool resumed) {
+  if (resumed && (ended() || sim_.finished())) {
+    // A finished run restarted unchanged: nothing is stepped or written.
+    const RunOutcome o = ended() ? RunOutcome::reached_end : RunOutcome::finished;
+    log::info("the run has already ended ({}) at t = {:.9g} s, step {}: nothing to do (extend "
+              "it with --set run.t_end=...)",
+              describe(o), sim_.time(), sim_.step_count());
+    return o;
+  }
   if (resumed)
     series_.open(dir_.diagnostics_file(), sim_.time());
   else
@@ -82,8 +134,7 @@ RunOutcome Driver::run(bool resumed) {
   Progress progress("run", sim_.time(), sched_.t_end, sched_.progress_interval);
   const long step0 = sim_.step_count();
   RunOutcome outcome = RunOutcome::reached_end;
-  // Stop at the step closest to t_end: half a step of slack avoids one extra step from rounding.
-  while (sim_.time() + 0.5 * sim_.dt() < sched_.t_end) {
+  while (!ended()) {
     const double t_prev = sim_.time();
     sim_.advance();
     const double t = sim_.time();
@@ -92,6 +143,11 @@ RunOutcome Driver::run(bool resumed) {
       write_snapshot();
     if (sched_.checkpoint_interval > 0 && crossed(t_prev, t, sched_.checkpoint_interval))
       write_checkpoint();
+    if (checkpoint_requested.exchange(false)) {
+      write_checkpoint();
+      log::info("SIGUSR1: checkpoint at step {} (t = {:.9g} s) in {}; the run goes on",
+                sim_.step_count(), t, dir_.checkpoint_dir().string());
+    }
     progress.update(t, sim_.step_count(), sim_.status());
     if (sim_.finished()) {
       outcome = RunOutcome::finished;
@@ -101,7 +157,7 @@ RunOutcome Driver::run(bool resumed) {
       outcome = RunOutcome::max_steps;
       break;
     }
-    if (stop_requested) {
+    if (stop_signal != 0) {
       outcome = RunOutcome::interrupted;
       break;
     }
@@ -115,6 +171,11 @@ RunOutcome Driver::run(bool resumed) {
   write_snapshot(outcome == RunOutcome::max_steps || outcome == RunOutcome::interrupted);
   write_checkpoint();
   progress.finish(sim_.time(), sim_.step_count());
+  if (outcome == RunOutcome::interrupted)
+    log::info("{} received: stopped at step {} (t = {:.9g} s), checkpoint {} written; continue "
+              "with: sandflow restart {}",
+              signal_name(stop_signal), sim_.step_count(), sim_.time(),
+              dir_.checkpoint_file(sim_.step_count()).string(), dir_.root().string());
   log::info("run ended: {}", describe(outcome));
   return outcome;
 }

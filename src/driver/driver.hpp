@@ -24,15 +24,20 @@ class Driver {
   /// A provisional snapshot (at a stop) is written under the next number without taking it.
   void write_snapshot(bool provisional = false);
   void record_diagnostics();
+  /// The step closest to t_end is reached.
+  bool ended() const;
   Simulation& sim_;
   Schedule sched_;
   io::RunDir& dir_;
   io::TimeSeries series_;
   int snapshot_index_ = 0;
-  long last_snapshot_step_ = -1, last_checkpoint_step_ = -1;  // no duplicates at the end
+  // No duplicates at the end, nor of the checkpoint's step after a restart.
+  long last_snapshot_step_ = -1, last_checkpoint_step_ = -1, last_diagnostics_step_ = -1;
 };
 
-/// Installs SIGINT/SIGTERM handlers that ask the running driver to checkpoint and stop.
+/// Installs the handlers the driver answers after each step: SIGINT and SIGTERM make it write a
+/// checkpoint and a snapshot and stop (RunOutcome::interrupted); a second one stops at once.
+/// SIGUSR1 makes it write a checkpoint and go on.
 void install_stop_handlers();
 
 const char* describe(RunOutcome o);

@@ -2,6 +2,7 @@
 // What the driver needs of a simulation (granular, fluid, coupled): advance one step, report
 // diagnostics, write snapshots, save and load its complete state. Virtual at this level only:
 // one call per time step, never inside a per-grain or per-cell loop.
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -20,6 +21,10 @@ class Simulation {
   virtual void prepare() {}
   /// Derived quantities for `sandflow check` and the run log: (name, value with unit).
   virtual std::vector<std::pair<std::string, std::string>> derived() const { return {}; }
+  /// Estimated peak memory of the run [bytes] (state, solver work arrays, the transient copies
+  /// of checkpoint and snapshot writing), from the config alone: `check`, `run` and `restart`
+  /// refuse a case that cannot fit before anything is allocated (driver/memory_budget.hpp).
+  virtual std::uint64_t memory_bytes() const = 0;
   /// Warnings about the set-up (printed by `check` and logged by `run`).
   virtual std::vector<std::string> warnings() const { return {}; }
   virtual double time() const = 0;

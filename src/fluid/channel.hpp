@@ -20,6 +20,7 @@ class ChannelFlow : public Simulation {
 
   void prepare() override;
   std::vector<std::pair<std::string, std::string>> derived() const override;
+  std::uint64_t memory_bytes() const override;
   std::vector<std::string> warnings() const override;
   double time() const override { return flow_ ? flow_->time() : 0.0; }
   long step_count() const override { return flow_ ? flow_->steps() : 0; }

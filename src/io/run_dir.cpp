@@ -16,8 +16,12 @@ namespace sandflow::io {
 namespace fs = std::filesystem;
 
 namespace {
-const char* const layout[] = {"config.toml", "log.txt", "diagnostics.csv", "snapshots",
-                              "checkpoints"};
+// Files of the run directory's top level that a run (or its analysis) writes.
+const char* const run_files[] = {"config.toml", "log.txt", "diagnostics.csv", "repose.json"};
+
+bool has_extension(const std::string& f, const std::string& ext) {
+  return f.size() > ext.size() && f.compare(f.size() - ext.size(), ext.size(), ext) == 0;
+}
 
 // The step of "checkpoint_<digits>.bin", or -1 for any other name (temporaries included).
 long checkpoint_step(const std::string& file) {
@@ -42,6 +46,39 @@ bool is_stale_temporary(const std::string& file) {
   return !pid.empty() && pid != std::to_string(::getpid()) &&
          std::all_of(pid.begin(), pid.end(), [](unsigned char c) { return std::isdigit(c); });
 }
+// What the snapshot writers name (particle_snapshot, field_snapshot, channel profiles).
+bool is_snapshot_output(const std::string& f) {
+  return (f.rfind("particles", 0) == 0 || f.rfind("fluid", 0) == 0) &&
+         (has_extension(f, ".h5") || has_extension(f, ".xmf") || has_extension(f, ".csv"));
+}
+
+// The directory holds anything but its lock file.
+bool holds_files(const fs::path& root) {
+  for (const auto& f : fs::directory_iterator(root))
+    if (f.path() != RunLock::file_of(root)) return true;
+  return false;
+}
+
+void remove_file(const fs::path& f) {
+  std::error_code ec;
+  fs::remove(f, ec);
+  if (ec) throw InputError(fmt::format("cannot remove {}: {}", f.string(), ec.message()));
+}
+
+bool is_checkpoint_name(const std::string& f) { return checkpoint_step(f) >= 0; }
+
+// Removes the files of `dir` that sandflow writes (`ours`, or its temporaries); says which stay.
+void remove_outputs(const fs::path& dir, bool (*ours)(const std::string&)) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  for (const auto& f : fs::directory_iterator(dir)) {
+    const std::string name = f.path().filename().string();
+    if (ours(name) || is_stale_temporary(name))
+      remove_file(f.path());
+    else
+      log::info("kept {} (not a file sandflow writes)", f.path().string());
+  }
+}
 }  // namespace
 
 RunDir::RunDir(fs::path root) : root_(std::move(root)) {}
@@ -55,29 +92,38 @@ void RunDir::make_layout() const {
 }
 
 RunDir RunDir::create(const fs::path& root, bool overwrite) {
-  RunDir r(root);
   std::error_code ec;
-  if (fs::exists(root, ec)) {
-    if (!fs::is_directory(root, ec))
-      throw InputError(fmt::format("run directory {} exists and is not a directory",
-                                   root.string()));
-    if (!fs::is_empty(root, ec)) {
-      if (!overwrite)
+  if (fs::exists(root, ec) && !fs::is_directory(root, ec))
+    throw InputError(fmt::format("run directory {} exists and is not a directory", root.string()));
+  fs::create_directories(root, ec);
+  if (ec) throw InputError(fmt::format("cannot create {}: {}", root.string(), ec.message()));
+  // Locked before anything is looked at or removed: a run still writing here is refused.
+  RunDir r(root);
+  r.lock_ = std::make_unique<RunLock>(root);
+  if (holds_files(root)) {
+    if (!overwrite) {
+      if (r.checkpoints().empty())
         throw InputError(fmt::format(
-            "run directory {} exists and is not empty; choose another, restart from it, or "
-            "ask to overwrite it",
+            "run directory {} exists and is not empty, and it holds no checkpoint to restart "
+            "from (a run that stopped before its first checkpoint leaves its log.txt there); "
+            "choose another, or ask to overwrite it",
             root.string()));
-      for (const char* entry : layout) {
-        fs::remove_all(root / entry, ec);
-        if (ec)
-          throw InputError(fmt::format("cannot remove {}: {}", (root / entry).string(),
-                                       ec.message()));
-      }
-      log::info("overwriting run directory {}", root.string());
+      throw InputError(fmt::format(
+          "run directory {} exists and is not empty; choose another, restart from it, or "
+          "ask to overwrite it",
+          root.string()));
     }
+    r.remove_run_files();
+    log::info("overwriting run directory {}", root.string());
   }
   r.make_layout();
   return r;
+}
+
+void RunDir::remove_run_files() const {
+  for (const char* f : run_files) remove_file(root_ / f);
+  remove_outputs(checkpoint_dir(), is_checkpoint_name);
+  remove_outputs(snapshot_dir(), is_snapshot_output);
 }
 
 RunDir RunDir::open(const fs::path& root) {
@@ -85,6 +131,10 @@ RunDir RunDir::open(const fs::path& root) {
   if (!fs::is_directory(root, ec))
     throw InputError(fmt::format("run directory {} does not exist", root.string()));
   RunDir r(root);
+  if (!fs::is_regular_file(r.config_file(), ec))
+    throw InputError(fmt::format("{} is not a sandflow run directory: it has no config.toml",
+                                 root.string()));
+  r.lock_ = std::make_unique<RunLock>(root);
   r.make_layout();
   for (const auto& d : {r.root_, r.snapshot_dir(), r.checkpoint_dir()})
     for (const auto& f : fs::directory_iterator(d)) {

@@ -5,23 +5,29 @@
 //   RUN/diagnostics.csv    time series of global diagnostics (TimeSeries)
 //   RUN/snapshots/         particle and field snapshots (HDF5 + XDMF)
 //   RUN/checkpoints/       checkpoint_NNNNNNNNN.bin, numbered by step
+//   RUN/run.lock           held by the one process writing the run (io/run_lock.hpp)
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "io/checkpoint.hpp"
+#include "io/run_lock.hpp"
 
 namespace sandflow::io {
 
 class RunDir {
  public:
-  /// A new run. An existing, non-empty `root` is an InputError unless `overwrite`; then the
-  /// entries of the layout above are removed (other files in `root` are left alone).
+  /// A new run, locked (RunLock) for as long as the RunDir lives. An existing, non-empty `root`
+  /// is an InputError unless `overwrite`; then the files a run writes are removed (those of the
+  /// layout above, analysis results, and in snapshots/ and checkpoints/ only the names sandflow
+  /// writes: other files are left alone).
   static RunDir create(const std::filesystem::path& root, bool overwrite);
-  /// An existing run, to restart it: an InputError when `root` is not a directory. Missing
-  /// sub-folders are created, and temporaries left by a run that died while writing
-  /// (".NAME.tmp.PID", see core/atomic_file.hpp) are removed.
+  /// An existing run, to restart it, locked: an InputError when `root` is not a directory or
+  /// holds no config.toml (nothing is created there then). Missing sub-folders are created, and
+  /// temporaries left by a run that died while writing (".NAME.tmp.PID", see
+  /// core/atomic_file.hpp) are removed.
   static RunDir open(const std::filesystem::path& root);
 
   const std::filesystem::path& root() const { return root_; }
@@ -43,11 +49,15 @@ class RunDir {
   /// Removes all but the `keep` (>= 1) newest checkpoint files. Files are not validated here
   /// (that means reading them): keep >= 2 so that one damaged newest file still leaves one.
   void prune_checkpoints(std::size_t keep) const;
+  /// The note on a stale lock taken over by this run ("" if none), for the run log.
+  const std::string& lock_note() const { return lock_->takeover_note(); }
 
  private:
   explicit RunDir(std::filesystem::path root);
   void make_layout() const;
+  void remove_run_files() const;
   std::filesystem::path root_;
+  std::unique_ptr<RunLock> lock_;
 };
 
 }  // namespace sandflow::io
