@@ -62,6 +62,13 @@ Setup set_up(Config& cfg) {
   return s;
 }
 
+void install_signal_handling() {
+  install_stop_handlers();
+  log::info("signals: SIGINT or SIGTERM checkpoints and stops (exit code {}), SIGUSR1 "
+            "checkpoints and goes on",
+            exit_interrupted);
+}
+
 // The end of a run in the log: how it ended, and the memory it took against the estimate.
 int finish_run(RunOutcome outcome, const Setup& s) {
   log::info("peak resident memory {} (estimate {})",
@@ -85,7 +92,7 @@ int run_case(const RunOptions& o) {
   log::info("  {:<34} {}", "memory estimate", s.memory);
   log_setup(*s.sim);
   s.sim->prepare();
-  install_stop_handlers();
+  install_signal_handling();
   Driver driver(*s.sim, s.schedule, dir);
   return finish_run(driver.run(false), s);
 }
@@ -110,14 +117,21 @@ int restart_run(const std::string& run_dir, const std::vector<std::string>& sets
   log::info("  {:<34} {}", "memory estimate", s.memory);
   // The checkpoint is loaded with the new configuration before config.toml changes: a --set
   // the state does not fit (another grid, other grains) fails here and leaves it as it was.
-  s.sim->load(*reader);
   Driver driver(*s.sim, s.schedule, dir);
-  driver.load(*reader);
+  try {
+    s.sim->load(*reader);
+    driver.load(*reader);
+  } catch (const std::exception& e) {
+    if (sets.empty()) throw;
+    throw InputError(fmt::format("{}: the --set values do not fit the checkpoint; {} is left "
+                                 "as it was",
+                                 e.what(), dir.config_file().string()));
+  }
   if (!sets.empty()) {
     log::info("config.toml before this restart:\n{}", read_file(dir.config_file()));
     dir.write_config(cfg.resolved_toml());
   }
-  install_stop_handlers();
+  install_signal_handling();
   return finish_run(driver.run(true), s);
 }
 

@@ -2,7 +2,9 @@
 // What the command-line tests share: running the built CLI, a scratch directory per test, and a
 // small granular case to run.
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +28,44 @@ inline Result sandflow(const std::string& args) {
   while (std::size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// A sandflow started in the background (its stdout and stderr to `output`), for tests that
+// signal it while it runs.
+struct Background {
+  pid_t pid;
+  fs::path output;
+};
+
+inline Background start_sandflow(const std::string& args, const fs::path& output) {
+  const std::string cmd = "exec " + std::string(SANDFLOW_EXE) + " " + args + " > '" +
+                          output.string() + "' 2>&1";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return {pid, output};
+}
+
+/// Waits (up to 60 s) until `file` contains `text`; false when it never does.
+inline bool wait_for_text(const fs::path& file, const std::string& text) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < until) {
+    std::ifstream in(file);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    if (ss.str().find(text) != std::string::npos) return true;
+    usleep(2000);
+  }
+  return false;
+}
+
+/// The exit code of a background sandflow, or 128 + signal when a signal ended it.
+inline int wait_exit(const Background& b) {
+  int status = 0;
+  waitpid(b.pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 inline fs::path scratch(const std::string& name) {
