@@ -61,14 +61,14 @@ std::vector<std::pair<std::string, std::string>> ChannelFlow::derived() const {
 std::uint64_t ChannelFlow::memory_bytes() const {
   // Copies of a field of (nx + 2)(ny + 2)(nz + 2) reals: 21 in FlowSolver (velocity, pressure,
   // k, nu_t, forcing, porosity, predictors, explicit terms, work arrays), the checkpoint's 9
-  // held twice while it is written (archive, file image), and 13 more measured for the
-  // snapshots' cell-centre arrays and the initial condition's work arrays (32^3 to 64^3 cells
-  // peak at 52-56 copies above the bare process); plus the spectral Poisson solver's real and
+  // held twice while it is written (archive, file image), and 16 for the snapshots' cell-centre
+  // arrays and the initial condition's work arrays (runs on 32^3 to 64^3 cells peak at 52-56
+  // copies above the bare process; 55 are counted); plus the spectral Poisson solver's real and
   // half-complex buffers and per-mode tridiagonal factors (~3.5 reals per cell). A test checks
   // it against a measured peak.
   const double n = static_cast<double>(grid_.cells());
   const double with_ghosts = static_cast<double>(grid_.nx + 2) * (grid_.ny + 2) * (grid_.nz + 2);
-  return static_cast<std::uint64_t>(8 * ((21 + 2 * 9 + 13) * with_ghosts + 3.5 * n));
+  return static_cast<std::uint64_t>(8 * ((21 + 2 * 9 + 16) * with_ghosts + 3.5 * n));
 }
 
 std::vector<std::string> ChannelFlow::warnings() const {
