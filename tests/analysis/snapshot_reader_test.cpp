@@ -91,3 +91,49 @@ TEST(SnapshotReader, AnalyzeReposeCommandMeasuresTheHeap) {
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
   std::filesystem::remove_all(dir);
 }
+
+TEST(SnapshotReader, AnalyzeReposeSaysWhatItCannotMeasure) {
+  const auto dir = fresh_dir("analyze_repose_limits");
+  auto run = [&](const std::string& args) {
+    const std::string cmd = std::string(SANDFLOW_EXE) + " analyze repose " + dir.string() + " " +
+                            args + " > " + (dir / "out.txt").string() + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    std::ifstream f(dir / "out.txt");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return std::pair{WEXITSTATUS(status), ss.str()};
+  };
+  auto p = wedge(3);
+  io::write_particle_snapshot(dir / "snapshots", 0, 1.0, p);
+  // The wedge falls away from the wall: it has no rising flank, and says so.
+  const auto [code, out] = run("");
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("rising flank none (at most 0.00 deg)"), std::string::npos) << out;
+  EXPECT_EQ(out.find("warning"), std::string::npos) << out;
+  const std::string json = [&] {
+    std::ifstream f(dir / "repose.json");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  }();
+  EXPECT_NE(json.find("\"settled\": true"), std::string::npos) << json;
+  // Another fit window: printed, but the run's repose.json stays that of the default fit.
+  const auto [code10, out10] = run("--window 10");
+  EXPECT_EQ(code10, 0) << out10;
+  EXPECT_NE(out10.find("left as it was"), std::string::npos) << out10;
+  {
+    std::ifstream f(dir / "repose.json");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    EXPECT_EQ(ss.str(), json);
+  }
+  // Grains still moving at 0.24 m/s: a warning that this is no angle of repose.
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!p.is_fixed(i)) p.vx[i] = 0.24;
+  io::write_particle_snapshot(dir / "snapshots", 1, 2.0, p);
+  const auto [code_m, out_m] = run("--json " + (dir / "moving.json").string());
+  EXPECT_EQ(code_m, 0) << out_m;
+  EXPECT_NE(out_m.find("warning: grains still move (max |u| 0.24 m/s"), std::string::npos) << out_m;
+  EXPECT_TRUE(std::filesystem::exists(dir / "moving.json"));
+  std::filesystem::remove_all(dir);
+}
