@@ -83,15 +83,26 @@ int run_case(const RunOptions& o) {
   Config cfg = Config::from_file(o.case_file, o.sets);
   const std::string name = case_name(cfg, o.case_file);
   Setup s = set_up(cfg);
-  io::RunDir dir = io::RunDir::create(o.out.empty() ? "runs/" + name : o.out, o.overwrite);
-  dir.write_config(cfg.resolved_toml());
-  log::open_file(dir.log_file());
+  io::RunDir dir = io::RunDir::claim(o.out.empty() ? "runs/" + name : o.out, o.overwrite);
+  // A new directory gets the log at once (a long settling is logged as it goes); an earlier
+  // run is removed only once the new one's initial state is built, so that a case failing in
+  // its bed preparation leaves the earlier run as it was.
+  const auto open_run = [&] {
+    dir.begin();
+    dir.write_config(cfg.resolved_toml());
+    log::open_file(dir.log_file());
+  };
+  if (dir.replaces_a_run())
+    log::hold();
+  else
+    open_run();
   log::info("sandflow {}: case '{}' from {}, {} thread(s), output in {}", SANDFLOW_VERSION, name,
             o.case_file, omp_get_max_threads(), dir.root().string());
   if (!dir.lock_note().empty()) log::info("{}", dir.lock_note());
   log::info("  {:<34} {}", "memory estimate", s.memory);
   log_setup(*s.sim);
   s.sim->prepare();
+  if (dir.replaces_a_run()) open_run();
   install_signal_handling();
   Driver driver(*s.sim, s.schedule, dir);
   return finish_run(driver.run(false), s);

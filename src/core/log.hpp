@@ -7,8 +7,12 @@
 
 namespace sandflow::log {
 
-/// Also append every following line to `path` (the run directory's log).
+/// Also append every following line to `path` (the run directory's log), after the lines held
+/// since hold().
 void open_file(const std::filesystem::path& path);
+/// Keeps the following lines until open_file() writes them: the log of a run whose directory is
+/// opened after its set-up.
+void hold();
 void close_file();
 /// Silence stdout (tests, benchmarks); the log file, if open, still gets every line.
 void set_quiet(bool quiet);

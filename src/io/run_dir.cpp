@@ -92,6 +92,12 @@ void RunDir::make_layout() const {
 }
 
 RunDir RunDir::create(const fs::path& root, bool overwrite) {
+  RunDir r = claim(root, overwrite);
+  r.begin();
+  return r;
+}
+
+RunDir RunDir::claim(const fs::path& root, bool overwrite) {
   std::error_code ec;
   if (fs::exists(root, ec) && !fs::is_directory(root, ec))
     throw InputError(fmt::format("run directory {} exists and is not a directory", root.string()));
@@ -113,11 +119,17 @@ RunDir RunDir::create(const fs::path& root, bool overwrite) {
           "ask to overwrite it",
           root.string()));
     }
-    r.remove_run_files();
-    log::info("overwriting run directory {}", root.string());
+    r.replaces_ = true;
   }
-  r.make_layout();
   return r;
+}
+
+void RunDir::begin() const {
+  if (replaces_) {
+    remove_run_files();
+    log::info("overwriting run directory {}", root_.string());
+  }
+  make_layout();
 }
 
 void RunDir::remove_run_files() const {

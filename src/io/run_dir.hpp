@@ -19,11 +19,17 @@ namespace sandflow::io {
 
 class RunDir {
  public:
-  /// A new run, locked (RunLock) for as long as the RunDir lives. An existing, non-empty `root`
-  /// is an InputError unless `overwrite`; then the files a run writes are removed (those of the
-  /// layout above, analysis results, and in snapshots/ and checkpoints/ only the names sandflow
-  /// writes: other files are left alone).
+  /// A new run, locked (RunLock) for as long as the RunDir lives: claim(), then begin().
   static RunDir create(const std::filesystem::path& root, bool overwrite);
+  /// Creates `root` if needed and locks it; an existing, non-empty `root` is an InputError
+  /// unless `overwrite`. Nothing is removed yet (see replaces_a_run()).
+  static RunDir claim(const std::filesystem::path& root, bool overwrite);
+  /// True when begin() will remove an earlier run (`overwrite` of a non-empty directory).
+  bool replaces_a_run() const { return replaces_; }
+  /// Removes the files an earlier run wrote (those of the layout above, analysis results, and in
+  /// snapshots/ and checkpoints/ only the names sandflow writes: other files are left alone),
+  /// and creates the layout.
+  void begin() const;
   /// An existing run, to restart it, locked: an InputError when `root` is not a directory or
   /// holds no config.toml (nothing is created there then). Missing sub-folders are created, and
   /// temporaries left by a run that died while writing (".NAME.tmp.PID", see
@@ -58,6 +64,7 @@ class RunDir {
   void remove_run_files() const;
   std::filesystem::path root_;
   std::unique_ptr<RunLock> lock_;
+  bool replaces_ = false;
 };
 
 }  // namespace sandflow::io

@@ -157,3 +157,30 @@ TEST(RunIntegrity, ThreadsAndTimeStepOutOfRangeAreInputErrors) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("steps (more than 1e12)"), std::string::npos) << r.output;
 }
+
+TEST(RunIntegrity, OverwriteKeepsTheEarlierRunWhenTheNewOneFailsItsSetUp) {
+  const auto dir = scratch("overwrite_failed");
+  const std::string c = write_case(dir).string();
+  const auto run = dir / "run";
+  ASSERT_EQ(sandflow("run " + c + " --out " + run.string()).code, 0);
+  const std::string config = slurp(run / "config.toml"), log = slurp(run / "log.txt");
+  const auto ckpt = run / "checkpoints/checkpoint_000004000.bin";
+  const std::string state = slurp(ckpt);
+  // 20,000 grains do not fit the box: the case is valid, its bed preparation fails.
+  const std::string too_many = " --set bed.mobile.count=20000";
+  const Result r = sandflow("run " + c + " --out " + run.string() + " --overwrite" + too_many);
+  EXPECT_NE(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("cannot hold 20000 grains"), std::string::npos) << r.output;
+  EXPECT_TRUE(slurp(run / "config.toml") == config);
+  EXPECT_TRUE(slurp(run / "log.txt") == log);
+  EXPECT_TRUE(slurp(ckpt) == state);
+  // The same failure in a new directory leaves its log, with the message; the next run there
+  // is told that there is no checkpoint to restart from.
+  const auto fresh = dir / "fresh";
+  EXPECT_NE(sandflow("run " + c + " --out " + fresh.string() + too_many).code, 0);
+  EXPECT_NE(slurp(fresh / "log.txt").find("cannot hold 20000 grains"), std::string::npos);
+  const Result again = sandflow("run " + c + " --out " + fresh.string());
+  EXPECT_EQ(again.code, 2) << again.output;
+  EXPECT_NE(again.output.find("holds no checkpoint to restart from"), std::string::npos)
+      << again.output;
+}
