@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 #include <hdf5.h>
 
+#include <cerrno>
+#include <cstring>
+#include <string>
 #include <type_traits>
 
 #include "core/error.hpp"
@@ -19,6 +22,12 @@ void silence_hdf5_errors() {
     return true;
   }();
   (void)done;
+}
+
+// The system's reason for a failed call (HDF5 keeps the errno of its failed write), "" when
+// there is none; errno is cleared before each call whose failure is reported.
+std::string reason() {
+  return errno != 0 ? std::string(": ") + std::strerror(errno) : std::string();
 }
 
 // Closes an HDF5 handle when it goes out of scope.
@@ -47,8 +56,9 @@ void write_string_attribute(hid_t obj, const std::string& name, const std::strin
 
 Hdf5Writer::Hdf5Writer(const std::filesystem::path& path) : path_(path.string()) {
   silence_hdf5_errors();
+  errno = 0;
   file_ = H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file_ < 0) throw RunError(fmt::format("cannot create HDF5 file {}", path_));
+  if (file_ < 0) throw RunError(fmt::format("cannot create HDF5 file {}{}", path_, reason()));
 }
 
 Hdf5Writer::~Hdf5Writer() {
@@ -58,12 +68,13 @@ Hdf5Writer::~Hdf5Writer() {
 void Hdf5Writer::write_raw(const std::string& name, std::int64_t type, const void* data,
                            const std::vector<std::size_t>& dims, const std::string& units) {
   std::vector<hsize_t> d(dims.begin(), dims.end());
+  errno = 0;
   Handle space(H5Screate_simple(static_cast<int>(d.size()), d.data(), nullptr), H5Sclose);
   Handle set(H5Dcreate2(file_, name.c_str(), type, space.id, H5P_DEFAULT, H5P_DEFAULT,
                         H5P_DEFAULT),
              H5Dclose);
   if (space.id < 0 || set.id < 0 || H5Dwrite(set.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-    throw RunError(fmt::format("cannot write dataset '{}' to {}", name, path_));
+    throw RunError(fmt::format("cannot write dataset '{}' to {}{}", name, path_, reason()));
   if (!units.empty()) write_string_attribute(set.id, "units", units);
 }
 
@@ -96,8 +107,9 @@ void Hdf5Writer::attribute(const std::string& name, double value) {
 void Hdf5Writer::close() {
   const hid_t f = file_;
   file_ = -1;
+  errno = 0;
   if (H5Fflush(f, H5F_SCOPE_LOCAL) < 0 || H5Fclose(f) < 0)
-    throw RunError(fmt::format("cannot close HDF5 file {}", path_));
+    throw RunError(fmt::format("cannot close HDF5 file {}{}", path_, reason()));
 }
 
 }  // namespace sandflow::io

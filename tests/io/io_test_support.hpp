@@ -4,7 +4,11 @@
 // with the dimensions the XDMF file claims.
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <cstdlib>
 #include <filesystem>
@@ -137,6 +141,38 @@ inline bool python_has(const std::string& module) {
 }
 
 /// True when `program` is on the PATH.
+/// The message of the RunError that `write` throws in a child process whose files may not
+/// grow past 4 KiB (RLIMIT_FSIZE: writes fail with EFBIG as on a full disk, without needing a
+/// full disk); "no error" when it throws none. The limit stays out of the test process.
+template <class F>
+std::string error_under_file_size_limit(F write) {
+  int fds[2];
+  if (pipe(fds) != 0) return "pipe failed";
+  const pid_t child = fork();
+  if (child == 0) {
+    close(fds[0]);
+    std::signal(SIGXFSZ, SIG_IGN);
+    rlimit lim{4096, 4096};
+    setrlimit(RLIMIT_FSIZE, &lim);
+    std::string msg = "no error";
+    try {
+      write();
+    } catch (const std::exception& e) {
+      msg = e.what();
+    }
+    const ssize_t n = ::write(fds[1], msg.data(), msg.size());
+    _exit(n == static_cast<ssize_t>(msg.size()) ? 0 : 1);
+  }
+  close(fds[1]);
+  std::string msg;
+  char buf[512];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;)
+    msg.append(buf, static_cast<std::size_t>(n));
+  close(fds[0]);
+  waitpid(child, nullptr, 0);
+  return msg;
+}
+
 inline bool have_program(const std::string& program) {
   const std::string cmd = "command -v " + program + " >/dev/null 2>&1";
   return std::system(cmd.c_str()) == 0;

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cerrno>
+#include <cstring>
+
 #include <fmt/format.h>
 
 #include "io_test_support.hpp"
@@ -188,4 +191,17 @@ with h5py.File("{0}/particles_000001.h5", "r") as f:
                                          dir.path().string(), expected_pos, p.id[0], p.id[1],
                                          p.id[2], p.fx[2]);
   EXPECT_TRUE(run_python(dir.path(), script));
+}
+
+TEST(ParticleSnapshot, FailedWriteNamesTheReason) {
+  // 2,000 grains are about 200 KB of datasets, past a 4 KiB file-size limit: the message says
+  // why ("File too large", as "No space left on device" on a full disk).
+  ScratchDir dir;
+  dem::Particles p;
+  for (int i = 0; i < 2000; ++i)
+    p.add(i, dem::Kind::mobile, 0, 0.25e-3, 2500, {1e-3 * i, 0, 0});
+  const std::string msg = error_under_file_size_limit(
+      [&] { io::write_particle_snapshot(dir.path(), 0, 0.0, p); });
+  EXPECT_NE(msg.find("HDF5 file"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(std::strerror(EFBIG)), std::string::npos) << msg;
 }
