@@ -2,12 +2,11 @@
 // reference existing datasets, and the temporal collection across a restart.
 #include "io/particle_snapshot.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cerrno>
 #include <cstring>
-
-#include <fmt/format.h>
 
 #include "io_test_support.hpp"
 
