@@ -27,6 +27,8 @@ TEST(Signals, TermStopsWithACheckpointThatRestartContinuesBitForBit) {
   kill(b.pid, SIGUSR1);
   ASSERT_TRUE(wait_for_text(b.output, "the run goes on")) << slurp(b.output);
   // Nobody else writes the directory while the run holds it: not a new run, not a restart.
+  // (The run is paused meanwhile, so that it cannot reach its end on a busy machine.)
+  kill(b.pid, SIGSTOP);
   for (const std::string& other : {"run " + c + " --out " + split.string() + " --overwrite",
                                    "restart " + split.string()}) {
     const Result r = sandflow(other);
@@ -35,7 +37,8 @@ TEST(Signals, TermStopsWithACheckpointThatRestartContinuesBitForBit) {
         << r.output;
     EXPECT_NE(r.output.find(" " + std::to_string(b.pid) + ")"), std::string::npos) << r.output;
   }
-  kill(b.pid, SIGTERM);
+  kill(b.pid, SIGTERM);  // delivered when it goes on
+  kill(b.pid, SIGCONT);
   ASSERT_EQ(wait_exit(b), 3) << slurp(b.output);  // exit code of a stop by signal (running.md)
   const std::string out = slurp(b.output);
 
