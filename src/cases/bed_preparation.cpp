@@ -88,7 +88,19 @@ BedReport prepare_bed(dem::System& sys, Config& cfg, bool run) {
   rep.min_diameter = fixed_prm ? std::min(ins.d_min, fixed_prm->diameter) : ins.d_min;
   if (!run) {
     rep.from = from;
-    if (from.empty()) {
+    if (!from.empty()) {
+      // The file is opened here too, so that `check` fails on a missing one and its counts and
+      // diameters (time step, memory) are those of the grains the run will start from.
+      const auto snap = analysis::read_particle_snapshot(from);
+      const auto& q = snap.particles;
+      rep.mobile_diameter = rep.min_diameter = 0;
+      for (std::size_t i = 0; i < q.size(); ++i) {
+        (q.is_fixed(i) ? rep.fixed : rep.mobile)++;
+        const real d = 2 * q.radius[i];
+        if (!q.is_fixed(i)) rep.mobile_diameter = std::max(rep.mobile_diameter, d);
+        rep.min_diameter = i == 0 ? d : std::min(rep.min_diameter, d);
+      }
+    } else {
       rep.mobile = ins.count;
       if (fixed_prm) {
         dem::Particles scratch;  // geometry only: cheap, and the count is exact

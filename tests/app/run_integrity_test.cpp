@@ -186,3 +186,29 @@ TEST(RunIntegrity, OverwriteKeepsTheEarlierRunWhenTheNewOneFailsItsSetUp) {
   EXPECT_NE(again.output.find("holds no checkpoint to restart from"), std::string::npos)
       << again.output;
 }
+
+TEST(RunIntegrity, CheckOpensTheInitialStateFile) {
+  const auto dir = scratch("check_initial");
+  const std::string c = write_case(dir).string();
+  // A snapshot of 200 mobile grains of 0.6 mm on 32 fixed ones, to start a case from.
+  ASSERT_EQ(sandflow("run " + c + " --out " + (dir / "src").string() +
+                     " --set bed.mobile.diameter=0.6e-3 --set run.t_end=0.00001")
+                .code,
+            0);
+  const auto file = dir / "src/snapshots/particles_000000.h5";
+  auto with_initial = [&](const fs::path& f) {
+    const auto d = dir / f.stem();
+    fs::create_directories(d);
+    return write_case(d, std::string(tiny_case) + "[bed.initial]\nfrom = \"" + f.string() + "\"\n")
+        .string();
+  };
+  const Result r = sandflow("check " + with_initial(file));
+  ASSERT_EQ(r.code, 0) << r.output;
+  // The file's grains and diameter, not the config's 0.5 mm [bed.mobile].
+  EXPECT_NE(r.output.find("32 + 200 = 232"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("mobile grain diameter              0.0006 m"), std::string::npos)
+      << r.output;
+  const Result missing = sandflow("check " + with_initial(dir / "nope.h5"));
+  EXPECT_EQ(missing.code, 2) << missing.output;
+  EXPECT_NE(missing.output.find((dir / "nope.h5").string()), std::string::npos) << missing.output;
+}
