@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
-#include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -26,14 +25,20 @@ std::string read_holder(int fd) {
   return s;
 }
 
-// A process `pid` of this host that is a sandflow (not a later process given the same pid).
+// A process `pid` of this host that is a running sandflow: not a later process given the same
+// pid, nor a killed one its parent has not yet reaped (a zombie holds no lock).
 bool is_live_sandflow(long pid) {
   if (pid <= 0) return false;
-  if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno != EPERM) return false;
-  std::ifstream comm(fmt::format("/proc/{}/comm", pid));
-  std::string name;
-  std::getline(comm, name);
-  return name.rfind("sandflow", 0) == 0;
+  // /proc/PID/stat: "PID (COMMAND) STATE ...".
+  std::ifstream in(fmt::format("/proc/{}/stat", pid));
+  std::string stat;
+  std::getline(in, stat);
+  const auto open = stat.find('('), close = stat.rfind(')');
+  if (open == std::string::npos || close == std::string::npos || close + 2 >= stat.size())
+    return false;
+  const std::string command = stat.substr(open + 1, close - open - 1);
+  const char state = stat[close + 2];
+  return command.rfind("sandflow", 0) == 0 && state != 'Z' && state != 'X';
 }
 
 }  // namespace

@@ -115,10 +115,21 @@ TEST(RunDir, StaleLockOfADeadProcessIsTakenOver) {
   const auto root = dir.path() / "run";
   { io::RunDir::create(root, false).write_config("a = 1\n"); }
   EXPECT_EQ(slurp(io::RunLock::file_of(root)), "");  // a clean end leaves no holder
-  // A process of this host that has ended, named in the lock file as a killed run leaves it.
+  // A process of this host that has ended, named in the lock file as a killed run leaves it:
+  // first while it is a zombie (ended, not yet reaped: its pid still exists), then reaped.
   const pid_t child = fork();
   if (child == 0) _exit(0);
   ASSERT_GT(child, 0);
+  const auto state = [&] {  // /proc/PID/stat: "PID (COMMAND) STATE ..."
+    std::ifstream in(fmt::format("/proc/{}/stat", child));
+    std::string s;
+    std::getline(in, s);
+    const auto c = s.rfind(')');
+    return c == std::string::npos || c + 2 >= s.size() ? '?' : s[c + 2];
+  };
+  while (state() != 'Z') usleep(1000);
+  std::ofstream(io::RunLock::file_of(root)) << io::host_name() << " " << child << "\n";
+  { EXPECT_NE(io::RunDir::open(root).lock_note(), ""); }
   waitpid(child, nullptr, 0);
   std::ofstream(io::RunLock::file_of(root)) << io::host_name() << " " << child << "\n";
   const auto again = io::RunDir::open(root);
