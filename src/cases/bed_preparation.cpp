@@ -55,7 +55,8 @@ void load_initial_state(dem::Particles& p, const std::filesystem::path& file, re
 
 namespace {
 
-// Reads and checks every key of the [bed] stages; with `build`, builds the grains too.
+// Reads and checks every key of the [bed] stages and plans the counts; `open_from`: reads the
+// initial-condition file for its counts and diameters too.
 struct BedPlan {
   std::filesystem::path from;
   std::optional<FixedBedParams> fixed;
@@ -64,7 +65,7 @@ struct BedPlan {
   InsertParams insert;
 };
 
-BedPlan read_plan(const dem::System& sys, Config& cfg, BedReport& rep) {
+BedPlan read_plan(const dem::System& sys, Config& cfg, BedReport& rep, bool open_from) {
   BedPlan plan;
   const Box domain = sys.domain().box();
   Section bed = cfg.section("bed");
@@ -95,7 +96,21 @@ BedPlan read_plan(const dem::System& sys, Config& cfg, BedReport& rep) {
   rep.min_diameter =
       plan.fixed ? std::min(plan.insert.d_min, plan.fixed->diameter) : plan.insert.d_min;
   rep.from = plan.from;
-  if (plan.from.empty()) rep.mobile = plan.insert.count;
+  if (plan.from.empty()) {
+    rep.mobile = plan.insert.count;
+  } else if (open_from) {
+    // The file is opened here too, so that `check` fails on a missing one and its counts and
+    // diameters (time step, memory) are those of the grains the run will start from.
+    const auto snap = analysis::read_particle_snapshot(plan.from);
+    const auto& q = snap.particles;
+    rep.mobile_diameter = rep.min_diameter = 0;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      (q.is_fixed(i) ? rep.fixed : rep.mobile)++;
+      const real d = 2 * q.radius[i];
+      if (!q.is_fixed(i)) rep.mobile_diameter = std::max(rep.mobile_diameter, d);
+      rep.min_diameter = i == 0 ? d : std::min(rep.min_diameter, d);
+    }
+  }
   return plan;
 }
 
@@ -131,7 +146,7 @@ void BedBuild::load(const io::CheckpointReader& r, const std::string& pre) {
 
 BedBuild build_bed(dem::System& sys, Config& cfg) {
   BedBuild b;
-  BedPlan plan = read_plan(sys, cfg, b.report);
+  BedPlan plan = read_plan(sys, cfg, b.report, false);
   BedReport& rep = b.report;
   b.settle = plan.settle;
   b.full = sys.domain();
@@ -198,7 +213,7 @@ void release_bed(dem::System& sys, BedBuild& b) {
 BedReport prepare_bed(dem::System& sys, Config& cfg, bool run) {
   if (!run) {
     BedReport rep;
-    read_plan(sys, cfg, rep);
+    read_plan(sys, cfg, rep, true);
     return rep;
   }
   BedBuild b = build_bed(sys, cfg);

@@ -59,6 +59,20 @@ std::vector<std::pair<std::string, std::string>> ChannelFlow::derived() const {
   return d;
 }
 
+std::uint64_t ChannelFlow::memory_bytes() const {
+  // Copies of a field of (nx + 2)(ny + 2)(nz + 2) reals: 24 in FlowSolver (velocity, pressure,
+  // k, nu_t, forcing, porosity, drag coefficients, predictors, explicit terms, work arrays), the
+  // checkpoint's 17 held twice while it is written (archive, file image), and 24 for the
+  // snapshots' cell-centre arrays, the initial condition's work arrays and the checkpoint's
+  // checksum pass (a 48^3 run peaks at 77.5 MiB above the bare process, 81 copies; 82 are
+  // counted); plus the spectral Poisson
+  // solver's real and half-complex buffers and per-mode tridiagonal factors (~3.5 reals per
+  // cell). A test checks it against a measured peak.
+  const double n = static_cast<double>(grid_.cells());
+  const double with_ghosts = static_cast<double>(grid_.nx + 2) * (grid_.ny + 2) * (grid_.nz + 2);
+  return static_cast<std::uint64_t>(8 * ((24 + 2 * 17 + 24) * with_ghosts + 3.5 * n));
+}
+
 std::vector<std::string> ChannelFlow::warnings() const {
   std::vector<std::string> w;
   const auto& f = spec_.flow;

@@ -286,13 +286,24 @@ std::vector<std::pair<std::string, std::string>> CoupledSimulation::derived() co
                  fmt::format("{:.3g} m, {:.3g} m ({:.3g}, {:.3g} d_p)", c.bandwidth_h, c.bandwidth_v,
                              c.bandwidth_h / dp, c.bandwidth_v / dp));
   d.emplace_back("frozen-bed stage", fmt::format("{:.4g} s", c.frozen_duration));
-  // Memory: grains as the granular case counts them, plus the per-grain coupling arrays
-  // (14 reals), and ~45 fields of nx ny nz with ghosts (fluid, solver work, coupling).
-  const double per_grain = 24 * 8 + 11 + 8 * 84 + 16 + 14 * 8;
-  const double cells = static_cast<double>(grid_->nx + 2) * (grid_->ny + 2) * (grid_->nz + 2);
-  d.emplace_back("memory estimate", fmt::format("{:.1f} MiB", (static_cast<double>(grains) * per_grain +
-                                                               45 * 8 * cells) / 1048576.0));
   return d;
+}
+
+std::uint64_t CoupledSimulation::memory_bytes() const {
+  // The grains as the granular case counts them (per grain: grain arrays, the engine's copies,
+  // ~8 neighbour slots, the checkpoint held twice), plus the coupling's per-grain arrays (cell
+  // index and sort order, volume, K, a deposit, the correction, ten interpolated fluid values:
+  // 17 reals); the fluid as the channel case counts it (82 field copies with ghosts and the
+  // spectral solver's 3.5 reals per cell), plus the coupling's 16 fields (eps_s, solid flux,
+  // pressure gradient, vorticity, U^n, a scratch, drag coefficients), the PCG's 8 and the
+  // averaging's spectral solver (3.5 reals per cell).
+  const double grains = static_cast<double>(plan_.fixed + plan_.mobile);
+  const double per_grain = 24 * 8 + 11 + 27 * 8 + 16 + 8 * 90 + 2 * (24 * 8 + 8 * 24) + 17 * 8;
+  const double n = static_cast<double>(grid_->cells());
+  const double with_ghosts =
+      static_cast<double>(grid_->nx + 2) * (grid_->ny + 2) * (grid_->nz + 2);
+  return static_cast<std::uint64_t>(grains * per_grain +
+                                    8 * ((82 + 16 + 8) * with_ghosts + 7 * n));
 }
 
 std::vector<std::string> CoupledSimulation::warnings() const {

@@ -32,6 +32,7 @@ class GranularSimulation final : public Simulation {
   void begin_stage(int k) override;
   bool stage_done(int k) const override;
   std::vector<std::pair<std::string, std::string>> derived() const override;
+  std::uint64_t memory_bytes() const override;
   std::vector<std::string> warnings() const override;
   double time() const override { return sys_.time(); }
   long step_count() const override { return sys_.step_count(); }

@@ -1,8 +1,12 @@
 #include "driver/driver.hpp"
 
+#include <signal.h>
+
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
+#include <cstring>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -11,13 +15,44 @@
 namespace sandflow {
 
 namespace {
-std::atomic<bool> stop_requested{false};
-extern "C" void on_stop_signal(int) { stop_requested = true; }
+// Set by the handlers, read by the driver after each step (lock-free atomics: signal-safe).
+std::atomic<int> stop_signal{0};
+std::atomic<bool> checkpoint_requested{false};
+
+extern "C" void on_stop_signal(int sig) {
+  // The first SIGINT/SIGTERM asks for a stop after the step; a second one stops at once, by the
+  // default action (the exit status then says which signal).
+  if (stop_signal.exchange(sig) != 0) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+  }
+}
+extern "C" void on_checkpoint_signal(int) { checkpoint_requested = true; }
+
+const char* signal_name(int sig) {
+  switch (sig) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGUSR1: return "SIGUSR1";
+  }
+  return "a signal";
+}
+
+void handle(int sig, void (*handler)(int)) {
+  struct sigaction sa {};
+  sa.sa_handler = handler;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;  // interrupted reads and writes go on
+  if (sigaction(sig, &sa, nullptr) != 0)
+    throw RunError(fmt::format("cannot install the handler of {}: {}", signal_name(sig),
+                               std::strerror(errno)));
+}
 }  // namespace
 
 void install_stop_handlers() {
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
+  handle(SIGINT, on_stop_signal);
+  handle(SIGTERM, on_stop_signal);
+  handle(SIGUSR1, on_checkpoint_signal);
 }
 
 const char* describe(RunOutcome o) {
@@ -49,8 +84,10 @@ void Driver::write_checkpoint() {
 
 void Driver::load(const io::CheckpointReader& r) {
   snapshot_index_ = r.get<int>("driver/snapshot_index");
-  // Nothing is written again for the checkpoint's own step.
-  last_snapshot_step_ = last_checkpoint_step_ = r.get<long>("driver/step");
+  // Nothing is written again for the checkpoint's own step: its row of diagnostics.csv, its
+  // snapshot and the checkpoint itself are there.
+  last_snapshot_step_ = last_checkpoint_step_ = last_diagnostics_step_ =
+      r.get<long>("driver/step");
   stage_ = r.get<int>("driver/stage");
   stage_t0_ = r.get<double>("driver/stage_t0");
   stage_started_ = r.get<int>("driver/stage_started") != 0;
@@ -63,6 +100,8 @@ void Driver::write_snapshot(bool provisional) {
 }
 
 void Driver::record_diagnostics() {
+  if (sim_.step_count() == last_diagnostics_step_) return;
+  last_diagnostics_step_ = sim_.step_count();
   auto cols = sim_.diagnostics();
   for (const auto& [name, v] : cols)
     if (!std::isfinite(v))
@@ -114,12 +153,17 @@ bool Driver::run_stage(RunOutcome& outcome) {
       write_snapshot();
     if (sched_.checkpoint_interval > 0 && crossed(t_prev - t0, t - t0, sched_.checkpoint_interval))
       write_checkpoint();
+    if (checkpoint_requested.exchange(false)) {
+      write_checkpoint();
+      log::info("SIGUSR1: checkpoint at step {} (t = {:.9g} s) in {}; the run goes on",
+                sim_.step_count(), t, dir_.checkpoint_dir().string());
+    }
     progress.update(t, sim_.step_count(), sim_.status());
     bool stop = true;
     if (last && sim_.finished()) outcome = RunOutcome::finished;
     else if (sched_.max_steps > 0 && sim_.step_count() - run_step0_ >= sched_.max_steps)
       outcome = RunOutcome::max_steps;
-    else if (stop_requested) outcome = RunOutcome::interrupted;
+    else if (stop_signal != 0) outcome = RunOutcome::interrupted;
     else stop = false;
     if (stop) {
       progress.finish(sim_.time(), sim_.step_count());
@@ -134,7 +178,24 @@ bool Driver::run_stage(RunOutcome& outcome) {
   return last;
 }
 
+bool Driver::ended() const {
+  // The last stage, at the step closest to its end (half a step of slack: no extra step from
+  // rounding).
+  const int n = static_cast<int>(sim_.stages().size());
+  return stage_ + 1 == n && stage_started_ &&
+         sim_.time() - stage_t0_ + 0.5 * sim_.dt() >= sched_.t_end;
+}
+
 RunOutcome Driver::run(bool resumed) {
+  if (resumed && (ended() || (stage_started_ && stage_ + 1 == static_cast<int>(sim_.stages().size()) &&
+                              sim_.finished()))) {
+    // A finished run restarted unchanged: nothing is stepped or written.
+    const RunOutcome o = ended() ? RunOutcome::reached_end : RunOutcome::finished;
+    log::info("the run has already ended ({}) at t = {:.9g} s, step {}: nothing to do (extend "
+              "it with --set run.t_end=...)",
+              describe(o), sim_.time(), sim_.step_count());
+    return o;
+  }
   if (resumed) {
     series_.open(dir_.diagnostics_file(), sim_.time());
     stages_.open(dir_.stages_file(), sim_.time());
@@ -171,6 +232,11 @@ RunOutcome Driver::run(bool resumed) {
   if (sim_.step_count() % sched_.diagnostics_every != 0) record_diagnostics();
   write_snapshot(outcome == RunOutcome::max_steps || outcome == RunOutcome::interrupted);
   write_checkpoint();
+  if (outcome == RunOutcome::interrupted)
+    log::info("{} received: stopped at step {} (t = {:.9g} s), checkpoint {} written; continue "
+              "with: sandflow restart {}",
+              signal_name(stop_signal), sim_.step_count(), sim_.time(),
+              dir_.checkpoint_file(sim_.step_count()).string(), dir_.root().string());
   log::info("run ended: {}", describe(outcome));
   return outcome;
 }

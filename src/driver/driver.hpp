@@ -31,6 +31,8 @@ class Driver {
   /// (its outcome in `outcome`).
   bool run_stage(RunOutcome& outcome);
   void record_stage_start();
+  /// The last stage has reached the step closest to t_end.
+  bool ended() const;
   Simulation& sim_;
   Schedule sched_;
   io::RunDir& dir_;
@@ -40,10 +42,13 @@ class Driver {
   long run_step0_ = 0;             // step count when this process started running
   double stage_t0_ = 0;            // its start time [s]
   bool stage_started_ = false;     // begin_stage() done for stage_ (false: not yet)
-  long last_snapshot_step_ = -1, last_checkpoint_step_ = -1;  // no duplicates at the end
+  // No duplicates at the end, nor of the checkpoint's step after a restart.
+  long last_snapshot_step_ = -1, last_checkpoint_step_ = -1, last_diagnostics_step_ = -1;
 };
 
-/// Installs SIGINT/SIGTERM handlers that ask the running driver to checkpoint and stop.
+/// Installs the handlers the driver answers after each step: SIGINT and SIGTERM make it write a
+/// checkpoint and a snapshot and stop (RunOutcome::interrupted); a second one stops at once.
+/// SIGUSR1 makes it write a checkpoint and go on.
 void install_stop_handlers();
 
 const char* describe(RunOutcome o);
