@@ -23,14 +23,17 @@ ChannelSpec read_channel_spec(Config& cfg) {
     FlowParams& f = c.flow;
     f.nu = s.real("nu", 1.5e-6, positive());
     c.rho = s.real("rho", 1000, positive());
-    const std::string sgs = s.choice("sgs", "k_equation", {"k_equation", "smagorinsky", "none"});
-    f.sgs.model = sgs == "k_equation" ? SgsModel::k_equation
+    const std::string sgs =
+        s.choice("sgs", "k_equation", {"k_equation", "vreman", "smagorinsky", "none"});
+    f.sgs.model = sgs == "k_equation"    ? SgsModel::k_equation
+                  : sgs == "vreman"      ? SgsModel::vreman
                   : sgs == "smagorinsky" ? SgsModel::smagorinsky
                                          : SgsModel::none;
     f.sgs.ck = s.real("ck", 0.094, positive());
     f.sgs.ce = s.real("ce", 1.048, positive());
     f.sgs.cs = s.real("cs", 0.1, positive());
     f.sgs.a_plus = s.real("a_plus", 26, positive());
+    f.sgs.cv = s.real("cv", 0.025, positive());
     f.sgs.van_driest_delta = s.choice("delta", "van_driest", {"van_driest", "cube_root"}) == "van_driest";
     const std::string top = s.choice("top", "free_slip", {"free_slip", "no_slip", "periodic"});
     f.walls.top = wall_from_string(top);

@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "fluid/momentum.hpp"
+#include "fluid/vreman.hpp"
 
 namespace sandflow::fluid {
 
@@ -131,6 +132,7 @@ void FlowSolver::update_viscosity() {
       smagorinsky_viscosity(g_, p_.sgs, p_.nu, p_.walls, std::sqrt(std::abs(wall_shear_bottom())),
                             std::sqrt(std::abs(wall_shear_top())), s2_, nut);
       break;
+    case SgsModel::vreman: vreman_viscosity(g_, p_.sgs.cv, u, v, w, nut); break;
   }
   fill_scalar_halo(nut, p_.walls, true);
 }
@@ -199,7 +201,8 @@ void FlowSolver::step() {
   const real r = history_ ? dt / dt_old_ : 0.0;
   const real a1 = 1 + 0.5 * r, a0 = 0.5 * r;  // AB2 (Euler on the first step)
   // 2. subgrid model
-  if (p_.sgs.model != SgsModel::none) strain_rate_squared(g_, u, v, w, s2_);
+  if (p_.sgs.model == SgsModel::k_equation || p_.sgs.model == SgsModel::smagorinsky)
+    strain_rate_squared(g_, u, v, w, s2_);
   update_viscosity();
   if (p_.sgs.model == SgsModel::k_equation) {
     k_equation_step(g_, p_.sgs, delta_, p_.nu, p_.walls, eps_f, u, v, w, s2_, nut, dt, a1, a0, k,

@@ -11,6 +11,7 @@
 //    min((dx dy dz)^(1/3), (kappa / C_delta) y (1 - exp(-y+/A+))), kappa = 0.41, C_delta = 0.158.
 //  - smagorinsky: nu_t = (C_s D Delta)^2 sqrt(2 S:S), D = 1 - exp(-y+/A+) (van Driest damping,
 //    y+ from the plane-averaged wall shear of the nearest no-slip wall).
+//  - vreman: the algebraic model of Vreman (2004), fluid/vreman.hpp.
 #include <cmath>
 #include <vector>
 
@@ -21,13 +22,14 @@
 
 namespace sandflow::fluid {
 
-enum class SgsModel { none, smagorinsky, k_equation };
+enum class SgsModel { none, smagorinsky, k_equation, vreman };
 
 struct SgsParams {
   SgsModel model = SgsModel::k_equation;
   real ck = 0.094, ce = 1.048;  // one-equation model (OpenFOAM kEqn defaults)
   real cs = 0.1, a_plus = 26;   // Smagorinsky constant, van Driest damping length
   bool van_driest_delta = true;  // k_equation: damp the filter width near no-slip walls
+  real cv = 0.025;               // Vreman's c = 2.5 C_s^2 with C_s = 0.1 (fluid/vreman.hpp)
 };
 
 inline constexpr real karman = 0.41, c_delta = 0.158;

@@ -63,9 +63,9 @@ std::string input_error(const std::string& text, const std::vector<std::string>&
 }  // namespace
 
 // After each projection the discrete divergence is round-off: |div U| <= 1e-12 max|U| / dy_min
-// (double precision, ~10^3 operations per cell), for the three SGS models and both tops.
+// (double precision, ~10^3 operations per cell), for the four SGS models and both tops.
 TEST(Channel, DivergenceAtRoundOffAfterEveryProjection) {
-  for (const char* sgs : {"k_equation", "smagorinsky", "none"})
+  for (const char* sgs : {"k_equation", "vreman", "smagorinsky", "none"})
     for (const char* top : {"free_slip", "no_slip"}) {
       auto c = make(small_channel, {std::string("fluid.sgs=\"") + sgs + "\"",
                                     std::string("fluid.top=\"") + top + "\""});
@@ -81,64 +81,72 @@ TEST(Channel, DivergenceAtRoundOffAfterEveryProjection) {
 }
 
 // With a non-uniform fluid fraction (0.5 to 1, as in and above a bed) and a divergence source
-// the projected field satisfies div(eps_f U) + div(eps_s U_s) = 0 to the same round-off bound.
+// the projected field satisfies div(eps_f U) + div(eps_s U_s) = 0 to the same round-off bound,
+// with the one-equation model and with Vreman's.
 TEST(Channel, VolumeFilteredContinuityAtRoundOff) {
-  auto c = make(small_channel);
-  c->prepare();
-  auto& f = c->flow();
-  const auto& g = f.grid();
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) {
-        f.eps_f(i, j, k) = 0.75 + 0.25 * std::tanh((g.yc(j) - 0.004) / 0.001) *
-                                      (1 + 0.1 * std::sin(2 * pi * g.xc(i) / g.lx));
-        f.div_src(i, j, k) = 0.5 * std::sin(2 * pi * g.xc(i) / g.lx) * std::cos(pi * g.yc(j) / g.ly);
-      }
-  f.project_initial();
-  const real bound = 1e-12 * f.max_velocity() / g.dy_min();
-  EXPECT_LT(f.max_divergence(), bound) << "initial projection";
-  for (int n = 0; n < 6; ++n) {
-    c->advance();
-    EXPECT_LT(f.max_divergence(), bound) << "step " << n;
+  for (const char* sgs : {"k_equation", "vreman"}) {
+    SCOPED_TRACE(sgs);
+    auto c = make(small_channel, {std::string("fluid.sgs=\"") + sgs + "\""});
+    c->prepare();
+    auto& f = c->flow();
+    const auto& g = f.grid();
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          f.eps_f(i, j, k) = 0.75 + 0.25 * std::tanh((g.yc(j) - 0.004) / 0.001) *
+                                        (1 + 0.1 * std::sin(2 * pi * g.xc(i) / g.lx));
+          f.div_src(i, j, k) = 0.5 * std::sin(2 * pi * g.xc(i) / g.lx) * std::cos(pi * g.yc(j) / g.ly);
+        }
+    f.project_initial();
+    const real bound = 1e-12 * f.max_velocity() / g.dy_min();
+    EXPECT_LT(f.max_divergence(), bound) << "initial projection";
+    for (int n = 0; n < 6; ++n) {
+      c->advance();
+      EXPECT_LT(f.max_divergence(), bound) << "step " << n;
+    }
+    EXPECT_NEAR(f.bulk_velocity(), 0.39, 1e-12 * 0.39);  // superficial discharge held
   }
-  EXPECT_NEAR(f.bulk_velocity(), 0.39, 1e-12 * 0.39);  // superficial discharge held
 }
 
 // N + N steps through a checkpoint equal 2N steps bit for bit (velocity, pressure, subgrid k,
-// AB2 history, adapted dt, statistics).
+// AB2 history, adapted dt, statistics), with the one-equation model and with Vreman's.
 TEST(Channel, RestartBitForBit) {
-  const int N = 6;
-  auto a = make(small_channel);
-  a->prepare();
-  for (int n = 0; n < 2 * N; ++n) a->advance();
+  for (const char* sgs : {"k_equation", "vreman"}) {
+    SCOPED_TRACE(sgs);
+    const std::vector<std::string> model{std::string("fluid.sgs=\"") + sgs + "\""};
+    const int N = 6;
+    auto a = make(small_channel, model);
+    a->prepare();
+    for (int n = 0; n < 2 * N; ++n) a->advance();
 
-  auto b = make(small_channel);
-  b->prepare();
-  for (int n = 0; n < N; ++n) b->advance();
-  const auto path = std::filesystem::temp_directory_path() / "sandflow_fluid_restart.chk";
-  {
-    io::CheckpointWriter w;
-    b->save(w);
-    w.write(path);
+    auto b = make(small_channel, model);
+    b->prepare();
+    for (int n = 0; n < N; ++n) b->advance();
+    const auto path = std::filesystem::temp_directory_path() / "sandflow_fluid_restart.chk";
+    {
+      io::CheckpointWriter w;
+      b->save(w);
+      w.write(path);
+    }
+    auto c = make(small_channel, model);
+    c->load(io::CheckpointReader(path));
+    std::filesystem::remove(path);
+    for (int n = 0; n < N; ++n) c->advance();
+
+    EXPECT_EQ(a->flow().u.values(), c->flow().u.values());
+    EXPECT_EQ(a->flow().v.values(), c->flow().v.values());
+    EXPECT_EQ(a->flow().w.values(), c->flow().w.values());
+    EXPECT_EQ(a->flow().p.values(), c->flow().p.values());
+    EXPECT_EQ(a->flow().k.values(), c->flow().k.values());
+    EXPECT_EQ(a->time(), c->time());
+    EXPECT_EQ(a->dt(), c->dt());
+    EXPECT_EQ(a->step_count(), c->step_count());
+    EXPECT_EQ(a->statistics().samples(), c->statistics().samples());
+    for (int j = 0; j < 20; ++j)
+      EXPECT_EQ(a->statistics().mean(fluid::ChannelStatistics::UV, j),
+                c->statistics().mean(fluid::ChannelStatistics::UV, j));
+    EXPECT_EQ(a->diagnostics(), c->diagnostics());
   }
-  auto c = make(small_channel);
-  c->load(io::CheckpointReader(path));
-  std::filesystem::remove(path);
-  for (int n = 0; n < N; ++n) c->advance();
-
-  EXPECT_EQ(a->flow().u.values(), c->flow().u.values());
-  EXPECT_EQ(a->flow().v.values(), c->flow().v.values());
-  EXPECT_EQ(a->flow().w.values(), c->flow().w.values());
-  EXPECT_EQ(a->flow().p.values(), c->flow().p.values());
-  EXPECT_EQ(a->flow().k.values(), c->flow().k.values());
-  EXPECT_EQ(a->time(), c->time());
-  EXPECT_EQ(a->dt(), c->dt());
-  EXPECT_EQ(a->step_count(), c->step_count());
-  EXPECT_EQ(a->statistics().samples(), c->statistics().samples());
-  for (int j = 0; j < 20; ++j)
-    EXPECT_EQ(a->statistics().mean(fluid::ChannelStatistics::UV, j),
-              c->statistics().mean(fluid::ChannelStatistics::UV, j));
-  EXPECT_EQ(a->diagnostics(), c->diagnostics());
 }
 
 // The seed fixes the initial field; another seed changes it; the bulk velocity of the initial
@@ -156,6 +164,7 @@ TEST(Channel, InitialConditionSeeded) {
 TEST(Channel, ConfigErrorsNameTheKey) {
   EXPECT_NE(input_error(small_channel, {"fluid.dpdx=-1.0"}).find("dpdx"), std::string::npos);
   EXPECT_NE(input_error(small_channel, {"fluid.sgs=\"wale\""}).find("sgs"), std::string::npos);
+  EXPECT_NE(input_error(small_channel, {"fluid.cv=0.0"}).find("cv"), std::string::npos);
   EXPECT_NE(input_error(small_channel, {"grid.ny=1"}).find("ny"), std::string::npos);
   EXPECT_NE(input_error(small_channel, {"fluid.top=\"periodic\""}).find("stretching"),
             std::string::npos);
@@ -206,15 +215,17 @@ TEST(Channel, SnapshotWritesFieldsAndProfiles) {
 // Every reduction is summed in a fixed order, and each FFT plane and tridiagonal column is
 // done by one thread: the state after some steps is the same bits for 1 and 3 threads.
 TEST(Channel, SameBitsForAnyThreadCount) {
-  std::vector<real> u1, u3;
-  const int saved = omp_get_max_threads();
-  for (int threads : {1, 3}) {
-    omp_set_num_threads(threads);
-    auto c = make(small_channel);
-    c->prepare();
-    for (int n = 0; n < 5; ++n) c->advance();
-    (threads == 1 ? u1 : u3) = c->flow().u.values();
+  for (const char* sgs : {"k_equation", "vreman"}) {
+    std::vector<real> u1, u3;
+    const int saved = omp_get_max_threads();
+    for (int threads : {1, 3}) {
+      omp_set_num_threads(threads);
+      auto c = make(small_channel, {std::string("fluid.sgs=\"") + sgs + "\""});
+      c->prepare();
+      for (int n = 0; n < 5; ++n) c->advance();
+      (threads == 1 ? u1 : u3) = c->flow().u.values();
+    }
+    omp_set_num_threads(saved);
+    EXPECT_EQ(u1, u3) << sgs;
   }
-  omp_set_num_threads(saved);
-  EXPECT_EQ(u1, u3);
 }

@@ -3,6 +3,7 @@
 // constant-discharge controller, and the Taylor-Green vortex in a periodic box.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -50,16 +51,22 @@ FlowParams laminar(Wall top, fluid::Forcing forcing) {
 }
 
 // Max-norm error of the steady profile against u_exact(y), relative to max |u_exact|.
+// With an adaptive subgrid model, `nut_max` receives the largest nu_t met in any step.
 std::vector<real> steady_profile(int ny, Wall top, grid::Stretch law, real beta, real f,
-                                 real eps) {
+                                 real eps, fluid::SgsModel sgs = fluid::SgsModel::none,
+                                 real* nut_max = nullptr) {
   const real h = 1.0;
   grid::Grid g(2, ny, 2, 1e3, h, 1e3, law, beta);
   auto prm = laminar(top, fluid::Forcing::pressure_gradient);
   prm.f_fixed = f;
+  prm.sgs.model = sgs;
   FlowSolver s(g, prm);
   s.eps_f.fill(eps);
   const real lmin = prm.nu * pi * pi / (4 * h * h), lmax = 4 * prm.nu / std::pow(g.dy_min(), 2);
-  drive_to_steady_state(s, lmin, lmax);
+  drive_to_steady_state(s, lmin, lmax, [&] {
+    if (nut_max)
+      for (real n : s.nut.values()) *nut_max = std::max(*nut_max, n);
+  });
   std::vector<real> out(ny);
   for (int j = 0; j < ny; ++j) out[j] = s.u(0, j, 0);
   return out;
@@ -102,6 +109,20 @@ TEST(Laminar, OpenChannelHalfPoiseuilleSecondOrderOnStretchedGrid) {
     e.push_back(steady_profile_error(ny, Wall::free_slip, grid::Stretch::tanh_bottom, 2.0, exact, f));
   EXPECT_LT(e.back(), 1e-3);  // observed 4.2e-3, 1.05e-3, 2.6e-4
   expect_second_order(e);
+}
+
+// Vreman's model in laminar Poiseuille flow: the velocity gradient is pure shear, B = 0, so
+// nu_t = 0 in every step and the profile is the model-free one bit for bit (hence as exact as
+// PoiseuilleSecondOrderOnStretchedGrid). Both tops.
+TEST(Laminar, VremanLeavesPoiseuilleExact) {
+  for (Wall top : {Wall::no_slip, Wall::free_slip}) {
+    real nut_max = 0;
+    const auto a = steady_profile(24, top, grid::Stretch::tanh_both, 2.0, 2e-3, 1.0,
+                                  fluid::SgsModel::vreman, &nut_max);
+    const auto b = steady_profile(24, top, grid::Stretch::tanh_both, 2.0, 2e-3, 1.0);
+    EXPECT_EQ(nut_max, 0.0);
+    EXPECT_EQ(a, b);
+  }
 }
 
 // Volume-filtered form with a uniform fluid fraction eps_f = 0.6: the mean pressure gradient
