@@ -1,14 +1,17 @@
 // `sandflow bench fluid`: throughput of the channel LES step (cell-steps per second) on the
 // paper's domain and mesh by default (156 x 16.5 x 40 mm, 120 x 140 x 40 cells stretched
-// towards the bottom, one-equation SGS model, constant discharge U_b = 0.39 m/s, dt = 5e-4 s).
+// towards the bottom, constant discharge U_b = 0.39 m/s, dt = 5e-4 s); one JSON line per
+// subgrid model of --sgs (one-equation model by default), measured in turn in one process.
 #include <fmt/format.h>
 #include <omp.h>
 
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <memory>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include "command.hpp"
 #include "core/error.hpp"
@@ -23,9 +26,18 @@ struct BenchFluidOptions {
   std::string mesh = "120x140x40";
   long steps = 20;
   int threads = 0;  // 0: OpenMP's default
+  std::vector<std::string> sgs{"k_equation"};
 };
 
-void run_bench_fluid(const BenchFluidOptions& o) {
+fluid::SgsModel sgs_from_string(const std::string& s) {
+  if (s == "k_equation") return fluid::SgsModel::k_equation;
+  if (s == "vreman") return fluid::SgsModel::vreman;
+  if (s == "smagorinsky") return fluid::SgsModel::smagorinsky;
+  if (s == "none") return fluid::SgsModel::none;
+  throw InputError("--sgs: unknown model '" + s + "' (k_equation, vreman, smagorinsky, none)");
+}
+
+void run_bench_fluid(const BenchFluidOptions& o, const std::string& sgs) {
   std::smatch m;
   static const std::regex re(R"((\d+)x(\d+)x(\d+))");
   if (!std::regex_match(o.mesh, m, re))
@@ -46,7 +58,7 @@ void run_bench_fluid(const BenchFluidOptions& o) {
   spec.grid.beta = 2.0;
   spec.flow.nu = 1.5e-6;
   spec.flow.walls = {fluid::Wall::no_slip, fluid::Wall::free_slip};
-  spec.flow.sgs.model = fluid::SgsModel::k_equation;
+  spec.flow.sgs.model = sgs_from_string(sgs);
   spec.flow.forcing = fluid::Forcing::bulk_velocity;
   spec.flow.u_bulk = 0.39;
   spec.flow.dt = 5e-4;
@@ -57,12 +69,17 @@ void run_bench_fluid(const BenchFluidOptions& o) {
   sim.prepare();
   for (int n = 0; n < 2; ++n) sim.advance();  // first steps: Euler start, pages touched
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   for (long n = 0; n < o.steps; ++n) sim.advance();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Process CPU time (all threads): on a shared machine the wall time includes waiting.
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const long cells = static_cast<long>(spec.grid.nx) * spec.grid.ny * spec.grid.nz;
-  std::printf("{\"bench\":\"fluid\",\"cells\":%ld,\"threads\":%d,\"steps\":%ld,"
-              "\"cell_steps_per_s\":%.6g}\n",
-              cells, omp_get_max_threads(), o.steps, static_cast<double>(cells) * static_cast<double>(o.steps) / secs);
+  const double work = static_cast<double>(cells) * static_cast<double>(o.steps);
+  std::printf("{\"bench\":\"fluid\",\"sgs\":\"%s\",\"cells\":%ld,\"threads\":%d,\"steps\":%ld,"
+              "\"cell_steps_per_s\":%.6g,\"cell_steps_per_cpu_s\":%.6g}\n",
+              sgs.c_str(), cells, omp_get_max_threads(), o.steps, work / secs, work / cpu);
+  std::fflush(stdout);
 }
 
 void add(CLI::App& root, int& exit_code) {
@@ -72,8 +89,12 @@ void add(CLI::App& root, int& exit_code) {
   c->add_option("--mesh", opts->mesh, "cells NXxNYxNZ")->default_val(opts->mesh);
   c->add_option("--steps", opts->steps, "timed steps")->default_val(opts->steps);
   c->add_option("--threads", opts->threads, "OpenMP threads (default: OpenMP's choice)");
+  c->add_option("--sgs", opts->sgs,
+                "subgrid models, measured in turn (e.g. --sgs k_equation vreman k_equation vreman)")
+      ->default_val(opts->sgs);
   c->callback([opts, &exit_code] {
-    run_bench_fluid(*opts);
+    for (const std::string& m : opts->sgs) sgs_from_string(m);  // reject a bad name before running
+    for (const std::string& m : opts->sgs) run_bench_fluid(*opts, m);
     exit_code = 0;
   });
 }
