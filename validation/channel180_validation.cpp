@@ -1,15 +1,23 @@
-// Closed turbulent channel at Re_tau ~ 180 (cases/channel180.toml): one-equation LES on a
-// 32 x 48 x 32 grid, compared with Dean's correlation, the log law and a few values of the
-// DNS of Moser, Kim & Mansour (1999, Re_tau = 178) transcribed here. Runs the case's t_end
-// (30 s of flow, ~16,000 steps; 5-10 minutes on one core). Results of grid and model sweeps:
-// docs/fluid.md, Validation. Writes the profiles to
-// channel180_profiles.csv in the working directory (validation/plot_channel.py plots them).
+// Closed turbulent channels against the DNS of Moser, Kim & Mansour (1999): the whole
+// profiles of validation/data (copied from the authors' files, see validation/data/README.md),
+// not a few transcribed points. The targets (docs/fluid.md, Validation):
+//   - C_f within 3 % of MKM (C_f from the mean driving force, u_tau^2 = f h),
+//   - U+ within 3 % of MKM for y+ >= 5 (the lower half, DNS interpolated linearly in y+),
+//   - the peaks of the resolved u'rms+, v'rms+, w'rms+ within 10 %,
+//   - the momentum balance: u_tau from the wall shear and from the driving force within 5 %.
+// ReTau180 runs cases/channel180.toml (32 x 48 x 32, 30 s of flow, ~20,000 steps: 5-10 min on
+// one core); ReTau392 the same box scaled to 4h x 2h x 2h at Re_b 13,760 on a grid of the
+// paper's wall units (dx+ 28, dz+ 22; ~1 h on one core). CHANNEL180_OVERRIDES /
+// CHANNEL392_OVERRIDES change case keys for sweeps (docs/validation.md). Each writes its
+// profiles to channelNNN_profiles.csv in the working directory (validation/plot_channel.py).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -19,13 +27,58 @@
 
 using namespace sandflow;
 
-TEST(ChannelValidation, ReTau180OneEquationLes) {
-  // Overrides for sweeps, e.g. CHANNEL180_OVERRIDES="grid.nx=48 grid.nz=48 run.t_end=20".
-  std::vector<std::string> overrides;
-  if (const char* env = std::getenv("CHANNEL180_OVERRIDES")) {
-    std::istringstream in(env);
-    for (std::string o; in >> o;) overrides.push_back(o);
+namespace {
+
+// A DNS profile table: columns by name, rows from the wall to the centre line.
+struct DnsTable {
+  std::map<std::string, std::vector<double>> col;
+  // Linear interpolation of column c at y+ (NaN outside the table).
+  double at(const std::string& c, double yp) const {
+    const auto& y = col.at("y_plus");
+    const auto& v = col.at(c);
+    for (std::size_t n = 0; n + 1 < y.size(); ++n)
+      if (y[n] <= yp && yp <= y[n + 1])
+        return v[n] + (v[n + 1] - v[n]) * (yp - y[n]) / (y[n + 1] - y[n]);
+    return NAN;
   }
+  double max(const std::string& c) const {
+    const auto& v = col.at(c);
+    return *std::max_element(v.begin(), v.end());
+  }
+};
+
+DnsTable read_dns(const std::string& name) {
+  const std::string path = std::string(SANDFLOW_SOURCE_DIR) + "/validation/data/" + name;
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  DnsTable t;
+  std::vector<std::string> names;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream row(line);
+    std::vector<std::string> cells;
+    for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+    if (names.empty()) {
+      names = cells;
+      continue;
+    }
+    for (std::size_t n = 0; n < cells.size() && n < names.size(); ++n)
+      t.col[names[n]].push_back(std::stod(cells[n]));
+  }
+  return t;
+}
+
+std::vector<std::string> overrides_from(const char* env_name, std::vector<std::string> base) {
+  if (const char* env = std::getenv(env_name)) {
+    std::istringstream in(env);
+    for (std::string o; in >> o;) base.push_back(o);
+  }
+  return base;
+}
+
+// Runs the closed channel, then checks it against the DNS table with MKM's C_f.
+void run_and_compare(const std::vector<std::string>& overrides, const std::string& dns_file,
+                     double cf_dns, const std::string& csv_out) {
   Config cfg = Config::from_file(std::string(SANDFLOW_SOURCE_DIR) + "/cases/channel180.toml",
                                  overrides);
   const double t_end = cfg.section("run").require_real("t_end", positive());
@@ -58,16 +111,14 @@ TEST(ChannelValidation, ReTau180OneEquationLes) {
   }
   const auto& st = sim.statistics();
   ASSERT_GT(st.samples(), 100);
-  st.write_csv("channel180_profiles.csv", sim.flow().grid(), sim.spec().flow.nu);
+  st.write_csv(csv_out, sim.flow().grid(), sim.spec().flow.nu);
 
   const double nu = sim.spec().flow.nu, ub = sim.spec().flow.u_bulk, h = sim.half_height();
-  // The closed channel has two walls: u_tau from the mean driving force f h (momentum balance),
-  // and from the bottom wall's mean shear; in a statistically steady state they agree.
-  const double utau_force = std::sqrt(st.mean_driving() * h);
+  // Two walls: u_tau from the mean driving force f h (momentum balance) and from the walls'
+  // mean shear; in a statistically steady state they agree.
+  const double utau = std::sqrt(st.mean_driving() * h);
   const double utau_wall = std::sqrt(st.mean_wall_shear());
-  const double re_b = 2 * h * ub / nu, re_tau = utau_force * h / nu;
-  const double cf = 2 * utau_force * utau_force / (ub * ub);
-  const double cf_dean = 0.073 * std::pow(re_b, -0.25);
+  const double cf = 2 * utau * utau / (ub * ub);
   double cf_sum = 0, cf_sq = 0;
   for (int b = 0; b < kBatches; ++b) {
     const double cfb = 2 * batch_f[b] / batch_t[b] * h / (ub * ub);
@@ -77,25 +128,62 @@ TEST(ChannelValidation, ReTau180OneEquationLes) {
   const double cf_mean = cf_sum / kBatches;
   const double cf_err =
       std::sqrt(std::max(0.0, cf_sq / kBatches - cf_mean * cf_mean) / (kBatches - 1));
-  std::printf("Re_b %.0f  Re_tau %.1f (force), %.1f (wall)  C_f %.5f +- %.5f (standard error, "
-              "%d batch means)  Dean %.5f (%+.1f %% +- %.1f %%)  MKM 0.00814\n",
-              re_b, re_tau, utau_wall * h / nu, cf, cf_err, kBatches, cf_dean,
-              100 * (cf / cf_dean - 1), 100 * cf_err / cf_dean);
-  // Mean profile in wall units against MKM (U+ at y+ ~ 10, 30, 100, 178) and the log law.
+  std::printf("Re_b %.0f  Re_tau %.1f (force), %.1f (wall)  averaging %.1f h/u_tau  C_f %.5f +- "
+              "%.5f (standard error, %d batch means)  DNS %.5f (%+.1f %% +- %.1f %%)\n",
+              2 * h * ub / nu, utau * h / nu, utau_wall * h / nu, (t_end - t_stat) * utau / h, cf,
+              cf_err, kBatches, cf_dns, 100 * (cf / cf_dns - 1), 100 * cf_err / cf_dns);
+
+  // Profiles of the lower half in wall units of the driving force's u_tau.
+  const DnsTable dns = read_dns(dns_file);
   const auto& g = sim.flow().grid();
-  const double mkm_yp[] = {10.41, 30.02, 98.04, 178.1}, mkm_up[] = {8.774, 13.87, 17.09, 18.30};
-  for (int m = 0; m < 4; ++m) {
-    // Linear interpolation of the LES profile (bottom half) at y+.
-    const double y = mkm_yp[m] * nu / utau_force;
-    int j = 0;
-    while (j + 1 < g.ny / 2 && g.yc(j + 1) < y) ++j;
-    const double a = (y - g.yc(j)) / (g.yc(j + 1) - g.yc(j));
-    const double up = ((1 - a) * st.mean(fluid::ChannelStatistics::U, j) +
-                       a * st.mean(fluid::ChannelStatistics::U, j + 1)) / utau_force;
-    const double loglaw = std::log(mkm_yp[m]) / 0.41 + 5.2;
-    std::printf("y+ %6.1f  U+ LES %.2f  MKM %.2f  log law %.2f\n", mkm_yp[m], up, mkm_up[m],
-                mkm_yp[m] > 30 ? loglaw : NAN);
+  using S = fluid::ChannelStatistics;
+  double worst_u = 0, worst_yp = 0;
+  double peak[3] = {0, 0, 0};
+  for (int j = 0; j < g.ny / 2; ++j) {
+    const double yp = g.yc(j) * utau / nu;
+    const double up = st.mean(S::U, j) / utau;
+    const double ref = dns.at("U_plus", yp);
+    if (yp >= 5 && std::isfinite(ref) && std::abs(up / ref - 1) > worst_u) {
+      worst_u = std::abs(up / ref - 1);
+      worst_yp = yp;
+    }
+    const int sq[3] = {S::UU, S::VV, S::WW}, m[3] = {S::U, S::V, S::W};
+    for (int c = 0; c < 3; ++c) {
+      const double var = st.mean(sq[c], j) - st.mean(m[c], j) * st.mean(m[c], j);
+      peak[c] = std::max(peak[c], std::sqrt(std::max(0.0, var)) / utau);
+    }
+    std::printf("y+ %7.2f  U+ %6.2f  DNS %6.2f\n", yp, up, ref);
   }
-  EXPECT_NEAR(cf, cf_dean, 0.05 * cf_dean) << "C_f vs Dean's correlation (target 5 %)";
-  EXPECT_NEAR(utau_wall, utau_force, 0.05 * utau_force) << "momentum balance";
+  std::printf("U+ largest deviation for y+ >= 5: %.1f %% at y+ %.1f\n", 100 * worst_u, worst_yp);
+  const char* names[3] = {"urms_plus", "vrms_plus", "wrms_plus"};
+  for (int c = 0; c < 3; ++c)
+    std::printf("%s peak %.3f  DNS %.3f (%+.1f %%)\n", names[c], peak[c], dns.max(names[c]),
+                100 * (peak[c] / dns.max(names[c]) - 1));
+
+  EXPECT_NEAR(cf, cf_dns, 0.03 * cf_dns) << "C_f vs the DNS (target 3 %)";
+  EXPECT_LT(worst_u, 0.03) << "U+ vs the DNS for y+ >= 5 (target 3 %), worst at y+ " << worst_yp;
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(peak[c], dns.max(names[c]), 0.10 * dns.max(names[c]))
+        << names[c] << " peak vs the DNS (target 10 %)";
+  EXPECT_NEAR(utau_wall, utau, 0.05 * utau) << "momentum balance";
+}
+
+}  // namespace
+
+// Re_tau 178 (Re_b 5,600): MKM C_f = 0.0081359 (validation/data/channel_dns_scalars.csv).
+TEST(ChannelValidation, ReTau180) {
+  run_and_compare(overrides_from("CHANNEL180_OVERRIDES", {}), "mkm1999_retau180_profiles.csv",
+                  0.0081359, "channel180_profiles.csv");
+}
+
+// Re_tau 392 (Re_b 13,760: U_b = 0.688 m/s with h = 10 mm, nu = 1e-6): MKM C_f = 0.0064973. Box
+// 4h x 2h x 2h (1570 x 785 wall units, twice the minimal channel), 56 x 80 x 36 cells: dx+ 28,
+// dz+ 22 as on the paper's mesh, first cell 0.56 wall units high; 5 s (20 h/u_tau) of spin-up,
+// then 7 s (27 h/u_tau) of averaging.
+TEST(ChannelValidation, ReTau392) {
+  run_and_compare(overrides_from("CHANNEL392_OVERRIDES",
+                                 {"grid.nx=56", "grid.ny=80", "grid.nz=36", "grid.lx=0.04",
+                                  "grid.lz=0.02", "fluid.u_bulk=0.688", "run.t_end=12",
+                                  "statistics.start=5"}),
+                  "mkm1999_retau395_profiles.csv", 0.0064973, "channel392_profiles.csv");
 }
