@@ -137,7 +137,7 @@ if [ "$SANDFLOW_RUN" = 1 ]; then
   echo "[sandflow] same box and cells: t_end $t_end s, statistics from $t_start s"
   mkdir -p "$WORK/sandflow_$MESH" && cd "$WORK/sandflow_$MESH" || exit 1
   OMP_NUM_THREADS=1 CHANNEL180_OVERRIDES="grid.nx=$NX grid.ny=$NY grid.nz=$NZ grid.lx=0.04 grid.lz=0.02 \
-    run.t_end=$t_end statistics.start=$t_start $([ "$MODEL" = laminar ] && echo fluid.sgs=none)" \
-    "$REPO_DIR/build/sandflow_validation" --gtest_filter=ChannelValidation.* > log.txt 2>&1
+    run.t_end=$t_end statistics.start=$t_start fluid.sgs=$([ "$MODEL" = laminar ] && echo none || echo k_equation)" \
+    "$REPO_DIR/build/sandflow_validation" --gtest_filter=ChannelValidation.ReTau180 > log.txt 2>&1
   grep -E "^Re_b|^y\+" log.txt | sed 's/^/[sandflow] /'
 fi

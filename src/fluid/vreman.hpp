@@ -7,10 +7,9 @@
 // Delta_m the cell widths dx, dy(j), dz (anisotropic cells need no effective width). B = 0 for
 // a gradient with one non-zero column or row (pure shear: laminar parallel flows keep
 // nu_t = 0); near a no-slip wall nu_t falls like y without a damping function. It is computed
-// from the
-// interstitial velocity U of the volume-filtered equations: eps_f multiplies the stress in the
-// momentum equation, not the model (no wall distance, so a grain bed or a free-slip top needs
-// nothing special).
+// from the interstitial velocity U of the volume-filtered equations: eps_f multiplies the
+// stress in the momentum equation, not the model (no wall distance, so a grain bed or a
+// free-slip top needs nothing special).
 #include "field/field.hpp"
 #include "grid/grid.hpp"
 
