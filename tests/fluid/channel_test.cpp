@@ -108,6 +108,35 @@ TEST(Channel, VolumeFilteredContinuityAtRoundOff) {
   }
 }
 
+// Vreman's nu_t is computed from the interstitial velocity: with a uniform eps_f = 0.6 and the
+// driving force scaled by eps_f (the force per unit volume on the fluid, model B) the velocity
+// is that of eps_f = 1 (U the same, p scaled by eps_f). A model fed with eps_f U would give
+// 0.6 times the nu_t and another flow. Tolerance 1e-10 max|U| after 10 turbulent steps (the
+// two runs differ only by round-off of the division by eps_f).
+TEST(Channel, VremanUsesTheInterstitialVelocity) {
+  std::string text = small_channel;
+  text.replace(text.find("u_bulk = 0.39"), 13, "dpdx = -40.0");
+  text.replace(text.find("[initial]"), 9, "[initial]\nvelocity = 0.39");
+  const std::vector<std::string> model{"fluid.sgs=\"vreman\""};
+  auto a = make(text, model);
+  auto b = make(text, {"fluid.sgs=\"vreman\"", "fluid.dpdx=-24.0"});
+  a->prepare();
+  b->prepare();
+  b->flow().eps_f.fill(0.6);
+  for (int n = 0; n < 10; ++n) {
+    a->advance();
+    b->advance();
+  }
+  const real scale = a->flow().max_velocity();
+  real diff = 0, nut = 0;
+  for (std::size_t n = 0; n < a->flow().u.values().size(); ++n) {
+    diff = std::max(diff, std::abs(a->flow().u.values()[n] - b->flow().u.values()[n]));
+    nut = std::max(nut, a->flow().nut.values()[n]);
+  }
+  ASSERT_GT(nut, 0.0);  // the model is active
+  EXPECT_LT(diff, 1e-10 * scale);
+}
+
 // N + N steps through a checkpoint equal 2N steps bit for bit (velocity, pressure, subgrid k,
 // AB2 history, adapted dt, statistics), with the one-equation model and with Vreman's.
 TEST(Channel, RestartBitForBit) {
