@@ -1,26 +1,8 @@
 #include "fluid/vreman.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 namespace sandflow::fluid {
 
 using field::Field;
-
-real vreman_nut(const real a[9], real dx, real dy, real dz, real c) {
-  const real d2[3] = {dx * dx, dy * dy, dz * dz};
-  real b[3][3];
-  for (int i = 0; i < 3; ++i)
-    for (int j = i; j < 3; ++j)
-      b[i][j] = d2[0] * a[i] * a[j] + d2[1] * a[3 + i] * a[3 + j] + d2[2] * a[6 + i] * a[6 + j];
-  const real bb = b[0][0] * b[1][1] - b[0][1] * b[0][1] + b[0][0] * b[2][2] - b[0][2] * b[0][2] +
-                  b[1][1] * b[2][2] - b[1][2] * b[1][2];
-  real aa = 0;
-  for (int n = 0; n < 9; ++n) aa += a[n] * a[n];
-  // B >= 0 in exact arithmetic (a sum of principal minors of a positive semi-definite matrix);
-  // the clip removes round-off below zero.
-  return aa > 0 ? c * std::sqrt(std::max<real>(0, bb) / aa) : 0;
-}
 
 void vreman_viscosity(const grid::Grid& g, real c, const Field& u, const Field& v, const Field& w,
                       Field& nut) {
