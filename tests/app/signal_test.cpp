@@ -77,3 +77,31 @@ TEST(Signals, TermStopsWithACheckpointThatRestartContinuesBitForBit) {
   EXPECT_TRUE(slurp(whole / final_ckpt) == slurp(split / final_ckpt));
   EXPECT_EQ(slurp(whole / "snapshots/particles.xmf"), slurp(split / "snapshots/particles.xmf"));
 }
+
+// SIGTERM while the bed settles: settling is a driver stage like the run, so the stop leaves a
+// checkpoint inside it (exit 3), and the restart settles on, releases at the same step and ends
+// in the uninterrupted run's state byte for byte.
+TEST(Signals, TermDuringSettlingCheckpointsAndRestartContinuesBitForBit) {
+  const auto dir = scratch("signals_settle");
+  const std::string c = write_case(dir).string();
+  // 30,000 settling steps (the grains are still falling: no early end), then 1,000 run steps.
+  const std::string longer = " --set bed.settle.t_max=0.03 --set run.t_end=0.001";
+  const auto whole = dir / "whole", split = dir / "split";
+  ASSERT_EQ(sandflow("run " + c + " --out " + whole.string() + longer).code, 0);
+  const Background b = start_sandflow("run " + c + " --out " + split.string() + longer,
+                                      dir / "split.out");
+  ASSERT_TRUE(wait_for_text(b.output, "stage 1 of 2: settle")) << slurp(b.output);
+  kill(b.pid, SIGTERM);
+  ASSERT_EQ(wait_exit(b), 3) << slurp(b.output);
+  const std::string out = slurp(b.output);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex("SIGTERM received: stopped at step ([0-9]+)")))
+      << out;
+  ASSERT_LT(std::stol(m[1]), 30000) << "the signal came after settling:\n" << out;
+  const Result r = sandflow("restart " + split.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string final_ckpt = "checkpoints/checkpoint_000031000.bin";
+  ASSERT_TRUE(fs::exists(whole / final_ckpt));
+  EXPECT_TRUE(slurp(whole / final_ckpt) == slurp(split / final_ckpt));
+  EXPECT_EQ(slurp(whole / "stages.csv"), slurp(split / "stages.csv"));
+}
