@@ -4,7 +4,8 @@
 # grains) through its three stages: the grains settle, the water flows over the frozen bed, the
 # grains are released. A few minutes on 2 cores. Leaves the run in runs/demo/ with its figures in
 # runs/demo/figures/ (space-time diagram of the bed, particle flux over time, grains coloured by
-# speed). The dry avalanche is the second demo: scripts/demo_avalanche.sh.
+# speed) and the bedform analysis in runs/demo/analysis/ (`sandflow analyze bedforms`: the
+# summary table and its figures). The dry avalanche is the second demo: scripts/demo_avalanche.sh.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${SANDFLOW_BUILD:-$here/build}
@@ -13,4 +14,5 @@ cd "$here"
 run=runs/demo
 "$build/sandflow" run cases/demo.toml --out "$run" --overwrite
 /usr/bin/python3 scripts/plot_coupled.py "$run"
-echo "figures: $(ls "$run"/figures/*.png | tr '\n' ' ')"
+"$build/sandflow" analyze bedforms "$run"
+echo "figures: $(ls "$run"/figures/*.png "$run"/analysis/figures/*.png | tr '\n' ' ')"

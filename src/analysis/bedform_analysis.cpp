@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <regex>
 
 #include "analysis/bed_surface.hpp"
@@ -151,8 +152,18 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
                     s.h_b, prm.top, eta0));
   const real tscale = prm.u_bulk / s.h_b;  // t* = t U_b / H_b
 
+  // A coupled run's stages (RUN/stages.csv: time, stage, step): by default the bedforms are
+  // measured after the release (the last stage) and u*' over the second half of the stage
+  // before it (the frozen bed). Without the file: the whole record, u*' over its first tenth.
+  std::optional<std::pair<real, real>> frozen;  // [t_lo, t_release] of the frozen-bed stage [s]
+  real t_release = bed.time.front();
+  if (fs::exists(run / "stages.csv")) {
+    const auto st = read_csv(run / "stages.csv").values("time");
+    if (!st.empty()) t_release = std::max(t_release, st.back());
+    if (st.size() >= 2) frozen = {0.5 * (st[st.size() - 2] + st.back()), st.back()};
+  }
   const real t_end = bed.time.back() * tscale;
-  s.t_star_lo = o.window ? o.window->first : bed.time.front() * tscale;
+  s.t_star_lo = o.window ? o.window->first : t_release * tscale;
   s.t_star_hi = o.window ? o.window->second : t_end;
   const RowRange rows = rows_in(bed.time, tscale, s.t_star_lo, s.t_star_hi);
   if (rows.last < rows.first + 2)
@@ -176,8 +187,10 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
     (void)diag.column("dpdx");  // fail here, naming the file, when the column is missing
     if (t.empty()) throw InputError(fmt::format("{}: no rows", diag.file.string()));
     const real t0 = t.front() * tscale, t1 = t.back() * tscale;
-    s.skin_t_star_lo = o.skin_window ? o.skin_window->first : t0;
-    s.skin_t_star_hi = o.skin_window ? o.skin_window->second : t0 + 0.1 * (t1 - t0);
+    s.skin_t_star_lo = o.skin_window ? o.skin_window->first
+                                     : (frozen ? frozen->first * tscale : t0);
+    s.skin_t_star_hi = o.skin_window ? o.skin_window->second
+                                     : (frozen ? frozen->second * tscale : t0 + 0.1 * (t1 - t0));
     const real skin =
         o.u_star_skin
             ? *o.u_star_skin

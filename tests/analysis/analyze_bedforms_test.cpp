@@ -226,3 +226,20 @@ TEST(AnalyzeBedforms, MissingOrCorruptFilesAreNamedAndNothingIsOverwritten) {
                                        "--u-bulk 0.39 --top 0.01 --width 0.004");
   EXPECT_EQ(r.code, 0) << r.output;
 }
+
+// A coupled run's stages.csv sets the default windows: the bedforms after the release (the last
+// stage), u*' over the second half of the stage before it (the frozen bed). Here the frozen
+// stage is [0.3, 0.6] s, where the synthetic driving is already the developed one, so u*' comes
+// out as u_total (without the file it is u_skin, from the first tenth: the test above).
+TEST(AnalyzeBedforms, StagesFileSetsTheDefaultWindows) {
+  io::test::ScratchDir dir;
+  const fs::path run = dir.path() / "run";
+  analysis::test::write_synthetic_run(run);
+  write_file_atomic(run / "stages.csv", "time,stage,step\n0,0,0\n0.3,1,30\n0.6,2,60\n");
+  const auto r = cli_support::sandflow("analyze bedforms " + run.string() + " --plot-script \"\"");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string js = io::test::slurp(run / "analysis" / "summary.json");
+  EXPECT_NEAR(json_number(js, "u_star_skin"), SyntheticRun::u_total, 1e-9 * SyntheticRun::u_total);
+  EXPECT_NEAR(json_number(js, "u_star"), SyntheticRun::u_total, 1e-9 * SyntheticRun::u_total);
+  EXPECT_NEAR(json_number(js, "L_d_over_d"), 32, 32e-9);  // the bed after the release: the same
+}
