@@ -1,5 +1,7 @@
 #include "cases/bed_preparation.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 
 #include "analysis/snapshot_reader.hpp"
@@ -208,6 +210,18 @@ void release_bed(dem::System& sys, BedBuild& b) {
   b.gated = false;
   log::info("[bed.gate] gate removed: {} mobile grains released into the whole domain",
             b.report.mobile);
+}
+
+void check_bed_time_step(const dem::System& sys, const BedReport& plan, Config& cfg) {
+  Section dem = cfg.section("dem");
+  if (sys.params().allow_large_dt || plan.min_diameter <= 0) return;
+  const dem::Material& m = sys.materials()[0];
+  const real d = plan.min_diameter;
+  const real tc = dem::contact_time(m, m.density * pi / 12 * d * d * d);
+  if (sys.dt() > tc / 50)
+    dem.fail("dt", fmt::format("exceeds t_c / 50 = {:.4g} s (contact time t_c = {:.4g} s of two "
+                               "grains of {:.4g} m); lower dt or set [dem] allow_large_dt = true",
+                               tc / 50, tc, d));
 }
 
 BedReport prepare_bed(dem::System& sys, Config& cfg, bool run) {

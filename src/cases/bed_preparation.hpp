@@ -54,6 +54,11 @@ void release_bed(dem::System& sys, BedBuild& b);
 /// restart, whose grains come from the checkpoint).
 BedReport prepare_bed(dem::System& sys, Config& cfg, bool run = true);
 
+/// The paper's criterion dt_p <= t_c / 50 for the lightest grain-grain pair of the planned bed,
+/// before anything is built ([dem] dt named; dem::System::init() applies it again to the grains
+/// it gets). Skipped with [dem] allow_large_dt.
+void check_bed_time_step(const dem::System& sys, const BedReport& plan, Config& cfg);
+
 /// Appends the grains of a particle snapshot to `p`, with mass and inertia from `density`.
 void load_initial_state(dem::Particles& p, const std::filesystem::path& file, real density);
 

@@ -27,16 +27,7 @@ CoupledSimulation::CoupledSimulation(Config& cfg) : cfg_(&cfg) {
   if (plan_.from.empty()) phases_.push_back(Phase::settle);
   if (spec_.coupling.frozen_duration > 0) phases_.push_back(Phase::frozen);
   phases_.push_back(Phase::release);
-  // dt_p against the contact time, as the granular case checks it.
-  Section d = cfg.section("dem");
-  if (!dem.params.allow_large_dt && plan_.min_diameter > 0) {
-    const dem::Material& m = dem.material;
-    const real dmin = plan_.min_diameter;
-    const real tc = dem::contact_time(m, m.density * pi / 12 * dmin * dmin * dmin);
-    if (dem.params.dt > tc / 50)
-      d.fail("dt", fmt::format("exceeds t_c / 50 = {:.4g} s (contact time t_c = {:.4g} s); lower "
-                               "dt or set [dem] allow_large_dt = true", tc / 50, tc));
-  }
+  check_bed_time_step(sys_, plan_, cfg);
 }
 
 void CoupledSimulation::build() {

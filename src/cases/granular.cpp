@@ -19,22 +19,9 @@ GranularSimulation::GranularSimulation(Config& cfg) : cfg_(&cfg) {
   plan_ = prepare_bed(sys_, cfg, false);
   settle_stage_ = plan_.from.empty();
   bed_.settle = read_settle(cfg.section("bed").sub("settle"));
-  check_time_step(cfg);
+  check_bed_time_step(sys_, plan_, cfg);
 }
 
-void GranularSimulation::check_time_step(Config& cfg) const {
-  // The paper's criterion dt_p <= t_c / 50, for the lightest grain-grain pair, before anything
-  // is built (dem::System::init() applies it again to the grains it gets).
-  Section dem = cfg.section("dem");
-  if (dem.boolean("allow_large_dt", false) || plan_.min_diameter <= 0) return;
-  const dem::Material& m = sys_.materials()[0];
-  const real d = plan_.min_diameter;
-  const real tc = dem::contact_time(m, m.density * pi / 12 * d * d * d);
-  if (sys_.dt() > tc / 50)
-    dem.fail("dt", fmt::format("exceeds t_c / 50 = {:.4g} s (contact time t_c = {:.4g} s of two "
-                               "grains of {:.4g} m); lower dt or set [dem] allow_large_dt = true",
-                               tc / 50, tc, d));
-}
 
 void GranularSimulation::prepare() {
   bed_ = build_bed(sys_, *cfg_);

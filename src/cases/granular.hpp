@@ -50,7 +50,6 @@ class GranularSimulation final : public Simulation {
 
  private:
   void check_rest();
-  void check_time_step(Config& cfg) const;
   Config* cfg_;
   dem::System sys_;
   bool settling() const { return settle_stage_ && stage_ == 0; }

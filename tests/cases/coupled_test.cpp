@@ -148,6 +148,51 @@ TEST(CoupledStep, SameBitsOnOneAndTwoThreads) {
   for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << i;
 }
 
+namespace {
+
+// An all-periodic box of n^3 cells with one grain at the centre of each: a simple cubic lattice
+// of solid fraction eps_s, so the averaged eps_s is uniform and every grain sees the same fluid.
+struct LatticeBox {
+  real a;  // lattice spacing = cell size
+  grid::Grid g;
+  fluid::FlowSolver flow;
+  dem::System dem;
+  LatticeBox(real eps_s, int n, fluid::FlowParams f)
+      : a(d_p * std::cbrt(pi / (6 * eps_s))),
+        g(n, n, n, n * a, n * a, n * a, grid::Stretch::uniform, 0, true),
+        flow(g, periodic(f)) {
+    dem::Material m;
+    m.density = rho_s;
+    dem.materials().add(m);
+    dem::Domain dom;
+    dom.lo = {0, -1, 0};  // grains may leave the fluid box through its periodic y: no DEM walls
+    dom.hi = {n * a, 1, n * a};
+    dom.wall_bottom = false;
+    dem.set_domain(dom);
+    dem.set_allow_large_dt(true);
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          dem.particles().add((k * n + j) * n + i, dem::Kind::mobile, 0, d_p / 2, rho_s,
+                              {(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a});
+    dem.init();
+  }
+  static fluid::FlowParams periodic(fluid::FlowParams f) {
+    f.nu = nu;
+    f.walls = {fluid::Wall::periodic, fluid::Wall::periodic};
+    f.sgs.model = fluid::SgsModel::none;
+    return f;
+  }
+  cases::CouplingParams params() const {
+    cases::CouplingParams prm;
+    prm.bandwidth_h = prm.bandwidth_v = 2 * a;
+    prm.forces.model_a = true;
+    return prm;
+  }
+};
+
+}  // namespace
+
 // Flow through a fixed packed bed: a simple cubic lattice of frozen grains, one per cell of an
 // all-periodic box, so eps_s is uniform and the flow a plug. At steady state the driving
 // pressure gradient equals the drag law's own bed pressure drop n K_B(eps_f, U_i) U_i (model A:
@@ -158,39 +203,17 @@ TEST(CoupledStep, SameBitsOnOneAndTwoThreads) {
 TEST(CoupledStep, PackedBedPressureDropIsTheDragLaws) {
   using coupling::DragLaw;
   for (real eps_s : {0.4, 0.5}) {
-    const real a = d_p * std::cbrt(pi / (6 * eps_s));  // lattice spacing, > d_p
-    const int n = 6;
     for (DragLaw law : {DragLaw::syamlal_obrien, DragLaw::di_felice, DragLaw::gidaspow, DragLaw::beetstra}) {
-      grid::Grid g(n, n, n, n * a, n * a, n * a, grid::Stretch::uniform, 0, true);
       fluid::FlowParams f;
-      f.nu = nu;
-      f.walls = {fluid::Wall::periodic, fluid::Wall::periodic};
-      f.sgs.model = fluid::SgsModel::none;
       f.forcing = fluid::Forcing::bulk_velocity;
       const real us = 0.01;  // superficial velocity [m/s]: Re_s = 3.3
       f.u_bulk = us;
       f.dt = 1e-3;
-      fluid::FlowSolver flow(g, f);
-      dem::System dem;
-      dem::Material m;
-      m.density = rho_s;
-      dem.materials().add(m);
-      dem::Domain dom;
-      dom.hi = {n * a, n * a, n * a};
-      dom.wall_bottom = false;
-      dem.set_domain(dom);
-      dem.set_allow_large_dt(true);
-      for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-          for (int i = 0; i < n; ++i)
-            dem.particles().add((k * n + j) * n + i, dem::Kind::mobile, 0, d_p / 2, rho_s,
-                                {(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a});
-      dem.init();
-      cases::CouplingParams prm;
-      prm.bandwidth_h = prm.bandwidth_v = 2 * a;
-      prm.forces.model_a = true;
+      LatticeBox box(eps_s, 6, f);
+      auto& flow = box.flow;
+      cases::CouplingParams prm = box.params();
       prm.forces.law = law;
-      cases::CoupledStep step(g, flow, dem, prm, rho_f);
+      cases::CoupledStep step(box.g, flow, box.dem, prm, rho_f);
       for (int s = 0; s < 200; ++s) step.step(false);
       const real eps_f = 1 - eps_s, ui = us / eps_f;
       const real kb = coupling::with_drag_law(law, [&](auto l) { return l(eps_f, ui, d_p, rho_f, nu); });
@@ -219,37 +242,17 @@ TEST(CoupledStep, HinderedSettlingOfAHomogeneousSuspension) {
   using coupling::DragLaw;
   const real w_t = coupling::settling_velocity(DragLaw::syamlal_obrien, 1.0, {d_p, rho_s}, {rho_f, nu}, 9.81);
   for (real eps_s : {0.05, 0.1, 0.2, 0.3}) {
-    const real a = d_p * std::cbrt(pi / (6 * eps_s));
-    const int n = 4;
-    grid::Grid g(n, n, n, n * a, n * a, n * a, grid::Stretch::uniform, 0, true);
     fluid::FlowParams f;
-    f.nu = nu;
-    f.walls = {fluid::Wall::periodic, fluid::Wall::periodic};
-    f.sgs.model = fluid::SgsModel::none;
     f.forcing = fluid::Forcing::pressure_gradient;
     f.hold_vertical_flux = true;
     f.dt = 2e-4;
-    fluid::FlowSolver flow(g, f);
-    dem::System dem;
-    dem::Material m;
-    m.density = rho_s;
-    dem.materials().add(m);
-    dem::Domain dom;
-    dom.lo = {0, -1, 0};  // grains leave the fluid box through its periodic y: no DEM walls
-    dom.hi = {n * a, 1, n * a};
-    dom.wall_bottom = false;
-    dem.set_domain(dom);
-    for (int k = 0; k < n; ++k)
-      for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i)
-          dem.particles().add((k * n + j) * n + i, dem::Kind::mobile, 0, d_p / 2, rho_s,
-                              {(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a});
-    dem.init();
-    cases::CouplingParams prm;
-    prm.bandwidth_h = prm.bandwidth_v = 2 * a;
-    prm.forces.model_a = true;
+    const int n = 4;
+    LatticeBox box(eps_s, n, f);
+    const real a = box.a;
+    auto& dem = box.dem;
+    cases::CouplingParams prm = box.params();
     prm.substeps = 200;
-    cases::CoupledStep step(g, flow, dem, prm, rho_f);
+    cases::CoupledStep step(box.g, box.flow, dem, prm, rho_f);
     const real eps_f = 1 - eps_s;
     const real w = coupling::settling_velocity(DragLaw::syamlal_obrien, eps_f, {d_p, rho_s}, {rho_f, nu}, 9.81);
     // Relaxation time of the grain's velocity: at most w_t / g.
