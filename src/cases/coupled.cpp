@@ -96,8 +96,8 @@ void CoupledSimulation::begin_stage(int k) {
 
 void CoupledSimulation::check_solid_fraction() const {
   // A bed denser than the cap would be seen by the fluid as a looser one: say so before the
-  // flow starts (the settled bed is in the stage-boundary checkpoint: a restart with another
-  // eps_s_max or bandwidth goes on from it).
+  // flow starts. (A bed settled in this run is kept only by the settling stage's last periodic
+  // checkpoint: `restart --set coupling.eps_s_max=...` goes on from there.)
   const auto& e = step_->eps_s();
   real worst = 0;
   Vec3 at{};
