@@ -80,9 +80,7 @@ Smoother::Smoother(const grid::Grid& g, SmoothingParams p) : p_(p) {
       g, fluid::HelmholtzCoeffs{1, -dtau * dh, -dtau * dv, -dtau * dh});
 }
 
-void Smoother::smooth(field::Field& c) {
-  for (int s = 0; s < p_.n_steps; ++s) solver_->solve(c);
-}
+void Smoother::smooth(field::Field& c) { solver_->solve(c, p_.n_steps); }
 
 real face_volume(const grid::Grid& g, field::Loc loc, int j) {
   if (loc != field::Loc::face_y) return g.dx * g.dyf(j) * g.dz;

@@ -99,7 +99,9 @@ SpectralSolver::~SpectralSolver() {
   fftw_free(spec_);
 }
 
-void SpectralSolver::solve(field::Field& f) {
+void SpectralSolver::solve(field::Field& f, int repeats) {
+  if (repeats < 1 || (repeats > 1 && c_.c0 == 0))
+    throw RunError("spectral solver: repeated solves need c0 != 0 and repeats >= 1");
   const int nx = g_.nx, ny = g_.ny, nz = g_.nz, nh = nh_;
   auto pf = static_cast<fftw_plan>(plan_f_);
   auto pb = static_cast<fftw_plan>(plan_b_);
@@ -113,7 +115,11 @@ void SpectralSolver::solve(field::Field& f) {
     fftw_execute_dft_r2c(pf, buf_, sp);
     const std::size_t n = inv_eig_.size();
 #pragma omp parallel for schedule(static)
-    for (std::size_t q = 0; q < n; ++q) spec_[q] *= inv_eig_[q] * norm;
+    for (std::size_t q = 0; q < n; ++q) {
+      real m = norm;
+      for (int r = 0; r < repeats; ++r) m *= inv_eig_[q];
+      spec_[q] *= m;
+    }
     fftw_execute_dft_c2r(pb, sp, buf_);
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < nz; ++k)
@@ -137,19 +143,21 @@ void SpectralSolver::solve(field::Field& f) {
 #pragma omp parallel for schedule(static)
   for (std::size_t ch = 0; ch < nchunks; ++ch) {
     const std::size_t q0 = ch * chunk, q1 = std::min(nm, q0 + chunk);
-    for (std::size_t q = q0; q < q1; ++q) spec_[q] *= inv_[q];
-    for (int j = 1; j < ny; ++j) {
-      const real a = a_[j];
-      std::complex<real>* d = spec_ + j * nm;
-      const std::complex<real>* dm = d - nm;
-      const real* iv = inv_.data() + j * nm;
-      for (std::size_t q = q0; q < q1; ++q) d[q] = (d[q] - a * dm[q]) * iv[q];
-    }
-    for (int j = ny - 2; j >= 0; --j) {
-      std::complex<real>* d = spec_ + j * nm;
-      const std::complex<real>* dp = d + nm;
-      const real* c = cp_.data() + j * nm;
-      for (std::size_t q = q0; q < q1; ++q) d[q] -= c[q] * dp[q];
+    for (int r = 0; r < repeats; ++r) {
+      for (std::size_t q = q0; q < q1; ++q) spec_[q] *= inv_[q];
+      for (int j = 1; j < ny; ++j) {
+        const real a = a_[j];
+        std::complex<real>* d = spec_ + j * nm;
+        const std::complex<real>* dm = d - nm;
+        const real* iv = inv_.data() + j * nm;
+        for (std::size_t q = q0; q < q1; ++q) d[q] = (d[q] - a * dm[q]) * iv[q];
+      }
+      for (int j = ny - 2; j >= 0; --j) {
+        std::complex<real>* d = spec_ + j * nm;
+        const std::complex<real>* dp = d + nm;
+        const real* c = cp_.data() + j * nm;
+        for (std::size_t q = q0; q < q1; ++q) d[q] -= c[q] * dp[q];
+      }
     }
   }
 #pragma omp parallel for schedule(static)

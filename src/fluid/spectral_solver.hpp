@@ -33,7 +33,9 @@ class SpectralSolver {
   /// Interior of `f`: right-hand side in, solution out (ghosts untouched). For c0 = 0 the
   /// singular mean mode is fixed by x = 0 in the first cell row of the mean profile; the
   /// right-hand side must then have zero volume integral (it does for a divergence).
-  void solve(field::Field& f);
+  /// `repeats` > 1 applies the inverse that many times between one pair of FFTs (the implicit
+  /// diffusion steps of the averaging: the modes are independent, so this is n solves in one).
+  void solve(field::Field& f, int repeats = 1);
   /// out = operator applied to x (x's ghosts filled: zero-gradient or periodic in y).
   void apply(const field::Field& x, field::Field& out) const;
 

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/error.hpp"
 #include "fluid/boundary.hpp"
 
 using namespace sandflow;
@@ -111,4 +112,39 @@ TEST(SpectralSolver, HelmholtzConservesTheIntegral) {
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) lo = std::min(lo, f(i, j, k));
   EXPECT_GT(lo, -1e-12);  // the inverse of an M-matrix keeps the deposit non-negative
+}
+
+// solve(f, n) is n solves between one pair of FFTs (the averaging's diffusion steps): equal to
+// n separate solves to round-off (the FFT round trips are the difference: 1e-13 of O(1) data),
+// with walls and in an all-periodic box; a repeated singular (c0 = 0) solve is refused.
+TEST(SpectralSolver, RepeatedSolveEqualsRepeatedSolves) {
+  for (bool periodic : {false, true}) {
+    grid::Grid g(12, 10, 8, 1.0, 1.0, 1.0,
+                 periodic ? grid::Stretch::uniform : grid::Stretch::tanh_bottom, 1.5, periodic);
+    fluid::SpectralSolver s(g, {1.0, -0.02, -0.01, -0.02});
+    Field a(g.nx, g.ny, g.nz, Loc::cell);
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<real> U(-1, 1);
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) a(i, j, k) = U(rng);
+    Field b = a;
+    s.solve(a, 4);
+    for (int r = 0; r < 4; ++r) s.solve(b);
+    real err = 0, diff = 0;
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) err = std::max(err, std::abs(a(i, j, k) - b(i, j, k)));
+    Field c = b;
+    s.solve(c);  // one more solve changes the field: the comparison above can fail
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) diff = std::max(diff, std::abs(c(i, j, k) - b(i, j, k)));
+    EXPECT_LT(err, 1e-13) << "periodic " << periodic;
+    EXPECT_GT(diff, 1e-3) << "periodic " << periodic;
+  }
+  grid::Grid g(8, 8, 8, 1.0, 1.0, 1.0, grid::Stretch::uniform, 0.0);
+  fluid::SpectralSolver poisson(g, {0, 1, 1, 1});
+  Field f(g.nx, g.ny, g.nz, Loc::cell);
+  EXPECT_THROW(poisson.solve(f, 2), sandflow::RunError);
 }
