@@ -213,12 +213,12 @@ void FlowSolver::project_variable(real dt) {
   for (int kk = 0; kk < nz; ++kk)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
-        const real e = ex(i, j, kk), ez_ = ez(i, j, kk);
+        const real e = ex(i, j, kk), e_z = ez(i, j, kk);
         ax_(i, j, kk) = e / (e + dt * bx(i, j, kk));
-        az_(i, j, kk) = ez_ / (ez_ + dt * bz(i, j, kk));
+        az_(i, j, kk) = e_z / (e_z + dt * bz(i, j, kk));
         if (j < nyv) {
-          const real ey_ = ey(i, j, kk);
-          ay_(i, j, kk) = ey_ / (ey_ + dt * by(i, j, kk));
+          const real e_y = ey(i, j, kk);
+          ay_(i, j, kk) = e_y / (e_y + dt * by(i, j, kk));
         }
         rhs_(i, j, kk) = -divergence(us_, vs_, ws_, i, j, kk) * dti;
       }
@@ -287,11 +287,11 @@ void FlowSolver::implicit_drag() {
       for (int i = 0; i < nx; ++i) {
         const real e = ex(i, j, kk), c = dt * bx(i, j, kk);
         us_(i, j, kk) = (e * us_(i, j, kk) + c * u(i, j, kk)) / (e + c);
-        const real ez_ = ez(i, j, kk), cz = dt * bz(i, j, kk);
-        ws_(i, j, kk) = (ez_ * ws_(i, j, kk) + cz * w(i, j, kk)) / (ez_ + cz);
+        const real e_z = ez(i, j, kk), cz = dt * bz(i, j, kk);
+        ws_(i, j, kk) = (e_z * ws_(i, j, kk) + cz * w(i, j, kk)) / (e_z + cz);
         if (j < nyv) {
-          const real ey_ = ey(i, j, kk), cy = dt * by(i, j, kk);
-          vs_(i, j, kk) = (ey_ * vs_(i, j, kk) + cy * v(i, j, kk)) / (ey_ + cy);
+          const real e_y = ey(i, j, kk), cy = dt * by(i, j, kk);
+          vs_(i, j, kk) = (e_y * vs_(i, j, kk) + cy * v(i, j, kk)) / (e_y + cy);
         }
       }
   fill_velocity_halo(us_, vs_, ws_, p_.walls);
