@@ -281,20 +281,16 @@ std::vector<std::pair<std::string, std::string>> CoupledSimulation::derived() co
 }
 
 std::uint64_t CoupledSimulation::memory_bytes() const {
-  // The grains as the granular case counts them (per grain: grain arrays, the engine's copies,
-  // ~8 neighbour slots, the checkpoint held twice), plus the coupling's per-grain arrays (cell
-  // index and sort order, volume, K, a deposit, the correction, ten interpolated fluid values:
-  // 17 reals); the fluid as the channel case counts it (82 field copies with ghosts and the
-  // spectral solver's 3.5 reals per cell), plus the coupling's 16 fields (eps_s, solid flux,
-  // pressure gradient, vorticity, U^n, a scratch, drag coefficients), the PCG's 8 and the
-  // averaging's spectral solver (3.5 reals per cell).
+  // Measured, not counted: the peaks above the bare process of the demo (2,616 grains, 5,400
+  // cells with ghosts: 13.3 MiB) and the wet avalanche (7,472 grains, 7,872 cells: 27.8 MiB)
+  // give 2,400 bytes per grain (the granular case's arrays and neighbour slots, the coupling's
+  // per-grain arrays and sort, snapshot and checkpoint copies) and 178 reals per cell (the
+  // fluid's fields and checkpoint, the coupling's 16 fields, the PCG's, three spectral solvers'
+  // factors and FFT buffers). Counted with 10 % to spare.
   const double grains = static_cast<double>(plan_.fixed + plan_.mobile);
-  const double per_grain = 24 * 8 + 11 + 27 * 8 + 16 + 8 * 90 + 2 * (24 * 8 + 8 * 24) + 17 * 8;
-  const double n = static_cast<double>(grid_->cells());
   const double with_ghosts =
       static_cast<double>(grid_->nx + 2) * (grid_->ny + 2) * (grid_->nz + 2);
-  return static_cast<std::uint64_t>(grains * per_grain +
-                                    8 * ((82 + 16 + 8) * with_ghosts + 7 * n));
+  return static_cast<std::uint64_t>(1.1 * (2400 * grains + 8 * 178 * with_ghosts));
 }
 
 std::vector<std::string> CoupledSimulation::warnings() const {
