@@ -2,6 +2,8 @@
 
 #include <omp.h>
 
+#include <algorithm>
+
 #include "coupling/interpolation.hpp"
 #include "fluid/boundary.hpp"
 
@@ -52,7 +54,6 @@ void CoupledStep::step(bool grains_move) {
   {
     Timer t(times_.coupling);
     implicit_correction();  // 5
-    sum_exchange();
   }
   Timer t(times_.dem);
   if (grains_move) dem_.run(prm_.substeps);  // 6
@@ -173,17 +174,20 @@ void CoupledStep::implicit_correction() {
   }
 }
 
-void CoupledStep::sum_exchange() {
+Vec3 CoupledStep::force_on_grains() const {
   const dem::Particles& p = dem_.particles();
   const Vec3 g = dem_.gravity();
   const bool b = prm_.forces.buoyancy;
   real s[3] = {0, 0, 0};
   const std::vector<real>* force[3] = {&p.fex, &p.fey, &p.fez};
   const real gc[3] = {g.x, g.y, g.z};
+  const std::size_t n = std::min(p.size(), vol_.size());  // no exchange before the first step
   for (int a = 0; a < 3; ++a)
-    for (std::size_t i = 0; i < p.size(); ++i)
-      s[a] += (*force[a])[i] - (b ? -vol_[i] * rho_f_ * gc[a] : 0.0);
-  on_grains_ = {s[0], s[1], s[2]};
+    for (std::size_t i = 0; i < n; ++i) s[a] += (*force[a])[i] - (b ? -vol_[i] * rho_f_ * gc[a] : 0.0);
+  return {s[0], s[1], s[2]};
+}
+
+Vec3 CoupledStep::force_on_fluid() const {
   const Field* f[3] = {&flow_.fx, &flow_.fy, &flow_.fz};
   const Field* bb[3] = {&flow_.bx, &flow_.by, &flow_.bz};
   const Field* du[3] = {&u0_, &v0_, &w0_};
@@ -199,7 +203,7 @@ void CoupledStep::sum_exchange() {
           t[a] += rho_f_ * vol * v;
         }
       }
-  on_fluid_ = {t[0], t[1], t[2]};
+  return {t[0], t[1], t[2]};
 }
 
 }  // namespace sandflow::cases

@@ -49,10 +49,11 @@ class CoupledStep {
 
   const field::Field& eps_s() const { return eps_s_; }
   /// The hydrodynamic force exchanged in the last step, summed over the grains (buoyancy
-  /// excluded) and over the fluid (sum of rho_f V (f + B (U^n - U^{n+1})) over the faces) [N].
-  /// Newton's third law: they cancel to round-off.
-  Vec3 force_on_grains() const { return on_grains_; }
-  Vec3 force_on_fluid() const { return on_fluid_; }
+  /// excluded) and over the fluid (sum of rho_f V (f + B (U^n - U^{n+1})) over the faces) [N],
+  /// computed when asked (diagnostics), not every step. Newton's third law: they cancel to
+  /// round-off. Valid until the grains move on (ask before their next step).
+  Vec3 force_on_grains() const;
+  Vec3 force_on_fluid() const;
   const StepTimes& times() const { return times_; }
 
  private:
@@ -60,7 +61,6 @@ class CoupledStep {
   void reaction_on_fluid();
   void advance_fluid();
   void implicit_correction();
-  void sum_exchange();
 
   const grid::Grid& g_;
   fluid::FlowSolver& flow_;
@@ -73,7 +73,6 @@ class CoupledStep {
   std::vector<real> vol_, q_, k_, corr_;  // per grain: volume, a deposited quantity, K, a correction
   field::Field eps_s_, cell_, sux_, suy_, suz_, gpx_, gpy_, gpz_, ox_, oy_, oz_;
   field::Field u0_, v0_, w0_;  // U^n, for the implicit part of the drag
-  Vec3 on_grains_{}, on_fluid_{};
   StepTimes times_;
 };
 

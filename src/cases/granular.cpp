@@ -22,7 +22,6 @@ GranularSimulation::GranularSimulation(Config& cfg) : cfg_(&cfg) {
   check_bed_time_step(sys_, plan_, cfg);
 }
 
-
 void GranularSimulation::prepare() {
   bed_ = build_bed(sys_, *cfg_);
   log::info("[granular] {} fixed and {} mobile grains; finished when every mobile grain has "

@@ -179,16 +179,15 @@ bool Driver::run_stage(RunOutcome& outcome) {
 }
 
 bool Driver::ended() const {
-  // The last stage, at the step closest to its end (half a step of slack: no extra step from
+  // In the last stage: its step closest to t_end (half a step of slack: no extra step from
   // rounding).
-  const int n = static_cast<int>(sim_.stages().size());
-  return stage_ + 1 == n && stage_started_ &&
-         sim_.time() - stage_t0_ + 0.5 * sim_.dt() >= sched_.t_end;
+  return sim_.time() - stage_t0_ + 0.5 * sim_.dt() >= sched_.t_end;
 }
 
 RunOutcome Driver::run(bool resumed) {
-  if (resumed && (ended() || (stage_started_ && stage_ + 1 == static_cast<int>(sim_.stages().size()) &&
-                              sim_.finished()))) {
+  const int n = static_cast<int>(sim_.stages().size());
+  const bool in_last_stage = stage_started_ && stage_ + 1 == n;
+  if (resumed && in_last_stage && (ended() || sim_.finished())) {
     // A finished run restarted unchanged: nothing is stepped or written.
     const RunOutcome o = ended() ? RunOutcome::reached_end : RunOutcome::finished;
     log::info("the run has already ended ({}) at t = {:.9g} s, step {}: nothing to do (extend "
@@ -213,7 +212,6 @@ RunOutcome Driver::run(bool resumed) {
   }
   run_step0_ = sim_.step_count();
   RunOutcome outcome = RunOutcome::reached_end;
-  const int n = static_cast<int>(sim_.stages().size());
   while (!run_stage(outcome)) {
     // Stage done: the next one starts, and a checkpoint marks the boundary.
     if (stage_ + 1 >= n) break;

@@ -31,7 +31,7 @@ class Driver {
   /// (its outcome in `outcome`).
   bool run_stage(RunOutcome& outcome);
   void record_stage_start();
-  /// The last stage has reached the step closest to t_end.
+  /// In the last stage: it has reached the step closest to t_end.
   bool ended() const;
   Simulation& sim_;
   Schedule sched_;

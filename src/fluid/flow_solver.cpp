@@ -78,15 +78,17 @@ real FlowSolver::max_divergence() const {
   return m;
 }
 
-real FlowSolver::max_velocity() const {
+real FlowSolver::max_abs(const Field& a, const Field& b, const Field& c) const {
   real m = 0;
 #pragma omp parallel for schedule(static) reduction(max : m)
   for (int kk = 0; kk < g_.nz; ++kk)
     for (int j = 0; j < g_.ny; ++j)
       for (int i = 0; i < g_.nx; ++i)
-        m = std::max({m, std::abs(u(i, j, kk)), std::abs(v(i, j, kk)), std::abs(w(i, j, kk))});
+        m = std::max({m, std::abs(a(i, j, kk)), std::abs(b(i, j, kk)), std::abs(c(i, j, kk))});
   return m;
 }
+
+real FlowSolver::max_velocity() const { return max_abs(u, v, w); }
 
 real FlowSolver::cfl_number(real dt) const {
   real m = 0;
@@ -183,15 +185,26 @@ void FlowSolver::project(real dt, bool update_pressure) {
       for (int i = 0; i < nx; ++i) phi_(i, j, kk) = divergence(us_, vs_, ws_, i, j, kk) * dti;
   poisson_.solve(phi_);
   fill_scalar_halo(phi_, p_.walls, false);
+  correct(dt, false, update_pressure);
+}
+
+void FlowSolver::correct(real dt, bool drag, bool update_pressure) {
+  // U = U* - dt grad phi / (eps_f + dt B) face by face; without implicit drag B does not enter
+  // (eps_f + 0 B is eps_f, bit for bit).
+  const int nx = g_.nx, ny = g_.ny, nz = g_.nz;
   const int nyv = g_.periodic_y ? ny : ny - 1;
+  const real c = drag ? dt : 0.0;
 #pragma omp parallel for schedule(static)
   for (int kk = 0; kk < nz; ++kk)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
-        u(i, j, kk) = us_(i, j, kk) - dt * (phi_(i + 1, j, kk) - phi_(i, j, kk)) * g_.dxi / ex(i, j, kk);
-        w(i, j, kk) = ws_(i, j, kk) - dt * (phi_(i, j, kk + 1) - phi_(i, j, kk)) * g_.dzi / ez(i, j, kk);
+        u(i, j, kk) = us_(i, j, kk) - dt * (phi_(i + 1, j, kk) - phi_(i, j, kk)) * g_.dxi /
+                                          (ex(i, j, kk) + c * bx(i, j, kk));
+        w(i, j, kk) = ws_(i, j, kk) - dt * (phi_(i, j, kk + 1) - phi_(i, j, kk)) * g_.dzi /
+                                          (ez(i, j, kk) + c * bz(i, j, kk));
         if (j < nyv)
-          v(i, j, kk) = vs_(i, j, kk) - dt * (phi_(i, j + 1, kk) - phi_(i, j, kk)) * g_.dyci(j) / ey(i, j, kk);
+          v(i, j, kk) = vs_(i, j, kk) - dt * (phi_(i, j + 1, kk) - phi_(i, j, kk)) * g_.dyci(j) /
+                                            (ey(i, j, kk) + c * by(i, j, kk));
         if (update_pressure) p(i, j, kk) += phi_(i, j, kk);
       }
 }
@@ -224,28 +237,11 @@ void FlowSolver::project_variable(real dt) {
       }
   // A nearly divergence-free U** gives a rhs of round-off: its compatibility is measured
   // against the scale of the divergence's terms, |U| / dy_min / dt.
-  real umax = 0;
-#pragma omp parallel for schedule(static) reduction(max : umax)
-  for (int kk = 0; kk < nz; ++kk)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i)
-        umax = std::max({umax, std::abs(us_(i, j, kk)), std::abs(vs_(i, j, kk)), std::abs(ws_(i, j, kk))});
-  vpoisson_->set_rhs_scale(umax / g_.dy_min() * dti);
+  vpoisson_->set_rhs_scale(max_abs(us_, vs_, ws_) / g_.dy_min() * dti);
   vpoisson_->set_coefficients(ax_, ay_, az_);
   phi_.fill(0);
   last_pcg_ = vpoisson_->solve(rhs_, phi_, p_.pcg_tol, p_.pcg_max_iter);
-#pragma omp parallel for schedule(static)
-  for (int kk = 0; kk < nz; ++kk)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const real cx = dt * bx(i, j, kk), cz = dt * bz(i, j, kk);
-        u(i, j, kk) = us_(i, j, kk) - dt * (phi_(i + 1, j, kk) - phi_(i, j, kk)) * g_.dxi / (ex(i, j, kk) + cx);
-        w(i, j, kk) = ws_(i, j, kk) - dt * (phi_(i, j, kk + 1) - phi_(i, j, kk)) * g_.dzi / (ez(i, j, kk) + cz);
-        if (j < nyv)
-          v(i, j, kk) = vs_(i, j, kk) - dt * (phi_(i, j + 1, kk) - phi_(i, j, kk)) * g_.dyci(j) /
-                                         (ey(i, j, kk) + dt * by(i, j, kk));
-        p(i, j, kk) += phi_(i, j, kk);
-      }
+  correct(dt, true, true);
 }
 
 void FlowSolver::begin_step() {

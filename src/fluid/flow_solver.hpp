@@ -129,6 +129,10 @@ class FlowSolver {
   /// (u, v, w) from the predicted (us_, vs_, ws_): div(eps_f U) = 0, optionally p += phi.
   void project(real dt, bool update_pressure);
   void project_variable(real dt);
+  /// The velocity correction of both projections (with or without the implicit drag's B).
+  void correct(real dt, bool drag, bool update_pressure);
+  /// Largest |value| of three face fields (interiors).
+  real max_abs(const field::Field& a, const field::Field& b, const field::Field& c) const;
   void update_viscosity();
   void choose_dt();
   real row_mean(const field::Field& f, int j) const;

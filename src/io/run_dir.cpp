@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 
 namespace {
 // Files of the run directory's top level that a run (or its analysis) writes.
-const char* const run_files[] = {"config.toml", "log.txt", "diagnostics.csv", "repose.json"};
+const char* const run_files[] = {"config.toml",     "log.txt",     "diagnostics.csv",
+                                 "stages.csv",      "repose.json", "bed_surface.csv"};
 
 bool has_extension(const std::string& f, const std::string& ext) {
   return f.size() > ext.size() && f.compare(f.size() - ext.size(), ext.size(), ext) == 0;
@@ -134,6 +135,10 @@ void RunDir::begin() const {
 
 void RunDir::remove_run_files() const {
   for (const char* f : run_files) remove_file(root_ / f);
+  // analyze bedforms writes nothing but analysis/: an earlier run's analysis goes with it.
+  std::error_code ec;
+  fs::remove_all(root_ / "analysis", ec);
+  if (ec) throw InputError(fmt::format("cannot remove {}: {}", (root_ / "analysis").string(), ec.message()));
   remove_outputs(checkpoint_dir(), is_checkpoint_name);
   remove_outputs(snapshot_dir(), is_snapshot_output);
 }
