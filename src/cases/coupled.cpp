@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "driver/schedule.hpp"
+#include "coupling/drag.hpp"
 #include "coupling/settling.hpp"
 #include "io/field_snapshot.hpp"
 #include "io/particle_snapshot.hpp"
@@ -158,7 +159,7 @@ std::vector<std::pair<std::string, double>> CoupledSimulation::diagnostics() {
   // Total particle flux per unit width, q = sum V_p u_p / (lx lz) [m^2/s] (mobile grains).
   real q = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (!p.is_fixed(i)) q += 4.0 / 3.0 * pi * p.radius[i] * p.radius[i] * p.radius[i] * p.vx[i];
+    if (!p.is_fixed(i)) q += coupling::sphere_volume(2 * p.radius[i]) * p.vx[i];
   q /= grid_->lx * grid_->lz;
   const bool wet = phase() != Phase::settle && steps_ > 0;
   real eps_max = 0;

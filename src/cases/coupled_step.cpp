@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "coupling/drag.hpp"
 #include "coupling/interpolation.hpp"
 #include "fluid/boundary.hpp"
 
@@ -65,7 +66,7 @@ void CoupledStep::grains_to_grid() {
   sort_.build(g_, p.x, p.y, p.z);
   vol_.resize(n);
   q_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) vol_[i] = 4.0 / 3.0 * pi * p.radius[i] * p.radius[i] * p.radius[i];
+  for (std::size_t i = 0; i < n; ++i) vol_[i] = coupling::sphere_volume(2 * p.radius[i]);
   coupling::grains_to_cells(g_, sort_, smoother_, vol_, eps_s_);
   coupling::fluid_fraction(eps_s_, prm_.eps_s_max, flow_.eps_f);
   fluid::fill_scalar_halo(flow_.eps_f, flow_.params().walls, false);
@@ -108,18 +109,10 @@ void CoupledStep::fluid_to_grains() {
 
 void CoupledStep::reaction_on_fluid() {
   // f = F / rho_f on the faces: minus the averaged grain forces without the buoyancy.
-  const dem::Particles& p = dem_.particles();
-  const std::size_t n = p.size();
-  const Vec3 g = dem_.gravity();
-  const bool b = prm_.forces.buoyancy;
-  const std::vector<real>* force[3] = {&p.fex, &p.fey, &p.fez};
-  const real gc[3] = {g.x, g.y, g.z};
+  const std::size_t n = dem_.particles().size();
   Field* target[3] = {&flow_.fx, &flow_.fy, &flow_.fz};
   for (int a = 0; a < 3; ++a) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const real buoy = b ? -vol_[i] * rho_f_ * gc[a] : 0.0;
-      q_[i] = -((*force[a])[i] - buoy) / rho_f_;
-    }
+    for (std::size_t i = 0; i < n; ++i) q_[i] = -exchanged(i, a) / rho_f_;
     coupling::grains_to_faces(g_, sort_, smoother_, q_, cell_, *target[a]);
   }
   if (!prm_.implicit_drag) return;
@@ -174,16 +167,21 @@ void CoupledStep::implicit_correction() {
   }
 }
 
-Vec3 CoupledStep::force_on_grains() const {
+real CoupledStep::exchanged(std::size_t i, int a) const {
+  // The grain's hydrodynamic force less the buoyancy -V_p rho_f g, whose reaction is the
+  // fluid's own weight (the formulation in the header).
   const dem::Particles& p = dem_.particles();
+  const real f = a == 0 ? p.fex[i] : (a == 1 ? p.fey[i] : p.fez[i]);
+  if (!prm_.forces.buoyancy) return f;
   const Vec3 g = dem_.gravity();
-  const bool b = prm_.forces.buoyancy;
+  return f + vol_[i] * rho_f_ * (a == 0 ? g.x : (a == 1 ? g.y : g.z));
+}
+
+Vec3 CoupledStep::force_on_grains() const {
   real s[3] = {0, 0, 0};
-  const std::vector<real>* force[3] = {&p.fex, &p.fey, &p.fez};
-  const real gc[3] = {g.x, g.y, g.z};
-  const std::size_t n = std::min(p.size(), vol_.size());  // no exchange before the first step
+  const std::size_t n = std::min(dem_.particles().size(), vol_.size());  // 0 before a step
   for (int a = 0; a < 3; ++a)
-    for (std::size_t i = 0; i < n; ++i) s[a] += (*force[a])[i] - (b ? -vol_[i] * rho_f_ * gc[a] : 0.0);
+    for (std::size_t i = 0; i < n; ++i) s[a] += exchanged(i, a);
   return {s[0], s[1], s[2]};
 }
 

@@ -61,6 +61,8 @@ class CoupledStep {
   void reaction_on_fluid();
   void advance_fluid();
   void implicit_correction();
+  /// Component a of grain i's force that the fluid feels in return (buoyancy aside).
+  real exchanged(std::size_t i, int a) const;
 
   const grid::Grid& g_;
   fluid::FlowSolver& flow_;
