@@ -154,6 +154,7 @@ int check_case(const std::string& file, const std::vector<std::string>& sets) {
   log::info("  {:<34} {} s", "run until t_end", s.schedule.t_end);
   log::info("  {:<34} {}", "memory estimate", s.memory);
   log_setup(*s.sim);
+  for (const auto& [what, value] : s.sim->cost_estimate()) log::info("  {:<34} {}", what, value);
   return 0;
 }
 

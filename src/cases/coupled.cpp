@@ -1,10 +1,12 @@
 #include "cases/coupled.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 
+#include "cases/fixed_bed.hpp"
 #include "cases/fluid_output.hpp"
 #include "cases/initial_condition.hpp"
 #include "core/error.hpp"
@@ -25,6 +27,7 @@ CoupledSimulation::CoupledSimulation(Config& cfg) : cfg_(&cfg) {
   spec_ = read_coupled_spec(cfg, dem, plan_.mobile_diameter);
   grid_ = std::make_unique<grid::Grid>(spec_.fluid.grid.make());
   bed_interval_ = cfg.section("output").real("bed_interval", 20 * spec_.fluid.flow.dt, positive());
+  t_end_ = cfg.section("run").require_real("t_end", positive());
   if (plan_.from.empty()) phases_.push_back(Phase::settle);
   if (spec_.coupling.frozen_duration > 0) phases_.push_back(Phase::frozen);
   phases_.push_back(Phase::release);
@@ -279,6 +282,52 @@ std::vector<std::pair<std::string, std::string>> CoupledSimulation::derived() co
                              c.bandwidth_h / dp, c.bandwidth_v / dp));
   d.emplace_back("frozen-bed stage", fmt::format("{:.4g} s", c.frozen_duration));
   return d;
+}
+
+std::vector<std::pair<std::string, std::string>> CoupledSimulation::cost_estimate() {
+  // DEM: 8 fcc layers of the case's grains over a 15 x 15 d_p patch, the lower 3 fixed, all in
+  // contact. A resting bed: its rate matches `bench coupled`'s settled bed (1.8e7 grain-steps/s
+  // on both), but grains in motion rebuild their lists more often, so the cost below is a lower
+  // bound (the demo's release took 1.9 times it).
+  const real d = plan_.mobile_diameter;
+  dem::System block;
+  dem::DemSetup setup = spec_.dem;
+  setup.domain.lo = {0, 0, 0};
+  setup.domain.hi = {15 * d, 20 * d, 15 * d};
+  setup.domain.periodic_x = setup.domain.periodic_z = true;
+  block.configure(setup);
+  FixedBedParams layers;
+  layers.layers = 8;
+  layers.diameter = d;
+  build_fixed_bed(block.particles(), layers, setup.domain.box(), setup.material.density, 0);
+  dem::Particles& p = block.particles();
+  const real fixed_top = 0.5 * d + 2.5 * std::sqrt(2.0 / 3.0) * d;  // above the third layer
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.y[i] > fixed_top) p.kind[i] = static_cast<std::uint8_t>(dem::Kind::mobile);
+  block.init();
+  block.run(50);  // pages touched, first list
+  const long steps = 500;
+  double t0 = omp_get_wtime();
+  block.run(steps);
+  const double dem_rate = static_cast<double>(p.size() * steps) / (omp_get_wtime() - t0);
+  // Fluid: three steps of the case's solver on its grid (explicit drag path: the implicit
+  // drag's projection costs 2-4 times more, bench/README.md).
+  fluid::FlowSolver flow(*grid_, spec_.fluid.flow);
+  set_initial_condition(flow, spec_.fluid.initial);
+  flow.step();
+  t0 = omp_get_wtime();
+  for (int n = 0; n < 3; ++n) flow.step();
+  const double fluid_step = (omp_get_wtime() - t0) / 3;
+  const double grains = static_cast<double>(plan_.fixed + plan_.mobile);
+  const double per_fluid_step =
+      grains * static_cast<double>(spec_.coupling.substeps) / dem_rate + fluid_step;
+  const double per_second = per_fluid_step / spec_.fluid.flow.dt;
+  return {{"timing: DEM (a resting fcc block)",
+           fmt::format("{:.3g} grain-steps/s on {} thread(s)", dem_rate, omp_get_max_threads())},
+          {"timing: fluid step", fmt::format("{:.3g} s", fluid_step)},
+          {"cost per simulated second",
+           fmt::format("{:.3g} h (release stage; a lower bound)", per_second / 3600)},
+          {"cost of the release to t_end", fmt::format("{:.3g} h", per_second * t_end_ / 3600)}};
 }
 
 std::uint64_t CoupledSimulation::memory_bytes() const {

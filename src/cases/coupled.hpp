@@ -30,6 +30,10 @@ class CoupledSimulation final : public Simulation {
   bool stage_done(int k) const override;
   std::vector<std::pair<std::string, std::string>> derived() const override;
   std::uint64_t memory_bytes() const override;
+  /// A short timing (half a second): the DEM step on a resting block of the case's grains (3
+  /// fixed and 5 mobile fcc layers, ~2,000 grains), the fluid step on the case's grid, scaled
+  /// to the case's grains and steps.
+  std::vector<std::pair<std::string, std::string>> cost_estimate() override;
   std::vector<std::string> warnings() const override;
   double time() const override { return time_; }
   long step_count() const override { return steps_; }
@@ -79,6 +83,7 @@ class CoupledSimulation final : public Simulation {
   double drive_sum_ = 0;  // sum of f_drive dt over the frozen stage's second half
   double drive_time_ = 0;
   double bed_interval_ = 0;  // [s]
+  double t_end_ = 0;         // [run] t_end: the release stage's length [s]
   std::unique_ptr<analysis::BedSurfaceRecorder> bed_surface_;
 };
 

@@ -33,6 +33,9 @@ class Simulation {
   /// of checkpoint and snapshot writing), from the config alone: `check`, `run` and `restart`
   /// refuse a case that cannot fit before anything is allocated (driver/memory_budget.hpp).
   virtual std::uint64_t memory_bytes() const = 0;
+  /// `sandflow check` only: the cost of the run from a short timing on this machine, as
+  /// (name, value) lines (none by default).
+  virtual std::vector<std::pair<std::string, std::string>> cost_estimate() { return {}; }
   /// Warnings about the set-up (printed by `check` and logged by `run`).
   virtual std::vector<std::string> warnings() const { return {}; }
   /// The stages, in order (the default: a single stage, "run").

@@ -3,6 +3,7 @@
 // coupled configs stop before any work with a message naming the key.
 #include <gtest/gtest.h>
 
+#include <regex>
 #include <string>
 
 #include "cli_support.hpp"
@@ -134,4 +135,22 @@ TEST(CoupledCli, InitialBedOutsideTheFluidOrAboveTheCapIsRefused) {
                                " --set coupling.flow_depth=0.001");
   EXPECT_EQ(high.code, 2) << high.output;
   EXPECT_NE(high.output.find("outside the fluid domain"), std::string::npos) << high.output;
+}
+
+// `check` times the case briefly and prints its cost: a DEM rate and a fluid step measured on
+// this machine, and the cost per simulated second they give (positive and finite; the rate
+// within the 1e5 .. 1e9 grain-steps/s any machine gives).
+TEST(CoupledCli, CheckPrintsTheCostFromAShortTiming) {
+  const auto dir = scratch("coupled_check");
+  const Result r = sandflow("check " + write_case(dir, coupled_case).string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex(R"(fcc block\)\s+([0-9.e+]+) grain-steps/s)")))
+      << r.output;
+  const double rate = std::stod(m[1]);
+  EXPECT_GT(rate, 1e5);
+  EXPECT_LT(rate, 1e9);
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex(R"(cost per simulated second\s+([0-9.e+-]+) h)")))
+      << r.output;
+  EXPECT_GT(std::stod(m[1]), 0);
 }
