@@ -288,7 +288,7 @@ std::vector<std::pair<std::string, std::string>> CoupledSimulation::cost_estimat
   // DEM: 8 fcc layers of the case's grains over a 15 x 15 d_p patch, the lower 3 fixed, all in
   // contact. A resting bed: its rate matches `bench coupled`'s settled bed (1.8e7 grain-steps/s
   // on both), but grains in motion rebuild their lists more often, so the cost below is a lower
-  // bound (the demo's release took 1.6 times (71 s against 44 s) it).
+  // bound (the demo's release took 71 s against its 44 s).
   const real d = plan_.mobile_diameter;
   dem::System block;
   dem::DemSetup setup = spec_.dem;
