@@ -50,6 +50,10 @@ class System {
   // --- set-up (before init) ---
   Particles& particles() { return p_; }
   const Particles& particles() const { return p_; }
+  /// Grains this rank owns: indices 0 .. owned() - 1 of particles(). In a decomposed run the
+  /// arrays go on with ghost copies of the neighbouring ranks' grains (positions and velocities
+  /// current, forces not), which per-grain work of the owner (coupling, output) must skip.
+  std::size_t owned() const { return p_.size() - ghosts_; }
   MaterialTable& materials() { return mat_; }
   const MaterialTable& materials() const { return mat_; }
   void set_domain(const Domain& d) { dom_ = d; }
@@ -118,6 +122,7 @@ class System {
   std::vector<Wall> walls_;
   DemParams prm_;
   int threads_ = 0;
+  std::size_t ghosts_ = 0;  // ghost grains at the end of p_
 
   real time_ = 0;
   long step_ = 0, last_sort_ = 0, rebuilds_ = 0;
