@@ -48,12 +48,12 @@ std::vector<std::uint32_t> cell_order(const Particles& p, const CellGrid& g) {
   return items;
 }
 
-void NeighbourList::build(const Particles& p, const real* x, const real* y, const real* z,
+void NeighbourList::build(std::size_t rows, std::size_t n, const std::uint8_t* kind,
+                          const real* r, const real* x, const real* y, const real* z,
                           const Domain& d, real skin, std::size_t lanes, int threads) {
-  const std::size_t n = p.size();
   lanes_ = lanes;
   real rmax = 0;
-  for (std::size_t i = 0; i < n; ++i) rmax = std::max(rmax, p.radius[i]);
+  for (std::size_t i = 0; i < n; ++i) rmax = std::max(rmax, r[i]);
   grid_.setup(d, 2 * rmax + skin);
   cell_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i) cell_of_[i] = grid_.cell(x[i], y[i], z[i]);
@@ -62,13 +62,13 @@ void NeighbourList::build(const Particles& p, const real* x, const real* y, cons
   const Vec3 L = d.length();
   const real Lx = d.periodic_x ? L.x : 0, iLx = d.periodic_x ? 1 / L.x : 0;
   const real Lz = d.periodic_z ? L.z : 0, iLz = d.periodic_z ? 1 / L.z : 0;
-  const real* r = p.radius.data();
   const CellGrid& g = grid_;
+  const auto fixed = static_cast<std::uint8_t>(Kind::fixed);
 
   // Visits the candidates of row i in a fixed order (stencil, then cell order), with their
   // squared centre distance.
   auto scan = [&](std::size_t i, auto&& take) {
-    if (p.is_fixed(i)) return;
+    if (kind[i] == fixed) return;
     const int cx = g.axis_index(0, x[i]), cy = g.axis_index(1, y[i]), cz = g.axis_index(2, z[i]);
     int nx[3], ny[3], nz[3];
     const int kx = axis_neighbours(cx, g.n[0], d.periodic_x, nx);
@@ -91,11 +91,11 @@ void NeighbourList::build(const Particles& p, const real* x, const real* y, cons
         }
   };
 
-  const std::size_t ng = (n + lanes - 1) / lanes;
-  rows_ = n;
+  const std::size_t ng = (rows + lanes - 1) / lanes;
+  rows_ = rows;
   length.assign(ng * lanes, 0);
 #pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < rows; ++i) {
     std::uint32_t k = 0;
     scan(i, [&k](std::uint32_t, real) { ++k; });
     length[i] = k;
@@ -103,7 +103,7 @@ void NeighbourList::build(const Particles& p, const real* x, const real* y, cons
   group_length.assign(ng, 0);
   group_start.assign(ng + 1, 0);
   entries_ = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < rows; ++i) {
     group_length[i / lanes] = std::max(group_length[i / lanes], length[i]);
     entries_ += length[i];
   }
@@ -116,7 +116,7 @@ void NeighbourList::build(const Particles& p, const real* x, const real* y, cons
   {
     std::vector<std::pair<real, std::uint32_t>> row;  // (gap between the surfaces, j)
 #pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < rows; ++i) {
       row.clear();
       scan(i, [&](std::uint32_t j, real d2) { row.emplace_back(std::sqrt(d2) - r[i] - r[j], j); });
       std::sort(row.begin(), row.end());

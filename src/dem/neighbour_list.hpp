@@ -35,9 +35,12 @@ struct CellGrid {
 /// listed twice and a mobile-fixed pair once. Padding slots (m >= length(i)) hold i itself.
 class NeighbourList {
  public:
-  /// Builds the list from positions x, y, z (the reference positions of this build).
-  void build(const Particles& p, const real* x, const real* y, const real* z, const Domain& d,
-             real skin, std::size_t lanes, int threads);
+  /// Builds the rows of grains 0 .. rows - 1 (kind: theirs) over the grains 0 .. n - 1 (radius
+  /// r, positions x, y, z: the reference positions of this build); grains past `rows` (ghosts of
+  /// other ranks' grains, dem/decomposition.hpp) appear only as neighbours.
+  void build(std::size_t rows, std::size_t n, const std::uint8_t* kind, const real* r,
+             const real* x, const real* y, const real* z, const Domain& d, real skin,
+             std::size_t lanes, int threads);
   std::size_t rows() const { return rows_; }
   std::size_t lanes() const { return lanes_; }
   std::size_t groups() const { return group_length.size(); }

@@ -1,5 +1,7 @@
 #include "dem/particles.hpp"
 
+#include <type_traits>
+
 namespace sandflow::dem {
 
 void Particles::resize(std::size_t n) {
@@ -22,9 +24,29 @@ void Particles::add(std::int64_t gid, Kind k, std::uint16_t mat, real r, real de
 
 void Particles::permute(const std::vector<std::uint32_t>& order) {
   for_each_array(*this, [&order](const char*, auto& a) {
-    auto b = a;
+    std::remove_reference_t<decltype(a)> b(order.size());
     for (std::size_t i = 0; i < order.size(); ++i) b[i] = a[order[i]];
     a.swap(b);
+  });
+}
+
+std::size_t Particles::record_size() {
+  static const std::size_t n = [] {
+    std::size_t k = 0;
+    Particles p;
+    for_each_array(p, [&k](const char*, auto&) { ++k; });
+    return k;
+  }();
+  return n;
+}
+
+void Particles::pack(std::size_t i, std::vector<double>& out) const {
+  for_each_array(*this, [&](const char*, const auto& a) { out.push_back(static_cast<double>(a[i])); });
+}
+
+void Particles::unpack(const double* rec) {
+  for_each_array(*this, [&rec](const char*, auto& a) {
+    a.push_back(static_cast<typename std::remove_reference_t<decltype(a)>::value_type>(*rec++));
   });
 }
 

@@ -84,8 +84,16 @@ struct Particles {
   void add(std::int64_t gid, Kind k, std::uint16_t mat, real r, real density, Vec3 pos,
            Vec3 vel = {});
   void resize(std::size_t n);
-  /// Reorders every array so that new index i holds old index order[i].
+  /// Reorders every array so that new index i holds old index order[i] (a shorter order keeps
+  /// only the grains it names).
   void permute(const std::vector<std::uint32_t>& order);
+
+  /// A grain as one record of doubles, every array of the table in its order (ids and the
+  /// small integers are exact in a double): what migrates between ranks.
+  static std::size_t record_size();
+  void pack(std::size_t i, std::vector<double>& out) const;
+  /// Appends the grain of the record at rec (record_size() values).
+  void unpack(const double* rec);
   void clear() { resize(0); }
 };
 

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <unordered_set>
+
 #include <fmt/format.h>
 
 #include "core/error.hpp"
@@ -33,11 +36,24 @@ void System::setup_derived() {
                                    mat_.size()));
     rmax = std::max(rmax, p_.radius[i]);
   }
+  rmax = comm().max(rmax);  // the same skin and cut-off on every rank
   skin_ = prm_.skin * 2 * rmax;
   // Minimum image needs each periodic length to be at least twice the list cut-off.
-  const real cut = 2 * rmax + skin_;
+  const real cut = cutoff_ = 2 * rmax + skin_;
   if ((dom_.periodic_x && L.x < 2 * cut) || (dom_.periodic_z && L.z < 2 * cut))
     throw InputError(fmt::format("[domain] a periodic length is below 2 (d_max + skin) = {} m", 2 * cut));
+  if (decomposed()) {
+    // Ghosts come from the next slab only: each slab must span the list's cut-off.
+    const std::vector<real>& c = dec_->cuts();
+    if (!dom_.periodic_z || c.front() != dom_.lo.z || c.back() != dom_.hi.z)
+      throw InputError("[domain] the grains are decomposed in z slabs of a periodic z: set "
+                       "periodic_z = true (or run on one rank)");
+    if (dec_->thinnest() < cut)
+      throw InputError(fmt::format(
+          "{} ranks cut the grains' domain into z slabs of {:.4g} m, thinner than the neighbour "
+          "cut-off d_max + skin = {:.4g} m: run on at most {} ranks",
+          comm().size(), dec_->thinnest(), cut, static_cast<int>(L.z / cut)));
+  }
   walls_ = walls_of(dom_);
   pair_kn_.clear(); pair_kt_.clear(); pair_mu_.clear(); pair_td_.clear();
   for (const PairCoefficients& c : mat_.pairs()) {
@@ -46,15 +62,21 @@ void System::setup_derived() {
     pair_mu_.push_back(c.friction);
     pair_td_.push_back(c.tangential_damping);
   }
+  for (std::size_t i = 0; i < n; ++i)
+    if (p_.is_fixed(i)) {
+      p_.vx[i] = p_.vy[i] = p_.vz[i] = 0;
+      p_.wx[i] = p_.wy[i] = p_.wz[i] = 0;
+    }
+  inverse_masses();
+}
+
+void System::inverse_masses() {
+  const std::size_t n = p_.size();
   inv_m_.resize(n);
   inv_i_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     inv_m_[i] = 1 / p_.mass[i];
     inv_i_[i] = 1 / p_.inertia[i];
-    if (p_.is_fixed(i)) {
-      p_.vx[i] = p_.vy[i] = p_.vz[i] = 0;
-      p_.wx[i] = p_.wy[i] = p_.wz[i] = 0;
-    }
   }
 }
 
@@ -74,7 +96,9 @@ real System::min_contact_time() const {
                        : unclamped_contact_time(c.gamma_unclamped, c.k_n, 0.5 * mmin[k]);
     tc = tc == 0 ? t : std::min(tc, t);
   }
-  return tc;
+  // The lightest grains of all ranks (0: no mobile grains anywhere).
+  const real all = comm().min(tc > 0 ? tc : std::numeric_limits<real>::infinity());
+  return std::isinf(all) ? 0 : all;
 }
 
 void System::check_time_step() const {
@@ -90,7 +114,7 @@ void System::init() {
   if (!(prm_.dt > 0)) throw InputError("[dem] dt must be > 0");
   setup_derived();
   check_time_step();
-  rebuild(prm_.sort_interval > 0);
+  rebuild(prm_.sort_interval > 0, true);
   compute_forces(false, false);
 }
 
@@ -123,24 +147,25 @@ void System::collect_history() {
     }
 }
 
-void System::rebuild(bool allow_sort) {
-  const std::size_t n = p_.size();
+void System::rebuild(bool allow_sort, bool dedupe) {
   const std::size_t nw = walls_.size();
   collect_history();
+  ghosts_.clear();
   // Wall springs: reset when the walls changed (set_domain between inits), else they follow
   // the grains by id when grains were changed from outside.
   auto same = [](const Wall& a, const Wall& b) {
     return a.axis == b.axis && a.position == b.position && a.normal == b.normal;
   };
   if (!std::equal(walls_.begin(), walls_.end(), hist_walls_.begin(), hist_walls_.end(), same)) {
-    wall_hist_.assign(3 * nw * n, 0);
+    wall_hist_.assign(3 * nw * p_.size(), 0);
     hist_walls_ = walls_;
-  } else if (hist_ids_ != p_.id) {
+  } else if (hist_owned_ != p_.size() ||
+             !std::equal(p_.id.begin(), p_.id.end(), hist_ids_.begin())) {
     std::unordered_map<std::int64_t, std::size_t> old;
-    for (std::size_t i = 0; i < hist_ids_.size(); ++i) old[hist_ids_[i]] = i;
-    std::vector<real> w(3 * nw * n, 0);
-    if (wall_hist_.size() == 3 * nw * hist_ids_.size())
-      for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < hist_owned_; ++i) old[hist_ids_[i]] = i;
+    std::vector<real> w(3 * nw * p_.size(), 0);
+    if (wall_hist_.size() == 3 * nw * hist_owned_)
+      for (std::size_t i = 0; i < p_.size(); ++i) {
         auto it = old.find(p_.id[i]);
         if (it == old.end()) continue;
         std::copy_n(&wall_hist_[3 * nw * it->second], 3 * nw, &w[3 * nw * i]);
@@ -148,6 +173,8 @@ void System::rebuild(bool allow_sort) {
     wall_hist_.swap(w);
   }
   wrap_positions();
+  if (decomposed()) migrate(dedupe);
+  const std::size_t n = p_.size();
   if (allow_sort) {
     CellGrid g;
     real rmax = 0;
@@ -159,34 +186,196 @@ void System::rebuild(bool allow_sort) {
     for (std::size_t i = 0; i < n; ++i)
       std::copy_n(&wall_hist_[3 * nw * order[i]], 3 * nw, &w[3 * nw * i]);
     wall_hist_.swap(w);
-    std::vector<real> a(n), b(n);
-    for (std::size_t i = 0; i < n; ++i) { a[i] = inv_m_[order[i]]; b[i] = inv_i_[order[i]]; }
-    inv_m_.swap(a);
-    inv_i_.swap(b);
     last_sort_ = step_;
   }
+  inverse_masses();
   rx_ = p_.x;
   ry_ = p_.y;
   rz_ = p_.z;
+  if (decomposed()) exchange_ghosts();
   build_from_reference();
-  // Carry the springs over by id pair.
-  if (!saved_.empty())
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t m = 0; m < nl_.length[i]; ++m) {
-        const std::size_t s = nl_.slot(i, m);
-        const std::int64_t a = p_.id[i], b = p_.id[nl_.nbr[s]];
-        const real sign = a < b ? 1 : -1;
-        auto it = saved_.find(a < b ? PairKey{a, b} : PairKey{b, a});
-        if (it == saved_.end()) continue;
-        set_spring(s, {sign * it->second.x, sign * it->second.y, sign * it->second.z});
-      }
+  restore_springs();
   ++rebuilds_;
 }
 
+void System::restore_springs() {
+  // Carry the springs over by id pair.
+  if (saved_.empty()) return;
+  for (std::size_t i = 0; i < nl_.rows(); ++i)
+    for (std::size_t m = 0; m < nl_.length[i]; ++m) {
+      const std::size_t s = nl_.slot(i, m);
+      const std::int64_t a = hist_ids_[i], b = hist_ids_[nl_.nbr[s]];
+      const real sign = a < b ? 1 : -1;
+      auto it = saved_.find(a < b ? PairKey{a, b} : PairKey{b, a});
+      if (it == saved_.end()) continue;
+      set_spring(s, {sign * it->second.x, sign * it->second.y, sign * it->second.z});
+    }
+}
+
+void System::migrate(bool dedupe) {
+  // Each grain whose (wrapped) centre left the slab goes to its owner with its wall springs and
+  // every saved spring of its pairs: its row's, which is all of them when the other grain is
+  // fixed (fixed grains have no rows). Blocks per destination: [grains, records..., springs,
+  // (a, b, xi_t)...]. With `dedupe` (init: set-up code may have put the same grain on several
+  // ranks) one copy of a grain is kept.
+  const Comm& c = comm();
+  const int me = c.rank(), P = c.size();
+  const std::size_t n = p_.size(), nw = walls_.size(), rec = Particles::record_size();
+  std::vector<int> dest(n);
+  std::unordered_map<std::int64_t, int> leaving;
+  std::vector<std::uint32_t> keep;
+  std::vector<std::vector<double>> send(P);
+  std::vector<std::size_t> springs_at(P, 0);  // where each block's spring count goes
+  for (int r = 0; r < P; ++r)
+    if (r != me) send[r].push_back(0);
+  for (std::size_t i = 0; i < n; ++i) {
+    dest[i] = dec_->owner(p_.z[i]);
+    if (dest[i] == me) {
+      keep.push_back(static_cast<std::uint32_t>(i));
+      continue;
+    }
+    leaving[p_.id[i]] = dest[i];
+    std::vector<double>& b = send[dest[i]];
+    p_.pack(i, b);
+    b.insert(b.end(), wall_hist_.begin() + 3 * nw * i, wall_hist_.begin() + 3 * nw * (i + 1));
+    ++b[0];
+  }
+  for (int r = 0; r < P; ++r)
+    if (r != me) {
+      springs_at[r] = send[r].size();
+      send[r].push_back(0);
+    }
+  auto put = [&](int r, const PairKey& key, const Vec3& h) {
+    std::vector<double>& b = send[r];
+    b.insert(b.end(), {static_cast<double>(key.a), static_cast<double>(key.b), h.x, h.y, h.z});
+    ++b[springs_at[r]];
+  };
+  if (!leaving.empty())
+    for (const auto& [key, h] : saved_) {
+      const auto ia = leaving.find(key.a), ib = leaving.find(key.b);
+      const int ra = ia == leaving.end() ? me : ia->second;
+      const int rb = ib == leaving.end() ? me : ib->second;
+      if (ra != me) put(ra, key, h);
+      if (rb != me && rb != ra) put(rb, key, h);
+    }
+  const std::vector<double> got = dec_->exchange_all(send);
+
+  p_.permute(keep);
+  std::vector<real> w;
+  w.reserve(3 * nw * keep.size());
+  for (auto i : keep) w.insert(w.end(), wall_hist_.begin() + 3 * nw * i, wall_hist_.begin() + 3 * nw * (i + 1));
+  std::unordered_set<std::int64_t> have;
+  if (dedupe && !got.empty()) have.insert(p_.id.begin(), p_.id.end());
+  std::size_t q = 0;
+  while (q < got.size()) {
+    const auto ng = static_cast<std::size_t>(got[q++]);
+    for (std::size_t k = 0; k < ng; ++k, q += rec + 3 * nw) {
+      const auto id = static_cast<std::int64_t>(got[q]);
+      if (dedupe && !have.insert(id).second) continue;
+      p_.unpack(&got[q]);
+      w.insert(w.end(), got.begin() + q + rec, got.begin() + q + rec + 3 * nw);
+    }
+    const auto ns = static_cast<std::size_t>(got[q++]);
+    for (std::size_t k = 0; k < ns; ++k, q += 5)
+      saved_[{static_cast<std::int64_t>(got[q]), static_cast<std::int64_t>(got[q + 1])}] =
+          {got[q + 2], got[q + 3], got[q + 4]};
+  }
+  wall_hist_.swap(w);
+}
+
+void System::exchange_ghosts() {
+  // The grains within the list's cut-off of a slab end (by reference position) go to the
+  // neighbour beyond it, as a ghost record: id, kind, material, radius, mass, the current x, v,
+  // w and the reference position. With two ranks both ends face the same neighbour, which gets
+  // each grain once: minimum image finds the pair across either end.
+  const std::vector<int>& nb = dec_->neighbours();
+  const int P = comm().size(), me = comm().rank();
+  const int lower = (me + P - 1) % P, upper = (me + 1) % P;
+  const real lo = dec_->lo(), hi = dec_->hi();
+  ghost_send_.assign(nb.size(), {});
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const bool down = rz_[i] < lo + cutoff_, up = rz_[i] >= hi - cutoff_;
+    for (std::size_t k = 0; k < nb.size(); ++k)
+      if ((down && nb[k] == lower) || (up && nb[k] == upper))
+        ghost_send_[k].push_back(static_cast<std::uint32_t>(i));
+  }
+  constexpr std::size_t G = 17;
+  std::vector<std::vector<double>> send(nb.size()), recv;
+  for (std::size_t k = 0; k < nb.size(); ++k)
+    for (const std::uint32_t i : ghost_send_[k])
+      send[k].insert(send[k].end(),
+                     {static_cast<double>(p_.id[i]), static_cast<double>(p_.kind[i]),
+                      static_cast<double>(p_.material[i]), p_.radius[i], p_.mass[i], p_.x[i],
+                      p_.y[i], p_.z[i], p_.vx[i], p_.vy[i], p_.vz[i], p_.wx[i], p_.wy[i], p_.wz[i],
+                      rx_[i], ry_[i], rz_[i]});
+  dec_->exchange_neighbours_sized(send, recv);
+  std::size_t ng = 0;
+  ghost_recv_.resize(nb.size());
+  for (std::size_t k = 0; k < nb.size(); ++k) ng += ghost_recv_[k] = recv[k].size() / G;
+  Particles& g = ghosts_;
+  g.resize(ng);
+  std::size_t q = 0;
+  for (std::size_t k = 0; k < nb.size(); ++k)
+    for (std::size_t m = 0; m < recv[k].size(); m += G, ++q) {
+      const double* v = &recv[k][m];
+      g.id[q] = static_cast<std::int64_t>(v[0]);
+      g.kind[q] = static_cast<std::uint8_t>(v[1]);
+      g.material[q] = static_cast<std::uint16_t>(v[2]);
+      g.radius[q] = v[3];
+      g.mass[q] = v[4];
+      g.x[q] = v[5]; g.y[q] = v[6]; g.z[q] = v[7];
+      g.vx[q] = v[8]; g.vy[q] = v[9]; g.vz[q] = v[10];
+      g.wx[q] = v[11]; g.wy[q] = v[12]; g.wz[q] = v[13];
+      rx_.push_back(v[14]);
+      ry_.push_back(v[15]);
+      rz_.push_back(v[16]);
+    }
+}
+
+void System::refresh_ghosts() {
+  // Every step: the ghosts' positions and velocities, in the order of the last exchange.
+  const std::size_t k = ghost_send_.size();
+  gsend_.resize(k);
+  grecv_.resize(k);
+  for (std::size_t q = 0; q < k; ++q) {
+    std::vector<double>& b = gsend_[q];
+    b.clear();
+    for (const std::uint32_t i : ghost_send_[q])
+      b.insert(b.end(), {p_.x[i], p_.y[i], p_.z[i], p_.vx[i], p_.vy[i], p_.vz[i], p_.wx[i],
+                         p_.wy[i], p_.wz[i]});
+    grecv_[q].resize(9 * ghost_recv_[q]);
+  }
+  dec_->exchange_neighbours(gsend_, grecv_);
+  Particles& g = ghosts_;
+  std::size_t i = 0;
+  for (std::size_t q = 0; q < k; ++q)
+    for (std::size_t m = 0; m < grecv_[q].size(); m += 9, ++i) {
+      const double* v = &grecv_[q][m];
+      g.x[i] = v[0]; g.y[i] = v[1]; g.z[i] = v[2];
+      g.vx[i] = v[3]; g.vy[i] = v[4]; g.vz[i] = v[5];
+      g.wx[i] = v[6]; g.wy[i] = v[7]; g.wz[i] = v[8];
+    }
+}
+
+real System::mass_of(std::size_t j) const {
+  return j < p_.size() ? p_.mass[j] : ghosts_.mass[j - p_.size()];
+}
+bool System::fixed_of(std::size_t j) const {
+  return j < p_.size() ? p_.is_fixed(j) : ghosts_.is_fixed(j - p_.size());
+}
+std::size_t System::material_of(std::size_t j) const {
+  return j < p_.size() ? p_.material[j] : ghosts_.material[j - p_.size()];
+}
+
 void System::build_from_reference() {
-  const std::size_t n = p_.size();
-  nl_.build(p_, rx_.data(), ry_.data(), rz_.data(), dom_, skin_, pair_pass_lanes(), threads());
+  const std::size_t n = p_.size(), n_all = n + ghosts_.size();
+  rad_ = p_.radius;
+  rad_.insert(rad_.end(), ghosts_.radius.begin(), ghosts_.radius.end());
+  nl_.build(n, n_all, p_.kind.data(), rad_.data(), rx_.data(), ry_.data(), rz_.data(), dom_, skin_,
+            pair_pass_lanes(), threads());
   hist_ids_ = p_.id;
+  hist_ids_.insert(hist_ids_.end(), ghosts_.id.begin(), ghosts_.id.end());
+  hist_owned_ = n;
   wall_hist_.resize(3 * walls_.size() * n, 0);
   // Grains that may touch a wall before the next rebuild (none moves more than skin/2); the
   // others' wall springs are zero, as they are not in contact now.
@@ -216,12 +405,12 @@ void System::build_from_reference() {
       const std::uint32_t j = nl_.nbr[s];
       // Effective mass of the contact; a fixed grain is infinitely heavy: m_eff = m of the
       // mobile one, so that e holds for contacts with the fixed bed too. The same for (j, i).
-      const real mi = p_.mass[i], mj = p_.mass[j];
-      const real me = p_.is_fixed(j) ? mi : mi * mj / (mi + mj);
-      const std::size_t t = p_.material[i] * mat_.size() + p_.material[j];
+      const real mi = p_.mass[i], mj = mass_of(j);
+      const real me = fixed_of(j) ? mi : mi * mj / (mi + mj);
+      const std::size_t t = p_.material[i] * mat_.size() + material_of(j);
       const PairCoefficients& c = mat_.pairs()[t];
       eta_[s] = damping_coefficient(model_damping_ratio(prm_.contact_model, c), c.k_n, me);
-      weight_[s] = p_.is_fixed(j) ? 1 : 0.5;  // listed once (in the mobile row) or twice
+      weight_[s] = fixed_of(j) ? 1 : 0.5;  // listed once (in the mobile row) or twice
       listed_pairs_ += weight_[s];
       if (multi) ptype_[s] = static_cast<std::uint32_t>(t);
     }
@@ -241,12 +430,13 @@ void System::set_spring(std::size_t s, Vec3 h) {
 
 template <ContactModel M, bool Update>
 void System::forces(bool kick) {
-  const std::size_t n = p_.size();
+  const std::size_t n = p_.size(), n_all = n + ghosts_.size();
   const std::size_t lanes = nl_.lanes(), stride = nl_.groups() * lanes;
   // Pack what the pair loop reads of a grain into one record (position and radius; velocity
   // and angular velocity), so that a neighbour costs one or two cache lines, not ten arrays.
-  pos_.resize(n);
-  vel_.resize(n);
+  // The ghosts' records follow the owned grains'.
+  pos_.resize(n_all);
+  vel_.resize(n_all);
   acc_.resize(6 * stride);
   {
     Packed4* __restrict P = pos_.data();
@@ -257,6 +447,12 @@ void System::forces(bool kick) {
       P[i] = {{q.x[i], q.y[i], q.z[i], q.radius[i]}};
       V[i] = {{q.vx[i], q.vy[i], q.vz[i], q.radius[i] * q.wx[i], q.radius[i] * q.wy[i],
                q.radius[i] * q.wz[i], 0, 0}};
+    }
+    const Particles& g = ghosts_;
+    for (std::size_t k = 0; k < g.size(); ++k) {
+      P[n + k] = {{g.x[k], g.y[k], g.z[k], g.radius[k]}};
+      V[n + k] = {{g.vx[k], g.vy[k], g.vz[k], g.radius[k] * g.wx[k], g.radius[k] * g.wy[k],
+                   g.radius[k] * g.wz[k], 0, 0}};
     }
   }
   const Packed4* __restrict P = pos_.data();
@@ -359,7 +555,7 @@ void System::forces(bool kick) {
     vx[i] += a * Fx; vy[i] += a * Fy; vz[i] += a * Fz;
     wx[i] += b * Tx; wy[i] += b * Ty; wz[i] += b * Tz;
   }
-  contacts_ = static_cast<std::size_t>(nc);
+  contacts_ = nc;
   max_overlap_ = maxov;
 }
 
@@ -402,7 +598,12 @@ bool System::kick_drift() {
 }
 
 void System::step() {
-  if (kick_drift()) rebuild(prm_.sort_interval > 0 && step_ + 1 - last_sort_ >= prm_.sort_interval);
+  bool stale = kick_drift();
+  if (decomposed()) stale = comm().any(stale);  // every rank rebuilds at the same step
+  if (stale)
+    rebuild(prm_.sort_interval > 0 && step_ + 1 - last_sort_ >= prm_.sort_interval);
+  else if (decomposed())
+    refresh_ghosts();
   compute_forces(true, true);
   ++step_;
   time_ += prm_.dt;
@@ -423,17 +624,21 @@ Diagnostics System::diagnostics() const {
   const Vec3 L = dom_.length();
   const real Lx = dom_.periodic_x ? L.x : 0, iLx = dom_.periodic_x ? 1 / L.x : 0;
   const real Lz = dom_.periodic_z ? L.z : 0, iLz = dom_.periodic_z ? 1 / L.z : 0;
-  const std::size_t nm = mat_.size();
+  const std::size_t nm = mat_.size(), n = p_.size();
+  const Particles& g = ghosts_;
   for (std::size_t i = 0; i < nl_.rows(); ++i)
     for (std::size_t m = 0; m < nl_.length[i]; ++m) {
       const std::size_t s = nl_.slot(i, m);
       const std::uint32_t j = nl_.nbr[s];
-      real dx = p_.x[i] - p_.x[j], dy = p_.y[i] - p_.y[j], dz = p_.z[i] - p_.z[j];
+      const bool own = j < n;
+      const real xj = own ? p_.x[j] : g.x[j - n], yj = own ? p_.y[j] : g.y[j - n];
+      const real zj = own ? p_.z[j] : g.z[j - n], rj = own ? p_.radius[j] : g.radius[j - n];
+      real dx = p_.x[i] - xj, dy = p_.y[i] - yj, dz = p_.z[i] - zj;
       dx -= Lx * std::nearbyint(dx * iLx);
       dz -= Lz * std::nearbyint(dz * iLz);
-      const real delta = p_.radius[i] + p_.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+      const real delta = p_.radius[i] + rj - std::sqrt(dx * dx + dy * dy + dz * dz);
       if (delta <= 0) continue;
-      const PairCoefficients& c = mat_.pair(p_.material[i], p_.material[j]);
+      const PairCoefficients& c = mat_.pair(p_.material[i], material_of(j));
       const Vec3 h = spring(s);
       d.elastic += weight_[s] * (0.5 * c.k_n * delta * delta +
                                  0.5 * c.k_t * (h.x * h.x + h.y * h.y + h.z * h.z));
@@ -449,16 +654,45 @@ Diagnostics System::diagnostics() const {
       const real* h = &wall_hist_[3 * (nw * i + w)];
       d.elastic += 0.5 * c.k_n * delta * delta + 0.5 * c.k_t * (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
     }
-  d.contacts = contacts_;
+  d.contacts = contacts();
   d.max_overlap = max_overlap_;
+  if (!decomposed()) return d;
+  // The sums over the ranks (each pair across a boundary counted half on each side).
+  std::vector<double> sums{d.kinetic_translational, d.kinetic_rotational, d.potential_gravity,
+                           d.elastic, contacts_,
+                           static_cast<double>(d.mobile)};
+  comm().sum(sums);
+  d.kinetic_translational = sums[0];
+  d.kinetic_rotational = sums[1];
+  d.potential_gravity = sums[2];
+  d.elastic = sums[3];
+  d.contacts = static_cast<std::size_t>(std::llround(sums[4]));
+  d.mobile = static_cast<std::size_t>(sums[5]);
+  d.max_overlap = comm().max(d.max_overlap);
+  d.max_speed = comm().max(d.max_speed);
   return d;
+}
+
+Particles System::gathered() const {
+  if (!decomposed()) return p_;
+  std::vector<double> mine;
+  mine.reserve(Particles::record_size() * p_.size());
+  for (std::size_t i = 0; i < p_.size(); ++i) p_.pack(i, mine);
+  const std::vector<double> all = comm().gather(mine);
+  Particles out;
+  for (std::size_t q = 0; q < all.size(); q += Particles::record_size()) out.unpack(&all[q]);
+  return out;
+}
+
+std::size_t System::global_count() const {
+  return static_cast<std::size_t>(comm().sum(static_cast<std::int64_t>(p_.size())));
 }
 
 Vec3 System::tangential_history(std::int64_t a, std::int64_t b) const {
   for (std::size_t i = 0; i < nl_.rows(); ++i)
     for (std::size_t m = 0; m < nl_.length[i]; ++m) {
       const std::size_t s = nl_.slot(i, m);
-      const std::int64_t ia = p_.id[i], ib = p_.id[nl_.nbr[s]];
+      const std::int64_t ia = hist_ids_[i], ib = hist_ids_[nl_.nbr[s]];
       const Vec3 h = spring(s);
       if (ia == a && ib == b) return h;
       if (ia == b && ib == a) return {-h.x, -h.y, -h.z};

@@ -7,11 +7,13 @@
 // grains to particles(), then init(). After changing grains from outside (adding, removing,
 // moving them), call init() again: contact history is carried over by grain id.
 #include <cstdint>
+#include <memory>
 #include <unordered_map>
 #include <vector>
 
 #include "config/config.hpp"
 #include "core/types.hpp"
+#include "dem/decomposition.hpp"
 #include "dem/domain.hpp"
 #include "dem/material.hpp"
 #include "dem/neighbour_list.hpp"
@@ -50,10 +52,24 @@ class System {
   // --- set-up (before init) ---
   Particles& particles() { return p_; }
   const Particles& particles() const { return p_; }
-  /// Grains this rank owns: indices 0 .. owned() - 1 of particles(). In a decomposed run the
-  /// arrays go on with ghost copies of the neighbouring ranks' grains (positions and velocities
-  /// current, forces not), which per-grain work of the owner (coupling, output) must skip.
-  std::size_t owned() const { return p_.size() - ghosts_; }
+  /// Grains this rank owns: all of particles() (the ghost copies of other ranks' grains are
+  /// kept apart, in the engine).
+  std::size_t owned() const { return p_.size(); }
+
+  /// Decomposes the grains over the ranks of d's communicator by z slabs (dem/decomposition.hpp;
+  /// kept until replaced). Before init(), every rank may hold any grains, the same ones on several
+  /// ranks included (set-up code that runs alike on every rank): init() sends each grain to its
+  /// owner and keeps one copy. particles() is then this rank's grains; diagnostics(),
+  /// min_contact_time(), save() and gathered() are collective (every rank calls them).
+  void set_decomposition(std::shared_ptr<const Decomposition> d) { dec_ = std::move(d); }
+  bool decomposed() const { return dec_ && dec_->distributed(); }
+  /// The communicator of the decomposition (this process alone when there is none).
+  const Comm& comm() const { return dec_ ? dec_->comm() : Comm::self(); }
+  /// Every rank's grains, on the root in rank order (each rank's in its own order); empty
+  /// elsewhere. One rank: a copy of particles().
+  Particles gathered() const;
+  /// Grains on all ranks together.
+  std::size_t global_count() const;
   MaterialTable& materials() { return mat_; }
   const MaterialTable& materials() const { return mat_; }
   void set_domain(const Domain& d) { dom_ = d; }
@@ -80,7 +96,8 @@ class System {
   void set_time(real t) { time_ = t; }
   long step_count() const { return step_; }
   real dt() const { return prm_.dt; }
-  std::size_t contacts() const { return contacts_; }
+  /// Contacts at the last force pass on this rank (a pair across a slab boundary counts half).
+  std::size_t contacts() const { return static_cast<std::size_t>(contacts_ + 0.5); }
   long rebuilds() const { return rebuilds_; }
   const NeighbourList& neighbours() const { return nl_; }
   /// Distinct pairs in the list (a pair listed from both sides counts once).
@@ -101,10 +118,22 @@ class System {
  private:
   void setup_derived();
   void check_time_step() const;
-  void rebuild(bool allow_sort);
+  void rebuild(bool allow_sort, bool dedupe = false);
   void build_from_reference();
   void wrap_positions();
   void collect_history();
+  /// After build_from_reference: the springs of saved_ into the slots of their pairs.
+  void restore_springs();
+  void inverse_masses();
+  /// Decomposed runs: grains to their owners (with wall springs and saved_ springs), ghost
+  /// copies from the neighbours (chosen by reference position) and their refresh every step.
+  void migrate(bool dedupe);
+  void exchange_ghosts();
+  void refresh_ghosts();
+  /// Mass, kind and material of grain j of the list (owned, or a ghost past them).
+  real mass_of(std::size_t j) const;
+  bool fixed_of(std::size_t j) const;
+  std::size_t material_of(std::size_t j) const;
   template <ContactModel M, bool Update>
   void forces(bool kick);
   Vec3 spring(std::size_t slot) const;
@@ -122,11 +151,16 @@ class System {
   std::vector<Wall> walls_;
   DemParams prm_;
   int threads_ = 0;
-  std::size_t ghosts_ = 0;  // ghost grains at the end of p_
+  std::shared_ptr<const Decomposition> dec_;
+  Particles ghosts_;  // copies of neighbouring ranks' grains: what the pair pass reads of them
+  std::vector<std::vector<std::uint32_t>> ghost_send_;  // per neighbour rank: grains sent
+  std::vector<std::size_t> ghost_recv_;                 // per neighbour rank: ghosts received
+  std::vector<std::vector<double>> gsend_, grecv_;      // refresh buffers
 
   real time_ = 0;
   long step_ = 0, last_sort_ = 0, rebuilds_ = 0;
-  real skin_ = 0;  // absolute [m]
+  real skin_ = 0;    // absolute [m]
+  real cutoff_ = 0;  // of the list: d_max + skin [m]
 
   NeighbourList nl_;
   std::vector<real> hist_;    // tangential springs xi_t: x of every slot, then y, then z
@@ -138,15 +172,17 @@ class System {
   std::vector<real> wall_hist_;       // 3 per (grain, wall)
   std::vector<std::uint32_t> wall_near_;  // mobile grains within reach of a wall until the next rebuild
   std::vector<Wall> hist_walls_;      // the walls wall_hist_ refers to
-  std::vector<std::int64_t> hist_ids_;  // grain ids the history arrays refer to, by index
-  std::vector<real> rx_, ry_, rz_;      // positions at the last rebuild
+  std::vector<std::int64_t> hist_ids_;  // ids of the list's grains (owned, then ghosts)
+  std::size_t hist_owned_ = 0;          // owned grains at the last build
+  std::vector<real> rx_, ry_, rz_;      // positions at the last rebuild (owned, then ghosts)
+  std::vector<real> rad_;               // radii of the list's grains
   std::vector<real> inv_m_, inv_i_;
   struct alignas(32) Packed4 { real v[4]; };
   struct alignas(64) Packed8 { real v[8]; };
   std::vector<Packed4> pos_;  // x, y, z, r: what the pair loop reads of a grain
   std::vector<Packed8> vel_;  // v, r w
   std::vector<real> acc_;     // per grain: force, sum n x F_t (component-major, padded)
-  std::size_t contacts_ = 0;
+  real contacts_ = 0;  // sum of the weights of the touching slots, and the wall contacts
   real max_overlap_ = 0;
 
   struct PairKey {

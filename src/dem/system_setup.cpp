@@ -1,6 +1,9 @@
 // Reading the DEM sections of the config, and the checkpoint of the complete DEM state.
 #include <fmt/format.h>
 
+#include <map>
+#include <unordered_set>
+
 #include "core/error.hpp"
 #include "dem/system.hpp"
 #include "io/checkpoint.hpp"
@@ -56,64 +59,133 @@ void System::configure(const DemSetup& setup) {
 
 void System::set_from_config(Config& cfg) { configure(read_dem_setup(cfg)); }
 
+namespace {
+
+// Every rank's values of one per-grain array, on the root in rank order (the order of
+// System::gathered()); ids and small integers travel exactly as doubles.
+template <class T>
+std::vector<T> gather_array(const Comm& c, const std::vector<T>& a) {
+  if (c.size() == 1) return a;
+  const std::vector<double> all = c.gather(std::vector<double>(a.begin(), a.end()));
+  return std::vector<T>(all.begin(), all.end());
+}
+
+template <class T>
+std::vector<T> select(const std::vector<T>& a, const std::vector<std::uint32_t>& idx, std::size_t per = 1) {
+  std::vector<T> out;
+  out.reserve(per * idx.size());
+  for (const auto i : idx) out.insert(out.end(), a.begin() + per * i, a.begin() + per * (i + 1));
+  return out;
+}
+
+}  // namespace
+
 void System::save(io::CheckpointWriter& w) const {
-  Particles::for_each_array(p_, [&w](const char* name, const auto& a) {
-    w.put(std::string("dem/p/") + name, a);
+  // Collective. The grains of every rank go to the root in rank order, each rank's in its own:
+  // restarted on as many ranks, each rank takes back its grains in their order and continues
+  // bit for bit; on another number of ranks each takes the grains of its slab.
+  const Comm& c = comm();
+  Particles::for_each_array(p_, [&](const char* name, const auto& a) {
+    w.put(std::string("dem/p/") + name, gather_array(c, a));
   });
   w.put("dem/time", time_);
   w.put("dem/step", step_);
   w.put("dem/last_sort", last_sort_);
   w.put("dem/rebuilds", rebuilds_);
-  w.put("dem/contacts", static_cast<std::uint64_t>(contacts_));
-  w.put("dem/max_overlap", max_overlap_);
-  w.put("dem/ref_x", rx_);
-  w.put("dem/ref_y", ry_);
-  w.put("dem/ref_z", rz_);
-  // The springs row by row (the list's layout depends on the vector width of the machine).
-  std::vector<real> h;
-  h.reserve(3 * nl_.entries());
+  w.put("dem/contacts", c.sum(contacts_));
+  w.put("dem/max_overlap", c.max(max_overlap_));
+  const std::size_t n = p_.size();
+  for (auto [name, a] : {std::pair{"dem/ref_x", &rx_}, {"dem/ref_y", &ry_}, {"dem/ref_z", &rz_}})
+    w.put(name, gather_array(c, std::vector<real>(a->begin(), a->begin() + n)));
+  // The springs by id pair, (smaller id, larger id) with the smaller one's spring, each pair
+  // once and sorted: the list rebuilt from the reference positions finds them on any ranks.
+  std::map<std::pair<std::int64_t, std::int64_t>, Vec3> pairs;
   for (std::size_t i = 0; i < nl_.rows(); ++i)
     for (std::size_t m = 0; m < nl_.length[i]; ++m) {
-      const Vec3 v = spring(nl_.slot(i, m));
+      const std::size_t s = nl_.slot(i, m);
+      const Vec3 h = spring(s);
+      if (h.x == 0 && h.y == 0 && h.z == 0) continue;
+      const std::int64_t a = hist_ids_[i], b = hist_ids_[nl_.nbr[s]];
+      pairs[a < b ? std::pair{a, b} : std::pair{b, a}] = a < b ? h : Vec3{-h.x, -h.y, -h.z};
+    }
+  std::vector<std::int64_t> ids;
+  std::vector<real> h;
+  for (const auto& [k, v] : pairs) {
+    ids.insert(ids.end(), {k.first, k.second});
+    h.insert(h.end(), {v.x, v.y, v.z});
+  }
+  ids = gather_array(c, ids);
+  h = gather_array(c, h);
+  if (c.size() > 1) {  // pairs across a boundary came from both sides: once each, sorted
+    pairs.clear();
+    for (std::size_t q = 0; q < ids.size() / 2; ++q)
+      pairs[{ids[2 * q], ids[2 * q + 1]}] = {h[3 * q], h[3 * q + 1], h[3 * q + 2]};
+    ids.clear();
+    h.clear();
+    for (const auto& [k, v] : pairs) {
+      ids.insert(ids.end(), {k.first, k.second});
       h.insert(h.end(), {v.x, v.y, v.z});
     }
-  w.put("dem/slots", static_cast<std::uint64_t>(nl_.entries()));
-  w.put("dem/history", h);
+  }
+  w.put("dem/spring_pairs", ids);
+  w.put("dem/springs", h);
+  w.put("dem/entries", c.sum(static_cast<std::int64_t>(nl_.entries())));
   w.put("dem/walls", static_cast<std::uint64_t>(walls_.size()));
-  w.put("dem/wall_history", wall_hist_);
+  w.put("dem/wall_history", gather_array(c, wall_hist_));
 }
 
 void System::load(const io::CheckpointReader& r) {
-  Particles::for_each_array(p_, [&r](const char* name, auto& a) {
+  Particles all;
+  Particles::for_each_array(all, [&r](const char* name, auto& a) {
     r.get(std::string("dem/p/") + name, a);
   });
   time_ = r.get<real>("dem/time");
   step_ = r.get<long>("dem/step");
   last_sort_ = r.get<long>("dem/last_sort");
   rebuilds_ = r.get<long>("dem/rebuilds");
-  contacts_ = r.get<std::uint64_t>("dem/contacts");
   max_overlap_ = r.get<real>("dem/max_overlap");
-  r.get("dem/ref_x", rx_);
-  r.get("dem/ref_y", ry_);
-  r.get("dem/ref_z", rz_);
+  std::vector<real> rx, ry, rz;
+  r.get("dem/ref_x", rx);
+  r.get("dem/ref_y", ry);
+  r.get("dem/ref_z", rz);
+  // This rank's grains: those whose reference position (wrapped at the last rebuild) lies in
+  // its slab, in the file's order.
+  std::vector<std::uint32_t> mine;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (!decomposed() || dec_->owner(rz[i]) == comm().rank()) mine.push_back(static_cast<std::uint32_t>(i));
+  all.permute(mine);
+  p_ = std::move(all);
+  rx_ = select(rx, mine);
+  ry_ = select(ry, mine);
+  rz_ = select(rz, mine);
+  contacts_ = comm().is_root() ? r.get<real>("dem/contacts") : 0;  // the sum over the ranks
   setup_derived();
   if (r.get<std::uint64_t>("dem/walls") != walls_.size())
     throw InputError(fmt::format("{}: the checkpoint has {} DEM walls, the config gives {}",
                                  r.path().string(), r.get<std::uint64_t>("dem/walls"),
                                  walls_.size()));
-  // The list from the saved reference positions is the list of the uninterrupted run, row for
-  // row and entry for entry, so the saved springs go back where they were.
+  // The list from the saved reference positions is the list of the uninterrupted run, so the
+  // saved springs go back into the slots of their pairs.
+  ghosts_.clear();
+  if (decomposed()) exchange_ghosts();
   build_from_reference();
-  if (r.get<std::uint64_t>("dem/slots") != nl_.entries())
+  if (comm().sum(static_cast<std::int64_t>(nl_.entries())) != r.get<std::int64_t>("dem/entries"))
     throw RunError(fmt::format("{}: the DEM neighbour list rebuilt from the checkpoint differs "
                                "(config changed?)", r.path().string()));
+  std::vector<std::int64_t> ids;
   std::vector<real> h;
-  r.get("dem/history", h);
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < nl_.rows(); ++i)
-    for (std::size_t m = 0; m < nl_.length[i]; ++m, k += 3)
-      set_spring(nl_.slot(i, m), {h[k], h[k + 1], h[k + 2]});
-  r.get("dem/wall_history", wall_hist_);
+  r.get("dem/spring_pairs", ids);
+  r.get("dem/springs", h);
+  const std::unordered_set<std::int64_t> here(hist_ids_.begin(), hist_ids_.end());
+  saved_.clear();
+  for (std::size_t q = 0; q < ids.size() / 2; ++q)
+    if (here.count(ids[2 * q]) && here.count(ids[2 * q + 1]))
+      saved_[{ids[2 * q], ids[2 * q + 1]}] = {h[3 * q], h[3 * q + 1], h[3 * q + 2]};
+  restore_springs();
+  saved_.clear();
+  std::vector<real> wh;
+  r.get("dem/wall_history", wh);
+  wall_hist_ = select(wh, mine, 3 * walls_.size());
   hist_walls_ = walls_;
 }
 
