@@ -101,11 +101,20 @@ if(SANDFLOW_MPI)
     set_tests_properties(mpi_fluid_np${np} mpi_failing_rank_stops_all_np${np} PROPERTIES
       LABELS "unit;mpi" TIMEOUT 300 PROCESSORS ${np} ENVIRONMENT "${SANDFLOW_MPI_ENV}")
   endforeach()
-  # run on 2 ranks, restart on 3, against one rank: the same run directory, the same diagnostics.
+  # run on 2 ranks, restart on 3, against one rank: the same run directory, the same diagnostics;
+  # the fluid of a channel and the grains of an avalanche (migration, ghosts, springs by id pair).
   add_test(NAME mpi_channel_run_restart
     COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mpi/run_restart.sh $<TARGET_FILE:sandflow>
-      ${SANDFLOW_MPIEXEC} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/mpi_run_restart)
-  set_tests_properties(mpi_channel_run_restart PROPERTIES
+      ${SANDFLOW_MPIEXEC} ${PROJECT_BINARY_DIR}/mpi_run_restart
+      ${PROJECT_SOURCE_DIR}/cases/channel180.toml 24 --set grid.nx=16 --set grid.ny=24
+      --set grid.nz=12 --set output.diagnostics_every=1 --set output.snapshot_interval=0.01
+      --set output.checkpoint_interval=0.01)
+  add_test(NAME mpi_granular_run_restart
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mpi/run_restart.sh $<TARGET_FILE:sandflow>
+      ${SANDFLOW_MPIEXEC} ${PROJECT_BINARY_DIR}/mpi_granular_run_restart
+      ${PROJECT_SOURCE_DIR}/cases/avalanche_demo.toml 40000 --set output.diagnostics_every=500
+      --set output.snapshot_interval=0.01 --set output.checkpoint_interval=0.01)
+  set_tests_properties(mpi_channel_run_restart mpi_granular_run_restart PROPERTIES
     LABELS "unit;mpi" TIMEOUT 300 PROCESSORS 3 ENVIRONMENT "${SANDFLOW_MPI_ENV}")
   # A case whose grains are not decomposed yet is refused on two ranks, on every rank.
   add_test(NAME mpi_refuses_coupled_case

@@ -13,10 +13,10 @@ std::unique_ptr<Simulation> make_simulation(Config& cfg) {
   auto c = cfg.section("case");
   const std::string type = c.choice("type", "granular", {"granular", "channel", "coupled"});
   if (type == "channel") return cases::make_channel(cfg);
-  // Grains and the coupling are not decomposed yet.
+  if (type == "granular") return cases::make_granular(cfg);
+  // The coupling is not decomposed yet.
   require_one_rank(fmt::format("a case of type \"{}\"", type));
-  if (type == "coupled") return cases::make_coupled(cfg);
-  return cases::make_granular(cfg);
+  return cases::make_coupled(cfg);
 }
 
 }  // namespace sandflow::app

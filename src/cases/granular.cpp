@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <memory>
 
 #include "cases/bed_preparation.hpp"
 #include "core/log.hpp"
@@ -12,6 +13,11 @@ namespace sandflow::cases {
 
 GranularSimulation::GranularSimulation(Config& cfg) : cfg_(&cfg) {
   sys_.set_from_config(cfg);
+  // On several ranks the grains are split in equal z slabs of the domain (dem/decomposition.hpp).
+  const Comm& world = Comm::world();
+  if (world.size() > 1)
+    sys_.set_decomposition(std::make_shared<dem::Decomposition>(
+        world, dem::Decomposition::equal_cuts(sys_.domain().lo.z, sys_.domain().hi.z, world.size())));
   Section g = cfg.section("granular");
   rest_.stop_speed = g.real("stop_speed", rest_.stop_speed, positive());
   rest_.min_time = g.real("min_time", rest_.min_time, non_negative());
@@ -82,7 +88,8 @@ std::vector<std::pair<std::string, double>> GranularSimulation::diagnostics() {
 }
 
 void GranularSimulation::write_snapshot(const std::filesystem::path& dir, int index) {
-  io::write_particle_snapshot(dir, index, sys_.time(), sys_.particles());
+  const dem::Particles all = sys_.gathered();  // every rank's grains, on the root
+  if (sys_.comm().is_root()) io::write_particle_snapshot(dir, index, sys_.time(), all);
 }
 
 void GranularSimulation::save(io::CheckpointWriter& w) const {

@@ -25,13 +25,16 @@ SettleParams read_settle(Section s) {
 SettleMonitor::SettleMonitor(const dem::System& sys, const SettleParams& prm)
     : check_every_(prm.check_every) {
   const auto& p = sys.particles();
-  real m_sum = 0, d_sum = 0;
+  std::vector<double> sums(3, 0.0);  // mass, diameter, count of the mobile grains of all ranks
   for (std::size_t i = 0; i < p.size(); ++i)
     if (!p.is_fixed(i)) {
-      m_sum += p.mass[i];
-      d_sum += 2 * p.radius[i];
-      ++mobile_;
+      sums[0] += p.mass[i];
+      sums[1] += 2 * p.radius[i];
+      sums[2] += 1;
     }
+  if (sys.decomposed()) sys.comm().sum(sums);
+  const real m_sum = sums[0], d_sum = sums[1];
+  mobile_ = static_cast<long>(sums[2]);
   if (mobile_ == 0) {
     settled_ = true;
     return;
@@ -81,7 +84,7 @@ SettleResult settle(dem::System& sys, const SettleParams& prm, const std::string
   while (sys.time() - t0 < prm.t_max) {
     sys.step();
     if (mon.after_step(sys, label)) break;
-    if ((sys.step_count() - s0) % prm.check_every == 0)
+    if ((sys.step_count() - s0) % prm.check_every == 0 && sys.comm().any(progress.due()))
       progress.update(sys.time(), sys.step_count(),
                       fmt::format("KE/grain {:.3g} J (target {:.3g})", mon.ke_per_grain(),
                                   res.threshold));

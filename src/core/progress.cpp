@@ -22,11 +22,14 @@ double Progress::elapsed_s() const {
   return std::chrono::duration<double>(clock::now() - wall_start_).count();
 }
 
+bool Progress::due() const {
+  return std::chrono::duration<double>(clock::now() - last_print_).count() >= interval_s_;
+}
+
 void Progress::update(double t_sim, long step, const std::string& extra) {
   if (step_start_ < 0) step_start_ = step;
-  const auto now = clock::now();
-  if (std::chrono::duration<double>(now - last_print_).count() < interval_s_) return;
-  last_print_ = now;
+  if (!due()) return;
+  last_print_ = clock::now();
   const double wall = elapsed_s();
   const double done = t_sim - t_start_;
   const double rate = done / wall;  // simulated seconds per wall second

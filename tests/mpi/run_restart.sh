@@ -1,23 +1,26 @@
 #!/usr/bin/env bash
 # `sandflow run` on 2 ranks, stopped halfway, `sandflow restart` on 3 ranks to the end, against
 # the same run on one rank without mpirun: the same run directory (files and snapshot numbering),
-# diagnostics.csv equal to round-off (1e-9 relative or absolute; measured ~1e-12).
-# Usage: run_restart.sh SANDFLOW MPIEXEC SOURCE_DIR WORK_DIR
+# diagnostics.csv equal to round-off (1e-9 relative or absolute; measured ~1e-12 for the channel,
+# ~1e-15 for grains, whose trajectories are the one-rank ones to the bit).
+# Usage: run_restart.sh SANDFLOW MPIEXEC WORK_DIR CASE STEPS [--set key=value ...]
 set -euo pipefail
-exe=$1 mpiexec=$2 src=$3 work=$4
+exe=$1 mpiexec=$2 work=$3 case=$4 steps=$5
+shift 5
+sets=("$@")
+half=$((steps / 2))
 rm -rf "$work"
 mkdir -p "$work"
-sets=(--set grid.nx=16 --set grid.ny=24 --set grid.nz=12 --set output.diagnostics_every=1
-  --set output.snapshot_interval=0.01 --set output.checkpoint_interval=0.01)
-"$exe" run "$src/cases/channel180.toml" --out "$work/one" "${sets[@]}" --set run.max_steps=24 > "$work/one.log"
-"$mpiexec" -np 2 --oversubscribe "$exe" run "$src/cases/channel180.toml" --out "$work/many" \
-  "${sets[@]}" --set run.max_steps=12 > "$work/many.log"
-"$mpiexec" -np 3 --oversubscribe "$exe" restart "$work/many" --set run.max_steps=12 > "$work/restart.log"
+"$exe" run "$case" --out "$work/one" "${sets[@]}" --set run.max_steps=$steps > "$work/one.log"
+"$mpiexec" -np 2 --oversubscribe "$exe" run "$case" --out "$work/many" \
+  "${sets[@]}" --set run.max_steps=$half > "$work/many.log"
+"$mpiexec" -np 3 --oversubscribe "$exe" restart "$work/many" --set run.max_steps=$((steps - half)) \
+  > "$work/restart.log"
 listing() { (cd "$1" && find snapshots checkpoints -type f | sort); }
 if ! diff <(listing "$work/one") <(listing "$work/many"); then
   echo "the run directories hold different files"; exit 1
 fi
-cmp "$work/one/snapshots/fluid.xmf" "$work/many/snapshots/fluid.xmf"
+for index in "$work"/one/snapshots/*.xmf; do cmp "$index" "$work/many/snapshots/$(basename "$index")"; done
 python3 - "$work/one/diagnostics.csv" "$work/many/diagnostics.csv" <<'PY'
 import csv, sys
 a = list(csv.reader(open(sys.argv[1])))
