@@ -42,4 +42,26 @@ void Decomposition::exchange_z(Field& f) const {
   comm_.sendrecv(&f(-1, -1, 0), plane, lower_, &f(-1, -1, n), plane, upper_);
 }
 
+void Decomposition::accumulate_z(Field& f) const {
+  const std::size_t plane = static_cast<std::size_t>(f.sz());
+  const int n = f.nz();
+  std::vector<real> in(plane);
+  const auto add = [&](int k) {
+    real* dst = &f(-1, -1, k);
+    for (std::size_t q = 0; q < plane; ++q) dst[q] += in[q];
+  };
+  // The reverse of exchange_z's two messages: my top ghost up to the upper neighbour's bottom
+  // plane, my bottom ghost down to the lower neighbour's top plane.
+  comm_.sendrecv(&f(-1, -1, n), plane, upper_, in.data(), plane, lower_);
+  add(0);
+  comm_.sendrecv(&f(-1, -1, -1), plane, lower_, in.data(), plane, upper_);
+  add(n - 1);
+}
+
+void Decomposition::plane_above(const Field& f, std::vector<real>& out) const {
+  const std::size_t plane = static_cast<std::size_t>(f.sz());
+  out.resize(plane);
+  comm_.sendrecv(&f(-1, -1, 1), plane, lower_, out.data(), plane, upper_);
+}
+
 }  // namespace sandflow::field

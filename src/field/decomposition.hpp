@@ -11,8 +11,10 @@
 // the halo (one plane: every stencil reaches one neighbour in z).
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/comm.hpp"
+#include "core/types.hpp"
 
 namespace sandflow::field {
 
@@ -39,6 +41,18 @@ class Decomposition {
   /// Fills the ghost planes k = -1 and k = nz of `f` (ghost rows and columns included) from the
   /// neighbouring slabs, periodic across the domain's ends.
   void exchange_z(Field& f) const;
+  /// The transpose of exchange_z: adds each ghost plane of `f` (ghost rows and columns
+  /// included) into the plane of the neighbouring slab that it stands for (k = -1 into the lower
+  /// neighbour's top plane, k = nz into the upper neighbour's bottom plane), periodic across the
+  /// domain's ends; the ghost planes keep their values. What a deposit spilled into the halo
+  /// reaches the rank that holds the cell. Adds the lower neighbour's plane first, then the
+  /// upper one's: the same order on every run (on 2 ranks both come from the same rank).
+  void accumulate_z(Field& f) const;
+  /// The plane k = nz + 1 of this slab, beyond its upper ghost (ghost rows and columns included,
+  /// `f.sz()` values into `out`): the upper neighbour's plane 1 (its ghost plane when it holds
+  /// one plane: ghosts filled). For interpolating z-face fields at grains that drifted just
+  /// above the slab. Collective.
+  void plane_above(const Field& f, std::vector<real>& out) const;
 
  private:
   const Comm& comm_;
