@@ -3,16 +3,40 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "core/error.hpp"
 
 namespace sandflow::coupling {
 
+namespace {
+
+// A field of one slab of a decomposed run: its z ghost planes stand for the neighbouring slabs'
+// planes (on a whole domain they are the periodic images, which the operators here do not read).
+const field::Decomposition* slab_of(const field::Field& f) {
+  const field::Decomposition* d = f.decomposition();
+  return d && d->distributed() ? d : nullptr;
+}
+
+// The ghost planes of a slab's field from its neighbours; nothing on a whole domain.
+void exchange_on_slab(field::Field& f) {
+  if (const field::Decomposition* d = slab_of(f)) d->exchange_z(f);
+}
+
+}  // namespace
+
 void CellSort::build(const grid::Grid& g, const std::vector<real>& x, const std::vector<real>& y,
-                     const std::vector<real>& z) {
-  const std::size_t n = x.size();
-  const std::size_t ncell = static_cast<std::size_t>(g.cells());
+                     const std::vector<real>& z, std::size_t n) {
+  if (n > x.size() || n > y.size() || n > z.size())
+    throw RunError("CellSort: " + std::to_string(n) + " grains asked of coordinate arrays of " +
+                   std::to_string(std::min({x.size(), y.size(), z.size()})));
+  const bool slab = g.nz < g.nz_global;
+  first_plane_ = slab ? -1 : 0;
+  planes_ = slab ? g.nz + 2 : g.nz;
+  const std::size_t ncell = static_cast<std::size_t>(g.nx) * g.ny * planes_;
   const std::vector<real> yf = g.y_faces();
+  // A grain outside the planes gets this cell, and the error after the parallel loop.
+  constexpr std::uint32_t outside = ~std::uint32_t{0};
   cell_.resize(n);
   const long nl = static_cast<long>(n);
 #pragma omp parallel for schedule(static)
@@ -21,15 +45,25 @@ void CellSort::build(const grid::Grid& g, const std::vector<real>& x, const std:
       int i = static_cast<int>(std::floor(s)) % nc;
       return i < 0 ? i + nc : i;
     };
-    const int i = wrap(x[m] * g.dxi, g.nx), k = wrap(z[m] * g.dzi, g.nz);
+    const int i = wrap(x[m] * g.dxi, g.nx);
+    const int k = slab ? static_cast<int>(std::floor(z[m] * g.dzi)) - g.k0 : wrap(z[m] * g.dzi, g.nz);
     const int j = std::clamp(
         static_cast<int>(std::upper_bound(yf.begin(), yf.end(), y[m]) - yf.begin()) - 1, 0,
         g.ny - 1);
-    cell_[m] = static_cast<std::uint32_t>(i + g.nx * (j + static_cast<std::size_t>(g.ny) * k));
+    const int kc = k - first_plane_;
+    cell_[m] = kc < 0 || kc >= planes_
+                   ? outside
+                   : static_cast<std::uint32_t>(i + g.nx * (j + static_cast<std::size_t>(g.ny) * kc));
   }
   // Counting sort, stable by grain index.
   offsets_.assign(ncell + 1, 0);
-  for (std::size_t m = 0; m < n; ++m) ++offsets_[cell_[m] + 1];
+  for (std::size_t m = 0; m < n; ++m) {
+    if (cell_[m] == outside)
+      throw RunError("CellSort: grain " + std::to_string(m) + " at z = " + std::to_string(z[m]) +
+                     " m lies more than a cell outside this rank's slab [" +
+                     std::to_string(g.zf(0)) + ", " + std::to_string(g.zf(g.nz)) + ") m");
+    ++offsets_[cell_[m] + 1];
+  }
   for (std::size_t c = 0; c < ncell; ++c) offsets_[c + 1] += offsets_[c];
   std::vector<std::size_t> next(offsets_.begin(), offsets_.end() - 1);
   order_.resize(n);
@@ -40,33 +74,44 @@ void deposit(const grid::Grid& g, const CellSort& s, const std::vector<real>& q,
   if (q.size() != s.grains())
     throw RunError("deposit: " + std::to_string(q.size()) + " values for " +
                    std::to_string(s.grains()) + " sorted grains");
+  const field::Decomposition* slab = slab_of(c);
+  if ((s.first_plane() < 0) != (slab != nullptr))
+    throw RunError("deposit: grains sorted on a " +
+                   std::string(s.first_plane() < 0 ? "slab" : "whole domain") +
+                   " into a field of a " + (slab ? "slab" : "whole domain"));
   const auto& order = s.order();
+  const int first = s.first_plane(), last = first + s.planes();
+  // The halo planes start empty, ghost rows and columns too: accumulate_z adds whole planes.
+  if (slab)
+    for (int k : {-1, g.nz}) std::fill_n(&c(-1, -1, k), c.sz(), 0.0);
 #pragma omp parallel for schedule(static)
-  for (int k = 0; k < g.nz; ++k)
+  for (int k = first; k < last; ++k)
     for (int j = 0; j < g.ny; ++j) {
       const real vi = 1 / (g.dx * g.dyf(j) * g.dz);
       for (int i = 0; i < g.nx; ++i) {
-        const std::size_t cell = i + g.nx * (j + static_cast<std::size_t>(g.ny) * k);
+        const std::size_t cell = i + g.nx * (j + static_cast<std::size_t>(g.ny) * (k - first));
         real sum = 0;
         for (std::size_t m = s.offset(cell); m < s.offset(cell + 1); ++m) sum += q[order[m]];
         c(i, j, k) = sum * vi;
       }
     }
+  if (slab) slab->accumulate_z(c);
 }
 
 void gather(const grid::Grid& g, const CellSort& s, const field::Field& c, std::vector<real>& out) {
   const auto& cell = s.cell();
   const long n = static_cast<long>(cell.size());
   out.resize(cell.size());
-  const int nx = g.nx, ny = g.ny;
+  const int nx = g.nx, ny = g.ny, first = s.first_plane();
 #pragma omp parallel for schedule(static)
   for (long m = 0; m < n; ++m) {
     const int cm = static_cast<int>(cell[m]);
-    out[m] = c(cm % nx, (cm / nx) % ny, cm / (nx * ny));
+    out[m] = c(cm % nx, (cm / nx) % ny, cm / (nx * ny) + first);
   }
 }
 
-Smoother::Smoother(const grid::Grid& g, SmoothingParams p) : p_(p) {
+Smoother::Smoother(const grid::Grid& g, SmoothingParams p, field::DecompositionPtr decomposition)
+    : p_(p) {
   if (!(p.bandwidth_h > 0) || !(p.bandwidth_v > 0))
     throw InputError("averaging bandwidths must be > 0 (got horizontal " +
                      std::to_string(p.bandwidth_h) + ", vertical " + std::to_string(p.bandwidth_v) +
@@ -77,7 +122,7 @@ Smoother::Smoother(const grid::Grid& g, SmoothingParams p) : p_(p) {
   const real dtau = 1.0 / p.n_steps;
   const real dh = 0.25 * p.bandwidth_h * p.bandwidth_h, dv = 0.25 * p.bandwidth_v * p.bandwidth_v;
   solver_ = std::make_unique<fluid::SpectralSolver>(
-      g, fluid::HelmholtzCoeffs{1, -dtau * dh, -dtau * dv, -dtau * dh});
+      g, fluid::HelmholtzCoeffs{1, -dtau * dh, -dtau * dv, -dtau * dh}, std::move(decomposition));
 }
 
 void Smoother::smooth(field::Field& c) { solver_->solve(c, p_.n_steps); }
@@ -97,6 +142,7 @@ void cells_to_faces(const grid::Grid& g, const field::Field& c, field::Field& f)
   const int nx = g.nx, ny = g.ny, nz = g.nz;
   const field::Loc loc = f.loc();
   if (loc == field::Loc::cell) throw RunError("cells_to_faces: the target must be a face field");
+  const bool slab = slab_of(c) != nullptr;
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < nz; ++k)
     for (int j = -1; j < ny; ++j)
@@ -104,7 +150,7 @@ void cells_to_faces(const grid::Grid& g, const field::Field& c, field::Field& f)
         if (loc == field::Loc::face_x) {
           if (j >= 0) f(i, j, k) = 0.5 * (c(i == 0 ? nx - 1 : i - 1, j, k) + c(i, j, k));
         } else if (loc == field::Loc::face_z) {
-          if (j >= 0) f(i, j, k) = 0.5 * (c(i, j, k == 0 ? nz - 1 : k - 1) + c(i, j, k));
+          if (j >= 0) f(i, j, k) = 0.5 * (c(i, j, k == 0 && !slab ? nz - 1 : k - 1) + c(i, j, k));
         } else if (g.periodic_y) {
           if (j >= 0) f(i, j, k) = 0.5 * (c(i, j, k) + c(i, j + 1 == ny ? 0 : j + 1, k));
         } else if (j < 0 || j == ny - 1) {
@@ -123,6 +169,7 @@ void faces_to_cells(const grid::Grid& g, const field::Field& f, field::Field& c)
   const int nx = g.nx, ny = g.ny, nz = g.nz;
   const field::Loc loc = f.loc();
   if (loc == field::Loc::cell) throw RunError("faces_to_cells: the source must be a face field");
+  const bool slab = slab_of(f) != nullptr;
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
@@ -131,7 +178,7 @@ void faces_to_cells(const grid::Grid& g, const field::Field& f, field::Field& c)
         if (loc == field::Loc::face_x) {
           v = 0.5 * (f(i, j, k) + f(i + 1 == nx ? 0 : i + 1, j, k));
         } else if (loc == field::Loc::face_z) {
-          v = 0.5 * (f(i, j, k) + f(i, j, k + 1 == nz ? 0 : k + 1));
+          v = 0.5 * (f(i, j, k) + f(i, j, k + 1 == nz && !slab ? 0 : k + 1));
         } else if (g.periodic_y) {
           v = 0.5 * (f(i, j == 0 ? ny - 1 : j - 1, k) + f(i, j, k));
         } else if (j == 0) {
@@ -154,6 +201,7 @@ void grains_to_cells(const grid::Grid& g, const CellSort& s, Smoother& sm,
 void grains_to_faces(const grid::Grid& g, const CellSort& s, Smoother& sm,
                      const std::vector<real>& q, field::Field& scratch, field::Field& f) {
   grains_to_cells(g, s, sm, q, scratch);
+  exchange_on_slab(scratch);
   cells_to_faces(g, scratch, f);
 }
 
@@ -161,6 +209,7 @@ void faces_to_grains(const grid::Grid& g, const CellSort& s, Smoother& sm, const
                      field::Field& scratch, std::vector<real>& out) {
   faces_to_cells(g, f, scratch);
   sm.smooth(scratch);
+  exchange_on_slab(scratch);
   gather(g, s, scratch, out);
 }
 
