@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <iterator>
+#include <string>
+
+#include "core/error.hpp"
 
 namespace sandflow::coupling {
 
@@ -19,6 +24,32 @@ Bracket periodic(real x, real h, real shift, int n) {
   int i0 = static_cast<int>(fl) % n;
   if (i0 < 0) i0 += n;
   return {i0, i0 + 1 == n ? 0 : i0 + 1, s - fl};
+}
+
+// z on a slab of a decomposed run: samples at (k0 + k + shift) h, read on the planes k = -1 ..
+// nz (the ghost planes hold the neighbours') and, for z faces, nz + 1 (plane_above). Not
+// wrapped: a grain that drifted out of the slab reads the planes beside it. t is periodic()'s to
+// the bit (s - k0 and floor(s) - k0 are exact), so a slab interpolates as the whole domain does.
+Bracket slab_z(real z, real h, real shift, int k0) {
+  const real s = z / h - shift - k0, fl = std::floor(s);
+  const int k = static_cast<int>(fl);
+  return {k, k + 1, s - fl};
+}
+
+// The slab of f (null on a whole domain: its ghost planes are not read, z wraps).
+const field::Decomposition* slab_of(const field::Field& f) {
+  const field::Decomposition* d = f.decomposition();
+  return d && d->distributed() ? d : nullptr;
+}
+
+// RunError unless a point at z has its samples on the slab's planes: within half a cell of it,
+// which the grains a rank owns are (coupling/averaging.hpp).
+void check_on_slab(const grid::Grid& g, real z) {
+  const Bracket c = slab_z(z, g.dz, 0.5, g.k0), f = slab_z(z, g.dz, 0.0, g.k0);
+  if (c.i0 < -1 || c.i1 > g.nz || f.i0 < -1 || f.i1 > g.nz + 1)
+    throw RunError("interpolation: a point at z = " + std::to_string(z) +
+                   " m lies more than half a cell outside this rank's slab [" +
+                   std::to_string(g.zf(0)) + ", " + std::to_string(g.zf(g.nz)) + ") m");
 }
 
 // The cell jc with yf(jc) <= y < yf(jc+1), clamped to 0..ny-1.
@@ -41,27 +72,46 @@ Bracket faces_y(const grid::Grid& g, const std::vector<real>& yf, real y) {
   return {jc - 1, jc, (y - yf[jc]) * g.dyfi(jc)};
 }
 
-real trilinear(const field::Field& f, const Bracket& bx, const Bracket& by, const Bracket& bz) {
-  const real* d = f.data();
-  const auto at = [&](int i, int j, int k) { return d[f.index(i, j, k)]; };
-  const auto line = [&](int j, int k) { return (1 - bx.t) * at(bx.i0, j, k) + bx.t * at(bx.i1, j, k); };
-  const auto plane = [&](int k) { return (1 - by.t) * line(by.i0, k) + by.t * line(by.i1, k); };
-  return (1 - bz.t) * plane(bz.i0) + bz.t * plane(bz.i1);
+// `above`: plane nz + 1 of a slab's field (plane_above), where bz reaches it; else unused.
+real trilinear(const field::Field& f, const Bracket& bx, const Bracket& by, const Bracket& bz,
+               const real* above) {
+  const auto plane_at = [&](int k) { return k > f.nz() ? above : f.data() + f.index(-1, -1, k); };
+  const real *lo = plane_at(bz.i0), *hi = plane_at(bz.i1);
+  const std::ptrdiff_t sy = f.sy();
+  const auto at = [&](const real* pl, int i, int j) { return pl[(i + 1) + sy * (j + 1)]; };
+  const auto line = [&](const real* pl, int j) {
+    return (1 - bx.t) * at(pl, bx.i0, j) + bx.t * at(pl, bx.i1, j);
+  };
+  const auto plane = [&](const real* pl) {
+    return (1 - by.t) * line(pl, by.i0) + by.t * line(pl, by.i1);
+  };
+  return (1 - bz.t) * plane(lo) + bz.t * plane(hi);
+}
+
+// The z bracket of a field's samples: wrapped on a whole domain, on the planes of a slab.
+Bracket z_bracket(const grid::Grid& g, bool slab, real z, real shift) {
+  return slab ? slab_z(z, g.dz, shift, g.k0) : periodic(z, g.dz, shift, g.nz);
 }
 
 real interpolate_with(const grid::Grid& g, const std::vector<real>& yf, const field::Field& f,
-                      real x, real y, real z) {
+                      real x, real y, real z, const real* above) {
   const field::Loc loc = f.loc();
   const Bracket bx = periodic(x, g.dx, loc == field::Loc::face_x ? 0.0 : 0.5, g.nx);
-  const Bracket bz = periodic(z, g.dz, loc == field::Loc::face_z ? 0.0 : 0.5, g.nz);
+  const Bracket bz = z_bracket(g, slab_of(f) != nullptr, z, loc == field::Loc::face_z ? 0.0 : 0.5);
   const Bracket by = loc == field::Loc::face_y ? faces_y(g, yf, y) : centres_y(g, yf, y);
-  return trilinear(f, bx, by, bz);
+  return trilinear(f, bx, by, bz, above);
 }
 
 }  // namespace
 
 real interpolate(const grid::Grid& g, const field::Field& f, real x, real y, real z) {
-  return interpolate_with(g, g.y_faces(), f, x, y, z);
+  if (slab_of(f)) {
+    check_on_slab(g, z);
+    if (f.loc() == field::Loc::face_z && slab_z(z, g.dz, 0.0, g.k0).i1 > g.nz)
+      throw RunError("interpolate: a z-face field of a slab above its top face needs the "
+                     "neighbour's plane: use interpolate_to_points");
+  }
+  return interpolate_with(g, g.y_faces(), f, x, y, z, nullptr);
 }
 
 void interpolate_to_points(const grid::Grid& g, const field::Field& f, const std::vector<real>& x,
@@ -69,31 +119,53 @@ void interpolate_to_points(const grid::Grid& g, const field::Field& f, const std
                            std::vector<real>& out) {
   const std::vector<real> yf = g.y_faces();
   const long n = static_cast<long>(x.size());
+  std::vector<real> above;
+  if (const field::Decomposition* d = slab_of(f)) {
+    for (long i = 0; i < n; ++i) check_on_slab(g, z[i]);
+    if (f.loc() == field::Loc::face_z) d->plane_above(f, above);
+  }
   out.resize(x.size());
 #pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) out[i] = interpolate_with(g, yf, f, x[i], y[i], z[i]);
+  for (long i = 0; i < n; ++i)
+    out[i] = interpolate_with(g, yf, f, x[i], y[i], z[i], above.data());
 }
 
 void interpolate_to_grains(const grid::Grid& g, const FluidFields& f, const dem::Particles& p,
-                           FluidAtGrains& at) {
-  at.resize(p.size());
+                           FluidAtGrains& at, std::size_t n_grains) {
+  if (n_grains > p.size())
+    throw RunError("interpolate_to_grains: " + std::to_string(n_grains) + " grains asked of " +
+                   std::to_string(p.size()));
+  at.resize(n_grains);
   const std::vector<real> yf = g.y_faces();
   const std::pair<const field::Field*, std::vector<real>*> pairs[] = {
       {&f.u, &at.ux},    {&f.v, &at.uy},    {&f.w, &at.uz},    {&f.eps_f, &at.eps},
       {&f.gpx, &at.gpx}, {&f.gpy, &at.gpy}, {&f.gpz, &at.gpz}, {&f.ox, &at.ox},
       {&f.oy, &at.oy},   {&f.oz, &at.oz}};
-  const long n = static_cast<long>(p.size());
+  const long n = static_cast<long>(n_grains);
+  // On a slab: every field of it (the brackets are shared), the grains on its planes, and the
+  // plane above for the z-face fields (w, grad_z p).
+  const bool slab = slab_of(f.u) != nullptr;
+  std::vector<real> above[std::size(pairs)];
+  for (std::size_t q = 0; q < std::size(pairs); ++q) {
+    const field::Decomposition* d = slab_of(*pairs[q].first);
+    if ((d != nullptr) != slab)
+      throw RunError("interpolate_to_grains: fields of a slab and of the whole domain mixed");
+    if (d && pairs[q].first->loc() == field::Loc::face_z) d->plane_above(*pairs[q].first, above[q]);
+  }
+  if (slab)
+    for (long m = 0; m < n; ++m) check_on_slab(g, p.z[m]);
 #pragma omp parallel for schedule(static)
   for (long m = 0; m < n; ++m) {
     // The two brackets of each direction (centres, faces), found once for all ten fields.
     const Bracket xc = periodic(p.x[m], g.dx, 0.5, g.nx), xf = periodic(p.x[m], g.dx, 0.0, g.nx);
-    const Bracket zc = periodic(p.z[m], g.dz, 0.5, g.nz), zf = periodic(p.z[m], g.dz, 0.0, g.nz);
+    const Bracket zc = z_bracket(g, slab, p.z[m], 0.5), zf = z_bracket(g, slab, p.z[m], 0.0);
     const Bracket yc = centres_y(g, yf, p.y[m]), yfc = faces_y(g, yf, p.y[m]);
-    for (const auto& [field, values] : pairs) {
+    for (std::size_t q = 0; q < std::size(pairs); ++q) {
+      const auto& [field, values] = pairs[q];
       const field::Loc loc = field->loc();
       (*values)[m] = trilinear(*field, loc == field::Loc::face_x ? xf : xc,
                                loc == field::Loc::face_y ? yfc : yc,
-                               loc == field::Loc::face_z ? zf : zc);
+                               loc == field::Loc::face_z ? zf : zc, above[q].data());
     }
   }
 }
@@ -109,6 +181,8 @@ void pressure_gradient(const grid::Grid& g, const field::Field& p, Vec3 mean, fi
         gpz(i, j, k) = (p(i, j, k) - p(i, j, k - 1)) * g.dzi + mean.z;
         if (j < ny) gpy(i, j, k) = (p(i, j + 1, k) - p(i, j, k)) * g.dyci(j) + mean.y;
       }
+  if (const field::Decomposition* d = slab_of(p))
+    for (field::Field* f : {&gpx, &gpy, &gpz}) d->exchange_z(*f);
 }
 
 void vorticity(const grid::Grid& g, const field::Field& u, const field::Field& v,
@@ -126,9 +200,11 @@ void vorticity(const grid::Grid& g, const field::Field& u, const field::Field& v
   const auto ez = [&](int i, int j, int k) {
     return (v(i, j, k) - v(i - 1, j, k)) * dxi - (u(i, j + 1, k) - u(i, j, k)) * g.dyci(j);
   };
-  // x and z neighbours wrap (the edge at i = nx is the one at i = 0).
+  // x neighbours wrap (the edge at i = nx is the one at i = 0), and so do z neighbours on a whole
+  // domain; a slab computes the edges at k = nz from the velocity's ghost planes.
+  const field::Decomposition* slab = slab_of(u);
   const auto ip = [nx](int i) { return i + 1 == nx ? 0 : i + 1; };
-  const auto kp = [nz](int k) { return k + 1 == nz ? 0 : k + 1; };
+  const auto kp = [nz, slab](int k) { return k + 1 == nz && !slab ? 0 : k + 1; };
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
@@ -155,6 +231,8 @@ void vorticity(const grid::Grid& g, const field::Field& u, const field::Field& v
         oz(i, jg, k) = 2 * wz - oz(i, r.inner, k);
         oy(i, jg, k) = 0.25 * (ey(i, jg, k) + ey(ip(i), jg, k) + ey(i, jg, kp(k)) + ey(ip(i), jg, kp(k)));
       }
+  if (slab)
+    for (field::Field* f : {&ox, &oy, &oz}) slab->exchange_z(*f);
 }
 
 }  // namespace sandflow::coupling

@@ -3,7 +3,13 @@
 // sample points (field/field.hpp):
 //   cell    (xc(i), yc(j),   zc(k))      face_x (xf(i), yc(j),   zc(k))
 //   face_y  (xc(i), yf(j+1), zc(k))      face_z (xc(i), yc(j),   zf(k))
-// x and z wrap periodically (indices taken modulo nx, nz: x and z ghosts are not read). In y a
+// x and z wrap periodically (indices taken modulo nx, nz: x and z ghosts are not read), except
+// on a slab of a decomposed run (fields of a distributed decomposition), where z is not wrapped:
+// a point reads the slab's planes and its ghost planes, which hold the neighbouring slabs'
+// values (filled: fluid::fill_periodic_xz), and a z-face sample above the top ghost plane comes
+// from the neighbour (Decomposition::plane_above). A point must then lie within half a cell of
+// the slab (RunError otherwise), as the grains a rank owns do; it gets the whole domain's value
+// bit for bit (the same samples, the same weights). In y a
 // point between a wall and the first centre uses the ghost value at the mirrored centre yc(-1)
 // or yc(ny): with the mirrored ghosts of fluid/boundary.hpp that puts the wall value on the wall
 // (zero tangential velocity at no-slip). y-face fields have their end values on the walls: the
@@ -23,27 +29,36 @@
 namespace sandflow::coupling {
 
 /// f at the point (x, y, z), from f's sample points (f.loc()); f's y ghosts filled. Builds the
-/// y-face table per call: for many points use interpolate_to_points.
+/// y-face table per call: for many points use interpolate_to_points. On a slab, not for a
+/// z-face field above the slab's top face (RunError: it needs the neighbour's plane).
 real interpolate(const grid::Grid& g, const field::Field& f, real x, real y, real z);
 
 /// out[n] = f at (x[n], y[n], z[n]) for every point (out resized); OpenMP over points.
+/// Collective on a slab.
 void interpolate_to_points(const grid::Grid& g, const field::Field& f, const std::vector<real>& x,
                            const std::vector<real>& y, const std::vector<real>& z,
                            std::vector<real>& out);
 
 /// The fluid fields the grains need (face velocities, fluid fraction at centres, the gradient on
-/// faces and the vorticity at centres, y ghosts filled), interpolated to every grain centre.
+/// faces and the vorticity at centres, y ghosts filled), interpolated to the centres of the
+/// grains 0 .. n-1 (a decomposed run: the grains the rank owns; at resized to n). All ten fields
+/// of the whole domain, or all of one slab (collective then).
 struct FluidFields {
   const field::Field &u, &v, &w, &eps_f, &gpx, &gpy, &gpz, &ox, &oy, &oz;
 };
 void interpolate_to_grains(const grid::Grid& g, const FluidFields& f, const dem::Particles& p,
-                           FluidAtGrains& at);
+                           FluidAtGrains& at, std::size_t n);
+inline void interpolate_to_grains(const grid::Grid& g, const FluidFields& f,
+                                  const dem::Particles& p, FluidAtGrains& at) {
+  interpolate_to_grains(g, f, p, at, p.size());
+}
 
 /// grad p on the faces: gpx on x faces, gpy on y faces, gpz on z faces, plus a uniform `mean`
 /// (the imposed driving gradient, which is not part of the periodic p). p's ghosts must be
 /// filled (fill_scalar_halo: zero normal gradient at walls, so gpy = mean.y on the walls); gpx
 /// and gpz are also computed on the ghost rows j = -1, ny (mirroring p's ghosts) so that
-/// interpolation near walls has them.
+/// interpolation near walls has them. On a slab the outputs' z ghost planes are exchanged
+/// (collective), for grains near the slab's ends.
 void pressure_gradient(const grid::Grid& g, const field::Field& p, Vec3 mean, field::Field& gpx,
                        field::Field& gpy, field::Field& gpz);
 
@@ -52,7 +67,8 @@ void pressure_gradient(const grid::Grid& g, const field::Field& p, Vec3 mean, fi
 /// of that direction. Velocity ghosts must be filled (fill_velocity_halo). The y ghost rows are
 /// set so that interpolation puts the wall vorticity on the wall: x and z components
 /// 2 w_wall - w(first centre), w_wall the mean of the wall edges; the y component from the
-/// velocity ghosts (zero on a no-slip wall).
+/// velocity ghosts (zero on a no-slip wall). On a slab the edges above the top plane come from
+/// the velocity's z ghost planes and the outputs' z ghost planes are exchanged (collective).
 void vorticity(const grid::Grid& g, const field::Field& u, const field::Field& v,
                const field::Field& w, field::Field& ox, field::Field& oy, field::Field& oz);
 
