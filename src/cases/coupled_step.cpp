@@ -3,9 +3,11 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <string>
 
 #include "coupling/drag.hpp"
 #include "coupling/interpolation.hpp"
+#include "core/error.hpp"
 #include "fluid/boundary.hpp"
 
 namespace sandflow::cases {
@@ -27,19 +29,31 @@ class Timer {
   double t0_;
 };
 
+// `g` must be the flow's grid: on a slab, the fields below are that slab's.
+const grid::Grid& flow_grid(const grid::Grid& g, const fluid::FlowSolver& flow) {
+  const grid::Grid& f = flow.grid();
+  if (g.nx != f.nx || g.ny != f.ny || g.nz != f.nz || g.k0 != f.k0 || g.nz_global != f.nz_global)
+    throw RunError("CoupledStep: the grid (" + std::to_string(g.nz) + " planes from " +
+                   std::to_string(g.k0) + ") is not the flow solver's (" + std::to_string(f.nz) +
+                   " planes from " + std::to_string(f.k0) + "): pass flow.grid()");
+  return g;
+}
+
 }  // namespace
 
 CoupledStep::CoupledStep(const grid::Grid& g, fluid::FlowSolver& flow, dem::System& dem,
                          const CouplingParams& prm, real rho_f)
-    : g_(g), flow_(flow), dem_(dem), prm_(prm), rho_f_(rho_f),
-      smoother_(g, {prm.bandwidth_h, prm.bandwidth_v, prm.smoothing_steps}),
-      eps_s_(g.nx, g.ny, g.nz, Loc::cell), cell_(g.nx, g.ny, g.nz, Loc::cell),
-      sux_(g.nx, g.ny, g.nz, Loc::face_x), suy_(g.nx, g.ny, g.nz, Loc::face_y),
-      suz_(g.nx, g.ny, g.nz, Loc::face_z), gpx_(g.nx, g.ny, g.nz, Loc::face_x),
-      gpy_(g.nx, g.ny, g.nz, Loc::face_y), gpz_(g.nx, g.ny, g.nz, Loc::face_z),
-      ox_(g.nx, g.ny, g.nz, Loc::cell), oy_(g.nx, g.ny, g.nz, Loc::cell),
-      oz_(g.nx, g.ny, g.nz, Loc::cell), u0_(g.nx, g.ny, g.nz, Loc::face_x),
-      v0_(g.nx, g.ny, g.nz, Loc::face_y), w0_(g.nx, g.ny, g.nz, Loc::face_z) {}
+    : g_(flow_grid(g, flow)), flow_(flow), dem_(dem), prm_(prm), rho_f_(rho_f),
+      smoother_(g, {prm.bandwidth_h, prm.bandwidth_v, prm.smoothing_steps}, flow.decomposition()) {
+  for (Field* f : {&eps_s_, &cell_, &ox_, &oy_, &oz_}) *f = make_field(Loc::cell);
+  for (Field* f : {&sux_, &gpx_, &u0_}) *f = make_field(Loc::face_x);
+  for (Field* f : {&suy_, &gpy_, &v0_}) *f = make_field(Loc::face_y);
+  for (Field* f : {&suz_, &gpz_, &w0_}) *f = make_field(Loc::face_z);
+}
+
+Field CoupledStep::make_field(Loc loc) const {
+  return Field(g_.nx, g_.ny, g_.nz, loc, flow_.decomposition());
+}
 
 void CoupledStep::step(bool grains_move) {
   {
@@ -62,8 +76,8 @@ void CoupledStep::step(bool grains_move) {
 
 void CoupledStep::grains_to_grid() {
   const dem::Particles& p = dem_.particles();
-  const std::size_t n = p.size();
-  sort_.build(g_, p.x, p.y, p.z);
+  const std::size_t n = dem_.owned();
+  sort_.build(g_, p.x, p.y, p.z, n);
   vol_.resize(n);
   q_.resize(n);
   for (std::size_t i = 0; i < n; ++i) vol_[i] = coupling::sphere_volume(2 * p.radius[i]);
@@ -78,17 +92,19 @@ void CoupledStep::grains_to_grid() {
     for (std::size_t i = 0; i < n; ++i) q_[i] = vol_[i] * (*vel[a])[i];
     coupling::grains_to_faces(g_, sort_, smoother_, q_, cell_, *flux[a]);
   }
+  // The z faces below the cells of plane 0: the periodic image, or the lower slab's.
+  fluid::fill_periodic_xz(suz_);
   const int nx = g_.nx, ny = g_.ny, nz = g_.nz;
   const bool py = g_.periodic_y;
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
-        const int im = i == 0 ? nx - 1 : i - 1, km = k == 0 ? nz - 1 : k - 1;
+        const int im = i == 0 ? nx - 1 : i - 1;
         const real below = j > 0 ? suy_(i, j - 1, k) : (py ? suy_(i, ny - 1, k) : 0.0);
         flow_.div_src(i, j, k) = (sux_(i, j, k) - sux_(im, j, k)) * g_.dxi +
                                  (suy_(i, j, k) - below) * g_.dyfi(j) +
-                                 (suz_(i, j, k) - suz_(i, j, km)) * g_.dzi;
+                                 (suz_(i, j, k) - suz_(i, j, k - 1)) * g_.dzi;
       }
 }
 
@@ -100,16 +116,16 @@ void CoupledStep::fluid_to_grains() {
   coupling::vorticity(g_, flow_.u, flow_.v, flow_.w, ox_, oy_, oz_);
   coupling::interpolate_to_grains(
       g_, {flow_.u, flow_.v, flow_.w, flow_.eps_f, gpx_, gpy_, gpz_, ox_, oy_, oz_},
-      dem_.particles(), at_);
+      dem_.particles(), at_, dem_.owned());
   for (auto* a : {&at_.gpx, &at_.gpy, &at_.gpz})
     for (real& x : *a) x *= rho_f_;
   coupling::fluid_forces(prm_.forces, {rho_f_, flow_.params().nu}, dem_.gravity(), at_,
-                         dem_.particles(), k_);
+                         dem_.particles(), k_, dem_.owned());
 }
 
 void CoupledStep::reaction_on_fluid() {
   // f = F / rho_f on the faces: minus the averaged grain forces without the buoyancy.
-  const std::size_t n = dem_.particles().size();
+  const std::size_t n = dem_.owned();
   Field* target[3] = {&flow_.fx, &flow_.fy, &flow_.fz};
   for (int a = 0; a < 3; ++a) {
     for (std::size_t i = 0; i < n; ++i) q_[i] = -exchanged(i, a) / rho_f_;
@@ -119,6 +135,7 @@ void CoupledStep::reaction_on_fluid() {
   // The drag coefficient B = A(K) / rho_f on the faces of each direction.
   for (std::size_t i = 0; i < n; ++i) q_[i] = k_[i] / rho_f_;
   coupling::grains_to_cells(g_, sort_, smoother_, q_, cell_);
+  fluid::fill_periodic_xz(cell_);  // the cells below the z faces of plane 0
   coupling::cells_to_faces(g_, cell_, flow_.bx);
   coupling::cells_to_faces(g_, cell_, flow_.by);
   coupling::cells_to_faces(g_, cell_, flow_.bz);
@@ -128,8 +145,8 @@ void CoupledStep::advance_fluid() {
   if (flow_.params().hold_vertical_flux) {  // zero mixture flux: the fluid's is minus the grains'
     const dem::Particles& p = dem_.particles();
     real s = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) s += vol_[i] * p.vy[i];
-    flow_.set_vertical_flux_target(-s / (g_.lx * g_.ly * g_.lz));
+    for (std::size_t i = 0; i < dem_.owned(); ++i) s += vol_[i] * p.vy[i];
+    flow_.set_vertical_flux_target(-flow_.comm().sum(s) / (g_.lx * g_.ly * g_.lz));
   }
   u0_ = flow_.u;
   v0_ = flow_.v;
@@ -158,10 +175,11 @@ void CoupledStep::implicit_correction() {
   // The grains take +K A^T(U^{n+1} - U^n): by the adjoint identity the sum over the grains
   // equals minus what the fluid received, sum_faces V rho_f B (U^n - U^{n+1}).
   dem::Particles& p = dem_.particles();
-  const std::size_t n = p.size();
+  const std::size_t n = dem_.owned();
   std::vector<real>* force[3] = {&p.fex, &p.fey, &p.fez};
   Field* du[3] = {&u0_, &v0_, &w0_};
   for (int a = 0; a < 3; ++a) {
+    fluid::fill_periodic_xz(*du[a]);  // the z faces above plane nz - 1
     coupling::faces_to_grains(g_, sort_, smoother_, *du[a], cell_, corr_);
     for (std::size_t i = 0; i < n; ++i) (*force[a])[i] += k_[i] * corr_[i];
   }
@@ -178,10 +196,11 @@ real CoupledStep::exchanged(std::size_t i, int a) const {
 }
 
 Vec3 CoupledStep::force_on_grains() const {
-  real s[3] = {0, 0, 0};
-  const std::size_t n = std::min(dem_.particles().size(), vol_.size());  // 0 before a step
+  std::vector<real> s(3, 0.0);
+  const std::size_t n = std::min(dem_.owned(), vol_.size());  // 0 before a step
   for (int a = 0; a < 3; ++a)
     for (std::size_t i = 0; i < n; ++i) s[a] += exchanged(i, a);
+  flow_.comm().sum(s);
   return {s[0], s[1], s[2]};
 }
 
@@ -190,7 +209,7 @@ Vec3 CoupledStep::force_on_fluid() const {
   const Field* bb[3] = {&flow_.bx, &flow_.by, &flow_.bz};
   const Field* du[3] = {&u0_, &v0_, &w0_};
   const Loc loc[3] = {Loc::face_x, Loc::face_y, Loc::face_z};
-  real t[3] = {0, 0, 0};
+  std::vector<real> t(3, 0.0);
   for (int a = 0; a < 3; ++a)
     for (int k = 0; k < g_.nz; ++k)
       for (int j = 0; j < g_.ny; ++j) {
@@ -201,6 +220,7 @@ Vec3 CoupledStep::force_on_fluid() const {
           t[a] += rho_f_ * vol * v;
         }
       }
+  flow_.comm().sum(t);
   return {t[0], t[1], t[2]};
 }
 

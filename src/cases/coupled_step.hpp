@@ -18,6 +18,13 @@
 // by the hydrostatic pressure against the bottom). Its equation is then model A's
 // -eps_f grad p - beta (U_f - U_s) to the accuracy of the averaging, the bed's pressure drop is
 // the drag law's own, and nothing is counted twice.
+//
+// Decomposed runs (fluid and grains in the same z slabs): each rank couples the grains it owns
+// (dem::System::owned(); the ghost copies after them are skipped) with its slab of the fluid.
+// Deposits of grains near the slab's ends spill into the halo planes and are added into the
+// neighbours' cells, the operators that reach a neighbouring plane read the exchanged halos, and
+// every sum over grains or faces goes through the flow's communicator: a step gives the
+// one-rank result to round-off (tests/mpi/coupling_mpi_test.cpp).
 #include <chrono>
 #include <vector>
 
@@ -38,6 +45,8 @@ struct StepTimes {
 
 class CoupledStep {
  public:
+  /// `g` is the flow's grid, flow.grid() (this rank's slab; RunError otherwise). Keeps
+  /// references to all of them.
   CoupledStep(const grid::Grid& g, fluid::FlowSolver& flow, dem::System& dem,
               const CouplingParams& prm, real rho_f);
 
@@ -50,7 +59,7 @@ class CoupledStep {
   const field::Field& eps_s() const { return eps_s_; }
   /// The hydrodynamic force exchanged in the last step, summed over the grains (buoyancy
   /// excluded) and over the fluid (sum of rho_f V (f + B (U^n - U^{n+1})) over the faces) [N],
-  /// computed when asked (diagnostics), not every step. Newton's third law: they cancel to
+  /// over every rank (collective), computed when asked (diagnostics), not every step. Newton's third law: they cancel to
   /// round-off. Valid until the grains move on (ask before their next step).
   Vec3 force_on_grains() const;
   Vec3 force_on_fluid() const;
@@ -63,6 +72,8 @@ class CoupledStep {
   void implicit_correction();
   /// Component a of grain i's force that the fluid feels in return (buoyancy aside).
   real exchanged(std::size_t i, int a) const;
+  /// A field of the flow's slab (with its decomposition, whose neighbours fill the z halo).
+  field::Field make_field(field::Loc loc) const;
 
   const grid::Grid& g_;
   fluid::FlowSolver& flow_;
@@ -72,7 +83,8 @@ class CoupledStep {
   coupling::CellSort sort_;
   coupling::Smoother smoother_;
   coupling::FluidAtGrains at_;
-  std::vector<real> vol_, q_, k_, corr_;  // per grain: volume, a deposited quantity, K, a correction
+  // Per owned grain: volume, a deposited quantity, K, a correction.
+  std::vector<real> vol_, q_, k_, corr_;
   field::Field eps_s_, cell_, sux_, suy_, suz_, gpx_, gpy_, gpz_, ox_, oy_, oz_;
   field::Field u0_, v0_, w0_;  // U^n, for the implicit part of the drag
   StepTimes times_;
