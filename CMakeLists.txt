@@ -111,23 +111,26 @@ if(SANDFLOW_MPI)
   add_test(NAME mpi_channel_run_restart
     COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mpi/run_restart.sh $<TARGET_FILE:sandflow>
       ${SANDFLOW_MPIEXEC} ${PROJECT_BINARY_DIR}/mpi_run_restart
-      ${PROJECT_SOURCE_DIR}/cases/channel180.toml 24 --set grid.nx=16 --set grid.ny=24
+      ${PROJECT_SOURCE_DIR}/cases/channel180.toml 24 12 --set grid.nx=16 --set grid.ny=24
       --set grid.nz=12 --set output.diagnostics_every=1 --set output.snapshot_interval=0.01
       --set output.checkpoint_interval=0.01)
   add_test(NAME mpi_granular_run_restart
     COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mpi/run_restart.sh $<TARGET_FILE:sandflow>
       ${SANDFLOW_MPIEXEC} ${PROJECT_BINARY_DIR}/mpi_granular_run_restart
-      ${PROJECT_SOURCE_DIR}/cases/avalanche_demo.toml 40000 --set output.diagnostics_every=500
-      --set output.snapshot_interval=0.01 --set output.checkpoint_interval=0.01)
-  set_tests_properties(mpi_channel_run_restart mpi_granular_run_restart PROPERTIES
+      ${PROJECT_SOURCE_DIR}/cases/avalanche_demo.toml 40000 20000
+      --set output.diagnostics_every=500 --set output.snapshot_interval=0.01
+      --set output.checkpoint_interval=0.01)
+  # The coupled demo: 1,000 DEM steps of settling, then 20 fluid steps (frozen bed, release),
+  # restarted after the fifth step of flow over the frozen bed.
+  add_test(NAME mpi_coupled_run_restart
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mpi/run_restart.sh $<TARGET_FILE:sandflow>
+      ${SANDFLOW_MPIEXEC} ${PROJECT_BINARY_DIR}/mpi_coupled_run_restart
+      ${PROJECT_SOURCE_DIR}/cases/demo.toml 1020 1005 --set bed.settle.t_max=0.001
+      --set coupling.frozen_duration=0.005 --set run.t_end=0.005 --set output.diagnostics_every=1
+      --set output.snapshot_interval=0.0025 --set output.checkpoint_interval=0.0025
+      --set output.bed_interval=0.001)
+  set_tests_properties(mpi_channel_run_restart mpi_granular_run_restart mpi_coupled_run_restart PROPERTIES
     LABELS "unit;mpi" TIMEOUT 300 PROCESSORS 3 ENVIRONMENT "${SANDFLOW_MPI_ENV}")
-  # A case whose grains are not decomposed yet is refused on two ranks, on every rank.
-  add_test(NAME mpi_refuses_coupled_case
-    COMMAND bash -c "out=$(timeout 60 ${SANDFLOW_MPIEXEC} -np 2 --oversubscribe \
-      $<TARGET_FILE:sandflow> check ${PROJECT_SOURCE_DIR}/cases/demo.toml 2>&1); rc=$?; \
-      echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'runs on one rank; this run has 2'")
-  set_tests_properties(mpi_refuses_coupled_case PROPERTIES
-    LABELS "unit;mpi" TIMEOUT 120 PROCESSORS 2 ENVIRONMENT "${SANDFLOW_MPI_ENV}")
 endif()
 
 # Against a peer engine run live: LAMMPS (Debian's lmp) on the collision cases of

@@ -14,8 +14,6 @@ std::unique_ptr<Simulation> make_simulation(Config& cfg) {
   const std::string type = c.choice("type", "granular", {"granular", "channel", "coupled"});
   if (type == "channel") return cases::make_channel(cfg);
   if (type == "granular") return cases::make_granular(cfg);
-  // The coupling is not decomposed yet.
-  require_one_rank(fmt::format("a case of type \"{}\"", type));
   return cases::make_coupled(cfg);
 }
 

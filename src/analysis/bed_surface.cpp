@@ -10,7 +10,8 @@
 
 namespace sandflow::analysis {
 
-std::vector<real> bed_surface(const field::Field& eps_s, const grid::Grid& g, real level) {
+std::vector<real> bed_surface(const field::Field& eps_s, const grid::Grid& g, real level,
+                              const Comm& comm) {
   std::vector<real> yc(static_cast<std::size_t>(g.ny));
   for (int j = 0; j < g.ny; ++j) yc[static_cast<std::size_t>(j)] = g.yc(j);
   std::vector<real> eta(static_cast<std::size_t>(g.nx), 0.0);
@@ -18,13 +19,15 @@ std::vector<real> bed_surface(const field::Field& eps_s, const grid::Grid& g, re
     for (int i = 0; i < g.nx; ++i)
       eta[static_cast<std::size_t>(i)] +=
           iso_height(&eps_s(i, 0, k), eps_s.sy(), yc.data(), g.ny, level, g.yf(0));
-  for (auto& e : eta) e /= g.nz;
+  if (g.nz < g.nz_global) comm.sum(eta);
+  for (auto& e : eta) e /= g.nz_global;
   return eta;
 }
 
 std::string bed_column_name(real x) { return fmt::format("x={}", x); }
 
-BedSurfaceRecorder::BedSurfaceRecorder(const grid::Grid& g, real level) : grid_(&g), level_(level) {
+BedSurfaceRecorder::BedSurfaceRecorder(const grid::Grid& g, const Comm& comm, real level)
+    : grid_(&g), comm_(&comm), level_(level) {
   for (int i = 0; i < g.nx; ++i) names_.push_back(bed_column_name(g.xc(i)));
 }
 
@@ -37,7 +40,8 @@ void BedSurfaceRecorder::open(const std::filesystem::path& run_dir, double resum
 }
 
 void BedSurfaceRecorder::record(double time, const field::Field& eps_s) {
-  const auto eta = bed_surface(eps_s, *grid_, level_);
+  const auto eta = bed_surface(eps_s, *grid_, level_, *comm_);
+  if (!comm_->is_root()) return;
   io::TimeSeries::Row row;
   row.reserve(eta.size());
   for (std::size_t i = 0; i < eta.size(); ++i) row.emplace_back(names_[i], eta[i]);

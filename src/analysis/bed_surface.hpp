@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/comm.hpp"
 #include "core/types.hpp"
 #include "field/field.hpp"
 #include "grid/grid.hpp"
@@ -18,14 +19,19 @@ namespace sandflow::analysis {
 inline constexpr real bed_level = 0.1;
 
 /// eta(x) at the `level` iso-surface of the cell-centred `eps_s` on `g`, one value per x cell
-/// centre; a column that never reaches the level counts as the bottom face yf(0).
+/// centre; a column that never reaches the level counts as the bottom face yf(0). On a slab of
+/// a decomposed grid (g.nz < g.nz_global) the average over z takes every rank's columns through
+/// `comm` (collective).
 std::vector<real> bed_surface(const field::Field& eps_s, const grid::Grid& g,
-                              real level = bed_level);
+                              real level = bed_level, const Comm& comm = Comm::self());
 
 /// Appends eta(x, t) to RUN/bed_surface.csv through io::TimeSeries.
 class BedSurfaceRecorder {
  public:
-  explicit BedSurfaceRecorder(const grid::Grid& g, real level = bed_level);
+  /// g: the grid of the eps_s fields to record (a rank's slab: record is then collective and
+  /// the root alone creates or opens the file and writes).
+  explicit BedSurfaceRecorder(const grid::Grid& g, const Comm& comm = Comm::self(),
+                              real level = bed_level);
   /// A new run: starts RUN/bed_surface.csv empty.
   void create(const std::filesystem::path& run_dir);
   /// A restarted run: keeps the rows up to the checkpoint's time (io::TimeSeries::open).
@@ -34,6 +40,7 @@ class BedSurfaceRecorder {
 
  private:
   const grid::Grid* grid_;
+  const Comm* comm_;
   real level_;
   std::vector<std::string> names_;
   io::TimeSeries series_;

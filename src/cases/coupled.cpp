@@ -5,15 +5,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "cases/fixed_bed.hpp"
 #include "cases/fluid_output.hpp"
 #include "cases/initial_condition.hpp"
+#include "core/comm.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "driver/schedule.hpp"
 #include "coupling/drag.hpp"
 #include "coupling/settling.hpp"
+#include "field/decomposition.hpp"
 #include "io/field_snapshot.hpp"
 #include "io/particle_snapshot.hpp"
 
@@ -26,6 +29,20 @@ CoupledSimulation::CoupledSimulation(Config& cfg) : cfg_(&cfg) {
   bed_.settle = read_settle(cfg.section("bed").sub("settle"));
   spec_ = read_coupled_spec(cfg, dem, plan_.mobile_diameter);
   grid_ = std::make_unique<grid::Grid>(spec_.fluid.grid.make());
+  // On several ranks the grains take the fluid's z slabs (the same planes), so that each grain
+  // and the cells it exchanges with are on one rank; a split thinner than a plane is refused.
+  const Comm& world = Comm::world();
+  if (world.size() > 1) {
+    const field::Decomposition planes(world, grid_->nz);
+    const dem::Domain& box = sys_.domain();
+    if (std::abs(box.lo.z) > 1e-12 * grid_->lz || std::abs(box.hi.z - grid_->lz) > 1e-12 * grid_->lz)
+      throw InputError(fmt::format("[domain] z from {:.6g} to {:.6g} m must be the fluid's 0 to "
+                                   "{:.6g} m to decompose the grains with the fluid",
+                                   box.lo.z, box.hi.z, grid_->lz));
+    std::vector<real> cuts(world.size() + 1, box.hi.z);
+    for (int r = 0; r < world.size(); ++r) cuts[r] = box.lo.z + planes.k0_of(r) * grid_->dz;
+    sys_.set_decomposition(std::make_shared<dem::Decomposition>(world, cuts));
+  }
   bed_interval_ = cfg.section("output").real("bed_interval", 20 * spec_.fluid.flow.dt, positive());
   t_end_ = cfg.section("run").require_real("t_end", positive());
   if (plan_.from.empty()) phases_.push_back(Phase::settle);
@@ -37,8 +54,8 @@ CoupledSimulation::CoupledSimulation(Config& cfg) : cfg_(&cfg) {
 void CoupledSimulation::build() {
   if (flow_) return;
   fluid::FlowParams f = spec_.fluid.flow;
-  flow_ = std::make_unique<fluid::FlowSolver>(*grid_, f);
-  step_ = std::make_unique<CoupledStep>(*grid_, *flow_, sys_, spec_.coupling, spec_.fluid.rho);
+  flow_ = std::make_unique<fluid::FlowSolver>(*grid_, f, Comm::world());
+  step_ = std::make_unique<CoupledStep>(flow_->grid(), *flow_, sys_, spec_.coupling, spec_.fluid.rho);
 }
 
 void CoupledSimulation::check_grains_in_domain() const {
@@ -103,16 +120,19 @@ void CoupledSimulation::check_solid_fraction() const {
   // flow starts. (A bed settled in this run is kept only by the settling stage's last periodic
   // checkpoint: `restart --set coupling.eps_s_max=...` goes on from there.)
   const auto& e = step_->eps_s();
+  const grid::Grid& g = flow_->grid();  // this rank's slab
   real worst = 0;
   Vec3 at{};
-  for (int k = 0; k < grid_->nz; ++k)
-    for (int j = 0; j < grid_->ny; ++j)
-      for (int i = 0; i < grid_->nx; ++i)
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i)
         if (e(i, j, k) > worst) {
           worst = e(i, j, k);
-          at = {grid_->xc(i), grid_->yc(j), grid_->zc(k)};
+          at = {g.xc(i), g.yc(j), g.zc(k)};
         }
-  if (worst > spec_.coupling.eps_s_max)
+  // The rank holding the densest cell reports it (and stops the others).
+  const bool mine = worst == flow_->comm().max(worst);
+  if (worst > spec_.coupling.eps_s_max && mine)
     throw InputError(fmt::format(
         "[coupling] eps_s_max = {:.3g}: the averaged solid fraction of the initial bed reaches "
         "{:.3g} (at x, y, z = {:.4g}, {:.4g}, {:.4g} m); raise eps_s_max or widen the kernel "
@@ -163,14 +183,16 @@ std::vector<std::pair<std::string, double>> CoupledSimulation::diagnostics() {
   real q = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (!p.is_fixed(i)) q += coupling::sphere_volume(2 * p.radius[i]) * p.vx[i];
-  q /= grid_->lx * grid_->lz;
+  q = sys_.comm().sum(q) / (grid_->lx * grid_->lz);
   const bool wet = phase() != Phase::settle && steps_ > 0;
   real eps_max = 0;
   if (wet) {
     const auto& e = step_->eps_s();
-    for (int k = 0; k < grid_->nz; ++k)
-      for (int j = 0; j < grid_->ny; ++j)
-        for (int i = 0; i < grid_->nx; ++i) eps_max = std::max(eps_max, e(i, j, k));
+    const grid::Grid& g = flow_->grid();
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) eps_max = std::max(eps_max, e(i, j, k));
+    eps_max = flow_->comm().max(eps_max);
   }
   const Vec3 fg = step_->force_on_grains(), ff = step_->force_on_fluid();
   const real scale = std::max({std::abs(fg.x), std::abs(fg.y), std::abs(ff.x), std::abs(ff.y), 1e-300});
@@ -192,10 +214,16 @@ std::vector<std::pair<std::string, double>> CoupledSimulation::diagnostics() {
 }
 
 void CoupledSimulation::write_snapshot(const std::filesystem::path& dir, int index) {
-  io::write_particle_snapshot(dir, index, time_, sys_.particles());
+  // Grains and slabs gathered to the root (z slowest: the slabs' concatenation is the domain),
+  // which writes the files of a one-rank run.
+  const Comm& comm = flow_->comm();
+  const dem::Particles all = sys_.gathered();
+  CellCentredFluid c = cell_centred(*flow_, spec_.fluid.rho);
+  for (auto* a : {&c.velocity, &c.pressure, &c.nu_t, &c.k}) *a = comm.gather(*a);
+  const std::vector<real> eps = comm.gather(flat(step_->eps_s()));
+  if (!comm.is_root()) return;
+  io::write_particle_snapshot(dir, index, time_, all);
   const grid::Grid& g = *grid_;
-  const CellCentredFluid c = cell_centred(*flow_, spec_.fluid.rho);
-  const std::vector<real> eps = flat(step_->eps_s());
   io::write_field_snapshot(dir, "fluid", index, time_, g.x_faces(), g.y_faces(), g.z_faces(), g.nx,
                            g.ny, g.nz,
                            {{"velocity", 3, c.velocity.data(), "m/s"},
@@ -237,7 +265,8 @@ void CoupledSimulation::load(const io::CheckpointReader& r) {
 
 void CoupledSimulation::open_records(const std::filesystem::path& run_dir, bool resumed,
                                      double time) {
-  bed_surface_ = std::make_unique<analysis::BedSurfaceRecorder>(*grid_);
+  bed_surface_ = std::make_unique<analysis::BedSurfaceRecorder>(flow_->grid(), flow_->comm());
+  if (!flow_->comm().is_root()) return;  // the root writes the rows
   if (resumed) bed_surface_->open(run_dir, time);
   else bed_surface_->create(run_dir);
 }

@@ -191,13 +191,15 @@ real CoupledStep::exchanged(std::size_t i, int a) const {
   const dem::Particles& p = dem_.particles();
   const real f = a == 0 ? p.fex[i] : (a == 1 ? p.fey[i] : p.fez[i]);
   if (!prm_.forces.buoyancy) return f;
+  // The volume from the radius, not vol_: after the DEM sub-steps the grains may have been
+  // re-sorted or have moved to another rank.
   const Vec3 g = dem_.gravity();
-  return f + vol_[i] * rho_f_ * (a == 0 ? g.x : (a == 1 ? g.y : g.z));
+  return f + coupling::sphere_volume(2 * p.radius[i]) * rho_f_ * (a == 0 ? g.x : (a == 1 ? g.y : g.z));
 }
 
 Vec3 CoupledStep::force_on_grains() const {
   std::vector<real> s(3, 0.0);
-  const std::size_t n = std::min(dem_.owned(), vol_.size());  // 0 before a step
+  const std::size_t n = vol_.empty() ? 0 : dem_.owned();  // no force before the first step
   for (int a = 0; a < 3; ++a)
     for (std::size_t i = 0; i < n; ++i) s[a] += exchanged(i, a);
   flow_.comm().sum(s);
