@@ -1,5 +1,10 @@
 // `sandflow bench dem`: DEM throughput on a settled bed of the paper's grains (the peer
 // benchmark's geometry and contact parameters), one JSON line per run.
+//
+// Under mpirun on P > 1 ranks each run is first timed on rank 0 alone (the others sleep), then
+// decomposed in z slabs over the P ranks (dem/decomposition.hpp); the line adds the strong
+// scaling efficiency t_1 / (P t_P) and the communication share (the largest fraction of a
+// rank's time spent in Comm: ghost refresh, migration, the rebuild vote).
 #include <omp.h>
 
 #include <chrono>
@@ -13,6 +18,7 @@
 #include <fmt/ranges.h>
 
 #include "command.hpp"
+#include "core/comm.hpp"
 #include "core/error.hpp"
 #include "dem/pair_kernel.hpp"
 #include "dem/system.hpp"
@@ -128,16 +134,18 @@ void run_bench(long grains, long steps, const std::vector<int>& threads,
     const int nx = 4 * nz;
     if (cache.empty()) cache = fmt::format("sandflow-bench-dem-{}x{}x{}.chk", nx, layers, nz);
     configure(base, {0, 0, 0}, {nx * spacing, (layers + 4) * spacing, nz * spacing});
-    if (std::filesystem::exists(cache)) {
-      base.load(io::CheckpointReader(cache));
-      progress("bench dem: settled bed from {}", cache);
-    } else {
+    const Comm& world = Comm::world();
+    if (!std::filesystem::exists(cache) && world.is_root()) {  // the root settles, once
       settle_lattice(base, nx, nz, settle, relax);
       io::CheckpointWriter w;
       base.save(w);
       w.write(cache);
       progress("bench dem: settled bed cached in {}", cache);
     }
+    world.sleeping_barrier();
+    base.particles().clear();
+    base.load(io::CheckpointReader(cache));
+    if (world.is_root()) progress("bench dem: settled bed from {}", cache);
     source = fmt::format("lattice {}x{}x{}", nx, layers, nz);
   }
   io::CheckpointWriter snapshot;
@@ -147,24 +155,63 @@ void run_bench(long grains, long steps, const std::vector<int>& threads,
   snapshot.write(tmp);
   const io::CheckpointReader start(tmp);
   std::filesystem::remove(tmp);
+  const Comm& world = Comm::world();
+  struct Timing {
+    double seconds = 0, cpu = 0, comm = 0;
+    long rebuilds = 0;
+  };
   for (int rep = 0; rep < repeat; ++rep)
     for (const std::string& isa : isas)
     for (int t : threads) {
       dem::use_pair_pass_target(target_index(isa));
-      dem::System s;  // the same state for every run
-      configure(s, base.domain().lo, base.domain().hi);
-      s.set_threads(t);
-      s.load(start);
-      if (skin != s.params().skin) {  // the list of another skin, the springs carried over
-        s.set_skin(skin);
-        s.init();
+      auto measure = [&](const Comm& comm, dem::System& s) {
+        configure(s, base.domain().lo, base.domain().hi);
+        s.set_threads(t);
+        if (comm.size() > 1)
+          s.set_decomposition(std::make_shared<dem::Decomposition>(
+              comm, dem::Decomposition::equal_cuts(base.domain().lo.z, base.domain().hi.z, comm.size())));
+        s.load(start);  // the same state for every run
+        if (skin != s.params().skin) {  // the list of another skin, the springs carried over
+          s.set_skin(skin);
+          s.init();
+        }
+        comm.barrier();
+        comm.reset_comm_seconds();
+        const long r0 = s.rebuilds();
+        const auto t0 = std::chrono::steady_clock::now();
+        const double cpu0 = cpu_seconds();
+        s.run(steps);
+        const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        return Timing{comm.max(sec), comm.sum(cpu_seconds() - cpu0),
+                      comm.max(comm.comm_seconds() / sec), s.rebuilds() - r0};
+      };
+      std::string scaling;
+      const double work = static_cast<double>(base.particles().size()) * static_cast<double>(steps);
+      if (world.size() > 1) {
+        double one = 0;
+        if (world.is_root()) {
+          dem::System s1;
+          one = measure(Comm::self(), s1).seconds;
+        }
+        world.sleeping_barrier();
+        one = world.max(one);
+        dem::System sp;
+        const Timing tp = measure(world, sp);
+        scaling = fmt::format(",\"ranks\":{},\"one_rank_particle_steps_per_s\":{:.4g},"
+                              "\"strong_scaling_efficiency\":{:.3f},\"comm_share\":{:.3f}",
+                              world.size(), work / one, one / (world.size() * tp.seconds), tp.comm);
+        if (world.is_root())
+          std::printf("{\"bench\":\"dem\",\"grains\":%zu,\"threads\":%d,\"steps\":%ld,"
+                      "\"particle_steps_per_s\":%.4g,\"seconds\":%.4g,\"particle_steps_per_cpu_s\":%.4g,"
+                      "\"isa\":\"%s\",\"skin\":%g,\"bed\":\"%s\"%s}\n",
+                      base.particles().size(), t, steps, work / tp.seconds, tp.seconds,
+                      work / tp.cpu, dem::pair_pass_target(), skin, source.c_str(), scaling.c_str());
+        std::fflush(stdout);
+        continue;
       }
-      const long r0 = s.rebuilds();
-      const auto t0 = std::chrono::steady_clock::now();
-      const double cpu0 = cpu_seconds();
-      s.run(steps);
-      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double cpu = cpu_seconds() - cpu0;
+      dem::System s;
+      const Timing tm = measure(world, s);
+      const double sec = tm.seconds, cpu = tm.cpu;
       const std::size_t n = s.particles().size();
       std::printf(
           "{\"bench\":\"dem\",\"grains\":%zu,\"threads\":%d,\"steps\":%ld,"
@@ -175,7 +222,7 @@ void run_bench(long grains, long steps, const std::vector<int>& threads,
           n, t, steps, static_cast<double>(n) * static_cast<double>(steps) / sec, sec,
           static_cast<double>(n) * static_cast<double>(steps) / cpu, cpu,
           static_cast<double>(s.contacts()) / static_cast<double>(n),
-          s.listed_pairs() / static_cast<double>(n), s.rebuilds() - r0, dem::pair_pass_target(),
+          s.listed_pairs() / static_cast<double>(n), tm.rebuilds, dem::pair_pass_target(),
           static_cast<double>(s.neighbours().slots()) / static_cast<double>(s.neighbours().entries()),
           skin, source.c_str());
       std::fflush(stdout);
@@ -215,7 +262,7 @@ void add(CLI::App& root, int& /*exit_code*/) {
   cmd->add_option("--skin", *skin, "Neighbour-list skin of the timed runs, relative to the diameter")
       ->check(CLI::PositiveNumber);
   cmd->callback([=] {
-    require_one_rank("sandflow bench dem");
+    if (!bed->empty()) require_one_rank("sandflow bench dem --bed");
     run_bench(*grains, *steps, *threads, *isa, *skin, *bed, *cache, *settle, *relax, *repeat);
   });
 }

@@ -65,7 +65,13 @@ Setup set_up(Config& cfg) {
     throw InputError(fmt::format("[run] t_end = {:.6g} s at a time step of {:.6g} s is {:.3g} "
                                  "steps (more than 1e12): check the time step and t_end",
                                  s.schedule.t_end, s.sim->dt(), steps));
+  // The estimate is of the whole case: the ranks of one node together hold about that much
+  // (each its slab, and during set-up its copy of the grains being placed).
   s.memory = budget.check(s.sim->memory_bytes());
+  const int ranks = Comm::world().size();
+  if (ranks > 1)
+    s.memory += fmt::format(", {} per rank of {}",
+                            format_bytes(static_cast<double>(s.sim->memory_bytes()) / ranks), ranks);
   return s;
 }
 
@@ -78,9 +84,11 @@ void install_signal_handling() {
 
 // The end of a run in the log: how it ended, and the memory it took against the estimate.
 int finish_run(RunOutcome outcome, const Setup& s) {
-  log::info("peak resident memory {} (estimate {})",
+  const int ranks = Comm::world().size();
+  log::info("peak resident memory {} (estimate {}{})",
             format_bytes(static_cast<double>(peak_resident_bytes())),
-            format_bytes(static_cast<double>(s.sim->memory_bytes())));
+            format_bytes(static_cast<double>(s.sim->memory_bytes()) / ranks),
+            ranks > 1 ? fmt::format(" per rank of {}; this is the root's peak", ranks) : "");
   log::close_file();
   return outcome == RunOutcome::interrupted ? exit_interrupted : 0;
 }

@@ -22,7 +22,7 @@
 
 namespace sandflow::cases {
 
-CoupledSimulation::CoupledSimulation(Config& cfg) : cfg_(&cfg) {
+CoupledSimulation::CoupledSimulation(Config& cfg, const Comm& comm) : comm_(comm), cfg_(&cfg) {
   const dem::DemSetup dem = dem::read_dem_setup(cfg);
   sys_.configure(dem);
   plan_ = prepare_bed(sys_, cfg, false);
@@ -31,17 +31,16 @@ CoupledSimulation::CoupledSimulation(Config& cfg) : cfg_(&cfg) {
   grid_ = std::make_unique<grid::Grid>(spec_.fluid.grid.make());
   // On several ranks the grains take the fluid's z slabs (the same planes), so that each grain
   // and the cells it exchanges with are on one rank; a split thinner than a plane is refused.
-  const Comm& world = Comm::world();
-  if (world.size() > 1) {
-    const field::Decomposition planes(world, grid_->nz);
+  if (comm_.size() > 1) {
+    const field::Decomposition planes(comm_, grid_->nz);
     const dem::Domain& box = sys_.domain();
     if (std::abs(box.lo.z) > 1e-12 * grid_->lz || std::abs(box.hi.z - grid_->lz) > 1e-12 * grid_->lz)
       throw InputError(fmt::format("[domain] z from {:.6g} to {:.6g} m must be the fluid's 0 to "
                                    "{:.6g} m to decompose the grains with the fluid",
                                    box.lo.z, box.hi.z, grid_->lz));
-    std::vector<real> cuts(world.size() + 1, box.hi.z);
-    for (int r = 0; r < world.size(); ++r) cuts[r] = box.lo.z + planes.k0_of(r) * grid_->dz;
-    sys_.set_decomposition(std::make_shared<dem::Decomposition>(world, cuts));
+    std::vector<real> cuts(comm_.size() + 1, box.hi.z);
+    for (int r = 0; r < comm_.size(); ++r) cuts[r] = box.lo.z + planes.k0_of(r) * grid_->dz;
+    sys_.set_decomposition(std::make_shared<dem::Decomposition>(comm_, cuts));
   }
   bed_interval_ = cfg.section("output").real("bed_interval", 20 * spec_.fluid.flow.dt, positive());
   t_end_ = cfg.section("run").require_real("t_end", positive());
@@ -54,7 +53,7 @@ CoupledSimulation::CoupledSimulation(Config& cfg) : cfg_(&cfg) {
 void CoupledSimulation::build() {
   if (flow_) return;
   fluid::FlowParams f = spec_.fluid.flow;
-  flow_ = std::make_unique<fluid::FlowSolver>(*grid_, f, Comm::world());
+  flow_ = std::make_unique<fluid::FlowSolver>(*grid_, f, comm_);
   step_ = std::make_unique<CoupledStep>(flow_->grid(), *flow_, sys_, spec_.coupling, spec_.fluid.rho);
 }
 

@@ -15,6 +15,7 @@
 #include "cases/coupled_step.hpp"
 #include "cases/settle.hpp"
 #include "analysis/bed_surface.hpp"
+#include "core/comm.hpp"
 #include "driver/simulation.hpp"
 
 namespace sandflow::cases {
@@ -22,7 +23,8 @@ namespace sandflow::cases {
 class CoupledSimulation final : public Simulation {
  public:
   /// Reads and checks every section; `cfg` must outlive the simulation until prepare().
-  explicit CoupledSimulation(Config& cfg);
+  /// On the ranks of `comm` (the grains and the fluid in the same z slabs when it has several).
+  explicit CoupledSimulation(Config& cfg, const Comm& comm = Comm::world());
 
   void prepare() override;
   std::vector<StageSpec> stages() const override;
@@ -67,6 +69,7 @@ class CoupledSimulation final : public Simulation {
   void build();
   void check_grains_in_domain() const;
   void check_solid_fraction() const;
+  const Comm& comm_;
   Config* cfg_;
   dem::System sys_;
   BedReport plan_;

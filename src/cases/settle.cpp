@@ -84,7 +84,7 @@ SettleResult settle(dem::System& sys, const SettleParams& prm, const std::string
   while (sys.time() - t0 < prm.t_max) {
     sys.step();
     if (mon.after_step(sys, label)) break;
-    if ((sys.step_count() - s0) % prm.check_every == 0 && sys.comm().any(progress.due()))
+    if ((sys.step_count() - s0) % prm.check_every == 0 && sys.comm().any(progress.due(sys.step_count())))
       progress.update(sys.time(), sys.step_count(),
                       fmt::format("KE/grain {:.3g} J (target {:.3g})", mon.ke_per_grain(),
                                   res.threshold));

@@ -22,13 +22,13 @@ double Progress::elapsed_s() const {
   return std::chrono::duration<double>(clock::now() - wall_start_).count();
 }
 
-bool Progress::due() const {
+bool Progress::due(long step) {
+  if (step_start_ < 0) step_start_ = step;  // the rate counts from the first call
   return std::chrono::duration<double>(clock::now() - last_print_).count() >= interval_s_;
 }
 
 void Progress::update(double t_sim, long step, const std::string& extra) {
-  if (step_start_ < 0) step_start_ = step;
-  if (!due()) return;
+  if (!due(step)) return;
   last_print_ = clock::now();
   const double wall = elapsed_s();
   const double done = t_sim - t_start_;

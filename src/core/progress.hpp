@@ -10,9 +10,10 @@ class Progress {
   Progress(std::string label, double t_start, double t_end, double interval_s = 10.0);
   /// Call every step; prints when `interval_s` of wall time passed since the last line.
   void update(double t_sim, long step, const std::string& extra = "");
-  /// Whether update() would print now: callers whose `extra` costs a pass over the grains (or
-  /// a collective operation: decide with Comm::any) build it only then.
-  bool due() const;
+  /// Whether update() would print now (call it every step, as update): callers whose `extra`
+  /// costs a pass over the grains (or a collective operation: decide with Comm::any) build it
+  /// only then.
+  bool due(long step);
   void finish(double t_sim, long step);
   double elapsed_s() const;
 

@@ -161,7 +161,7 @@ bool Driver::run_stage(RunOutcome& outcome) {
                 sim_.step_count(), t, dir_.checkpoint_dir().string());
     }
     // The status line costs a pass over the grains, and is collective: only when one is due.
-    if (comm_.any(progress.due())) progress.update(t, sim_.step_count(), sim_.status());
+    if (comm_.any(progress.due(sim_.step_count()))) progress.update(t, sim_.step_count(), sim_.status());
     bool stop = true;
     if (last && sim_.finished()) outcome = RunOutcome::finished;
     else if (sched_.max_steps > 0 && sim_.step_count() - run_step0_ >= sched_.max_steps)
