@@ -91,21 +91,32 @@ if(SANDFLOW_MPI)
   find_program(SANDFLOW_MPIEXEC NAMES mpiexec mpirun REQUIRED)
   set(SANDFLOW_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
   foreach(np 2 3)
-    # The fluid's tests and the coupling's (tests/mpi/coupling_mpi_test.cpp) as two cases.
-    add_test(NAME mpi_fluid_np${np}
-      COMMAND ${SANDFLOW_MPIEXEC} -np ${np} --oversubscribe $<TARGET_FILE:sandflow_mpi_tests>
-        --gtest_filter=-DecomposedCoupling.*)
-    add_test(NAME mpi_coupling_np${np}
-      COMMAND ${SANDFLOW_MPIEXEC} -np ${np} --oversubscribe $<TARGET_FILE:sandflow_mpi_tests>
-        --gtest_filter=DecomposedCoupling.*)
+    # The fluid's, the grains' and the coupling's tests (tests/mpi/*_mpi_test.cpp) as three cases.
+    foreach(part fluid grains coupling)
+      string(SUBSTRING ${part} 0 1 first)
+      string(TOUPPER ${first} first)
+      string(SUBSTRING ${part} 1 -1 rest)
+      add_test(NAME mpi_${part}_np${np}
+        COMMAND ${SANDFLOW_MPIEXEC} -np ${np} --oversubscribe $<TARGET_FILE:sandflow_mpi_tests>
+          --gtest_filter=Decomposed${first}${rest}.*)
+      set_tests_properties(mpi_${part}_np${np} PROPERTIES
+        LABELS "unit;mpi" TIMEOUT 300 PROCESSORS ${np} ENVIRONMENT "${SANDFLOW_MPI_ENV}")
+    endforeach()
     # A rank that throws stops all of them with its message; a hang runs into the timeout.
     add_test(NAME mpi_failing_rank_stops_all_np${np}
       COMMAND bash -c "out=$(timeout 60 ${SANDFLOW_MPIEXEC} -np ${np} --oversubscribe \
         $<TARGET_FILE:sandflow_mpi_tests> --fail-on-rank 1 2>&1); rc=$?; echo \"$out\"; \
         [ $rc -ne 0 ] && [ $rc -ne 124 ] && echo \"$out\" | grep -q 'rank 1 of ${np}).*deliberate input error'")
-    set_tests_properties(mpi_fluid_np${np} mpi_coupling_np${np} mpi_failing_rank_stops_all_np${np} PROPERTIES
+    set_tests_properties(mpi_failing_rank_stops_all_np${np} PROPERTIES
       LABELS "unit;mpi" TIMEOUT 300 PROCESSORS ${np} ENVIRONMENT "${SANDFLOW_MPI_ENV}")
   endforeach()
+  # Hybrid: every MPI test on 2 ranks of 2 OpenMP threads each (the DEM's results do not depend
+  # on threads, the fluid's and the coupling's comparisons keep their tolerances).
+  add_test(NAME mpi_hybrid_np2x2
+    COMMAND ${SANDFLOW_MPIEXEC} -np 2 --oversubscribe $<TARGET_FILE:sandflow_mpi_tests>)
+  string(REPLACE "OMP_NUM_THREADS=1" "OMP_NUM_THREADS=2" SANDFLOW_MPI_ENV_2 "${SANDFLOW_MPI_ENV}")
+  set_tests_properties(mpi_hybrid_np2x2 PROPERTIES
+    LABELS "unit;mpi" TIMEOUT 600 PROCESSORS 2 ENVIRONMENT "${SANDFLOW_MPI_ENV_2}")
   # run on 2 ranks, restart on 3, against one rank: the same run directory, the same diagnostics;
   # the fluid of a channel and the grains of an avalanche (migration, ghosts, springs by id pair).
   add_test(NAME mpi_channel_run_restart

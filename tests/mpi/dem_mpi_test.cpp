@@ -4,6 +4,7 @@
 // spring, and checkpoints written on N ranks restarted on one and the other way round.
 #include <gtest/gtest.h>
 
+#include <omp.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -40,7 +41,7 @@ void falling_bed(System& s) {
   s.set_dt(1e-6);
   s.set_skin(0.05);  // thin: many rebuilds, so many migrations
   s.set_sort_interval(50);
-  s.set_threads(1);
+  s.set_threads(omp_get_max_threads());  // 2 in the hybrid test: the same bits
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<real> u(-0.1, 0.1);
   Particles& p = s.particles();
@@ -150,7 +151,7 @@ void sliders(System& s) {
   setup(s, paper_material(0.3, 0.4), {0, 0, 0}, {box_x, box_y, box_z}, true, true, true, false,
         {0, -9.81, 0});
   s.set_dt(1e-6);
-  s.set_threads(1);
+  s.set_threads(omp_get_max_threads());  // 2 in the hybrid test: the same bits
   Particles& p = s.particles();
   const real cut = box_z / world().size();  // the first slab boundary
   // Resting on the fixed grain (overlap 2e-8 m, about its weight's), 0.1 r before its top.
