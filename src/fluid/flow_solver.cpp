@@ -106,6 +106,31 @@ real FlowSolver::cfl_number(real dt) const {
   return comm().max(m) * dt;
 }
 
+std::string FlowSolver::cfl_peak(real dt) const {
+  real m = -1, tx = 0, ty = 0, tz = 0;
+  int row = 0;
+  for (int kk = 0; kk < g_.nz; ++kk)
+    for (int j = 0; j < g_.ny; ++j)
+      for (int i = 0; i < g_.nx; ++i) {
+        const real cx = std::abs(u(i, j, kk)) * g_.dxi * dt, cy = std::abs(v(i, j, kk)) * g_.dyfi(j) * dt,
+                   cz = std::abs(w(i, j, kk)) * g_.dzi * dt;
+        if (cx + cy + cz > m) {
+          m = cx + cy + cz;
+          row = j;
+          tx = cx;
+          ty = cy;
+          tz = cz;
+        }
+      }
+  // The rank that holds the peak reports it; the others contribute -1 (every term is >= 0).
+  const bool here = m == comm().max(m);
+  auto from_peak = [&](real x) { return comm().max(here ? x : -1.0); };
+  const int j = static_cast<int>(from_peak(row));
+  const real cx = from_peak(tx), cy = from_peak(ty), cz = from_peak(tz);
+  return fmt::format("largest in cell row j = {} (y = {:.4g} m), where the x, y, z terms are "
+                     "{:.3g}, {:.3g}, {:.3g}", j, g_.yc(j), cx, cy, cz);
+}
+
 real FlowSolver::diffusion_number(real dt) const {
   real m = 0;
 #pragma omp parallel for schedule(static) reduction(max : m)
@@ -158,7 +183,8 @@ void FlowSolver::choose_dt() {
     throw RunError(fmt::format("fluid: non-finite velocity at step {} (t = {:.6g} s)", steps_, time_));
   if (c > p_.cfl_max)
     throw RunError(fmt::format("fluid: CFL number {:.3g} exceeds cfl_max = {:.3g} at step {} "
-                               "(t = {:.6g} s, dt = {:.3g} s)", c, p_.cfl_max, steps_, time_, dt_));
+                               "(t = {:.6g} s, dt = {:.3g} s); {}", c, p_.cfl_max, steps_, time_,
+                               dt_, cfl_peak(dt_)));
   if (d > diffusion_number_max)
     throw RunError(fmt::format("fluid: diffusion number {:.3g} exceeds {:.3g} at step {} "
                                "(dt = {:.3g} s)", d, diffusion_number_max, steps_, dt_));

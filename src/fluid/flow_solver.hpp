@@ -1,7 +1,7 @@
 #pragma once
 // The incompressible (volume-filtered) Navier-Stokes stepper on the staggered channel grid, one
 // fractional step per call (the order of CaNS):
-//   1. time step from CFL and diffusion numbers (adapted, or checked: RunError when blown)
+//   1. time step from CFL and diffusion numbers (adapted, or checked: RunError above the limits)
 //   2. subgrid viscosity nu_t (and the k-equation step)
 //   3. momentum predictor: AB2 explicit terms, Crank-Nicolson wall-normal diffusion (walls or
 //      periodic y)
@@ -22,6 +22,7 @@
 // ranks through the communicator and is the same on every rank.
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "field/field.hpp"
@@ -47,7 +48,9 @@ struct FlowParams {
   real dt = 1e-3;    // fixed step, or the largest step when adapting [s]
   bool adapt_dt = false;
   real cfl = 0.5;      // target CFL number when adapting
-  real cfl_max = 1.0;  // a larger CFL number (or diffusion number) is a blown run
+  // A larger CFL number stops the run (RunError), as does a diffusion number above its limit:
+  // the explicit convection's margin, not proof of a blow-up (docs/fluid.md, open channel).
+  real cfl_max = 1.0;
   // All-periodic boxes with grains: hold the mean vertical mixture flux at zero by a uniform
   // vertical driving (the mean pressure gradient that carries the suspension's weight).
   bool hold_vertical_flux = false;
@@ -151,6 +154,10 @@ class FlowSolver {
   real max_abs(const field::Field& a, const field::Field& b, const field::Field& c) const;
   void update_viscosity();
   void choose_dt();
+  /// Where the CFL number of a step dt peaks: the cell row, its height and the x, y and z
+  /// terms |u| dt/dx, |v| dt/dy, |w| dt/dz there (the message of a run cfl_max stops; a
+  /// stretched grid's fine rows may set it, not the fastest flow). Collective.
+  std::string cfl_peak(real dt) const;
   /// Mean of row j over x and z (all ranks).
   real row_mean(const field::Field& f, int j) const;
   /// A field of this slab at `loc`.
