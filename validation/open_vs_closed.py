@@ -2,7 +2,7 @@
 """An open-channel run (free-slip top, depth h) beside the lower half of a closed channel at the
 same Re_tau, from the DNS of Moser, Kim & Mansour (1999) in validation/data.
 
-    open_vs_closed.py RUN_DIR START
+    open_vs_closed.py RUN_DIR START [CLOSED_RUN_DIR CLOSED_START]
 
 C_f = 2 u_tau^2 / U_b^2 with u_tau^2 = f h from the mean driving force of diagnostics.csv after
 START (dt-weighted, standard error from eight batch means), Re_tau = u_tau h / nu and
@@ -10,7 +10,8 @@ U_b+ = U_b / u_tau. The closed channel at that Re_tau: U_b+ and U_c+ of the DNS 
 linearly in ln Re_tau between the bracketing DNS (Re_tau 178, 392, 587), C_f = 2 / U_b+^2.
 U+ of the run's fluid_profiles.csv (averaged from [statistics] start) at y+ = 5, 10, 30, 100
 and at the surface (y = h) beside the closed channel's U+ at the same y+ (at the surface: its
-centre line), the DNS profiles interpolated in ln Re_tau the same way.
+centre line), the DNS profiles interpolated in ln Re_tau the same way. With CLOSED_RUN_DIR (a
+closed-channel LES, half-height h), its C_f, Re_tau, U_b+ and lower-half U+ are printed beside.
 """
 import csv
 import math
@@ -27,22 +28,25 @@ if fl.get("top", "free_slip") != "free_slip":
     sys.exit("open_vs_closed.py: the run has no free-slip top")
 h, nu, ub, rho = cfg["grid"]["ly"], fl["nu"], fl["u_bulk"], fl.get("rho", 1000.0)
 
-rows = list(csv.DictReader(open(run / "diagnostics.csv")))
-t = [float(r["time"]) for r in rows]
-f = [-float(r["dpdx"]) / rho for r in rows]
-samples = [(t[n] - t[n - 1], 0.5 * (f[n] + f[n - 1]), t[n]) for n in range(1, len(t)) if t[n - 1] >= start]
-T = sum(s[0] for s in samples)
-nb = 8
-bt, bf = [0.0] * nb, [0.0] * nb
-for dt, fv, tv in samples:
-    b = min(nb - 1, int(nb * (tv - start) / (t[-1] - start)))
-    bt[b] += dt
-    bf[b] += dt * fv
-fm = sum(bf) / T
-cf = 2 * fm * h / ub**2
-cfb = [2 * bf[b] / bt[b] * h / ub**2 for b in range(nb)]
-se = math.sqrt(sum((c - sum(cfb) / nb) ** 2 for c in cfb) / (nb - 1) / nb)
-utau = math.sqrt(fm * h)
+def friction(run_dir, start, h):
+    """Mean driving force after start: u_tau = sqrt(f h), C_f and its batch-means s.e., the time."""
+    rows = list(csv.DictReader(open(run_dir / "diagnostics.csv")))
+    t = [float(r["time"]) for r in rows]
+    f = [-float(r["dpdx"]) / rho for r in rows]
+    samples = [(t[n] - t[n - 1], 0.5 * (f[n] + f[n - 1]), t[n]) for n in range(1, len(t)) if t[n - 1] >= start]
+    T = sum(s[0] for s in samples)
+    nb = 8
+    bt, bf = [0.0] * nb, [0.0] * nb
+    for dt, fv, tv in samples:
+        b = min(nb - 1, int(nb * (tv - start) / (t[-1] - start)))
+        bt[b] += dt
+        bf[b] += dt * fv
+    fm = sum(bf) / T
+    cfb = [2 * bf[b] / bt[b] * h / ub**2 for b in range(nb)]
+    se = math.sqrt(sum((c - sum(cfb) / nb) ** 2 for c in cfb) / (nb - 1) / nb)
+    return math.sqrt(fm * h), 2 * fm * h / ub**2, se, T, t[-1]
+
+utau, cf, se, T, t_end = friction(run, start, h)
 re_tau = utau * h / nu
 
 scal = [r for r in csv.DictReader(l for l in open(data / "channel_dns_scalars.csv") if not l.startswith("#"))
@@ -55,7 +59,7 @@ between = lambda a, b: (1 - wgt) * a + wgt * b
 ubp_closed = between(float(lo["Ub_plus"]), float(hi["Ub_plus"]))
 ucp_closed = between(float(lo["Uc_plus"]), float(hi["Uc_plus"]))
 cf_closed = 2 / ubp_closed**2
-print(f"open channel, {start:.2f}-{t[-1]:.2f} s = {T * utau / h:.1f} h/u_tau: Re_tau {re_tau:.1f}, "
+print(f"open channel, {start:.2f}-{t_end:.2f} s = {T * utau / h:.1f} h/u_tau: Re_tau {re_tau:.1f}, "
       f"C_f {cf:.5f} +- {se:.5f}, U_b+ {ub / utau:.2f}")
 print(f"closed channel (MKM, Re_tau {lo['Re_tau']}-{hi['Re_tau']} interpolated in ln Re_tau): "
       f"C_f {cf_closed:.5f}, U_b+ {ubp_closed:.2f}, U_c+ {ucp_closed:.2f}; "
@@ -72,18 +76,38 @@ def at(tab, yp):
     return float("nan")
 files = {178.12: "mkm1999_retau180_profiles.csv", 392.24: "mkm1999_retau395_profiles.csv"}
 tab_lo, tab_hi = (table(files[float(r["Re_tau"])]) if float(r["Re_tau"]) in files else None for r in (lo, hi))
-prof = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(
-    l for l in open(run / "snapshots/fluid_profiles.csv") if not l.startswith("#"))]
-def les_at(yp):
+def profile(run_dir):
+    return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(
+        l for l in open(run_dir / "snapshots/fluid_profiles.csv") if not l.startswith("#"))]
+def les_at(prof, ut, yp):
     for a, b in zip(prof, prof[1:]):
-        ya, yb = a["y"] * utau / nu, b["y"] * utau / nu
+        ya, yb = a["y"] * ut / nu, b["y"] * ut / nu
         if ya <= yp <= yb:
             s = (yp - ya) / (yb - ya)
-            return ((1 - s) * a["U"] + s * b["U"]) / utau
+            return ((1 - s) * a["U"] + s * b["U"]) / ut
     return float("nan")
-print("y+        U+ open   U+ closed   difference")
+prof = profile(run)
+closed_les = None
+if len(sys.argv) > 4:
+    crun = Path(sys.argv[3])
+    ccfg = tomllib.loads((crun / "config.toml").read_text())
+    if ccfg["fluid"]["u_bulk"] != ub or ccfg["fluid"]["nu"] != nu:
+        sys.exit("open_vs_closed.py: the closed run needs the open run's u_bulk and nu")
+    hc = ccfg["grid"]["ly"] / 2
+    cut, ccf, cse, cT, ct_end = friction(crun, float(sys.argv[4]), hc)
+    cprof = [p for p in profile(crun) if p["y"] <= hc]
+    closed_les = (cprof, cut)
+    print(f"closed-channel LES {crun}, h = {hc:g} m, {sys.argv[4]}-{ct_end:.2f} s = {cT * cut / hc:.1f} h/u_tau: "
+          f"Re_tau {cut * hc / nu:.1f}, C_f {ccf:.5f} +- {cse:.5f}, U_b+ {ub / cut:.2f}; "
+          f"open/closed LES C_f {100 * (cf / ccf - 1):+.1f} %")
+print("y+        U+ open   U+ closed DNS   difference" + ("   U+ closed LES   difference" if closed_les else ""))
+def row(label, o, d, c):
+    line = f"{label:<9} {o:8.2f} {d:14.2f}   {100 * (o / d - 1):+.1f} %"
+    if closed_les:
+        line += f"   {c:13.2f}   {100 * (o / c - 1):+.1f} %"
+    print(line)
 for yp in (5, 10, 30, 100):
     closed = between(at(tab_lo, yp), at(tab_hi, yp)) if tab_lo and tab_hi else float("nan")
-    print(f"{yp:<9} {les_at(yp):8.2f} {closed:10.2f}   {100 * (les_at(yp) / closed - 1):+.1f} %")
-surface = prof[-1]["U"] / utau  # the top cell centre, half a cell below the surface
-print(f"surface   {surface:8.2f} {ucp_closed:10.2f}   {100 * (surface / ucp_closed - 1):+.1f} %  (closed: centre line)")
+    row(yp, les_at(prof, utau, yp), closed, les_at(*closed_les, yp) if closed_les else 0)
+# The open run's top cell centre (half a cell below the surface) against the closed centre line.
+row("surface", prof[-1]["U"] / utau, ucp_closed, closed_les[0][-1]["U"] / closed_les[1] if closed_les else 0)
