@@ -59,8 +59,9 @@ class System {
   /// Decomposes the grains over the ranks of d's communicator by z slabs (dem/decomposition.hpp;
   /// kept until replaced). Before init(), every rank may hold any grains, the same ones on several
   /// ranks included (set-up code that runs alike on every rank): init() sends each grain to its
-  /// owner and keeps one copy. particles() is then this rank's grains; diagnostics(),
-  /// min_contact_time(), save() and gathered() are collective (every rank calls them).
+  /// owner and keeps one copy. particles() is then this rank's grains. init(), step(), load(),
+  /// save(), diagnostics(), min_contact_time(), gathered() and global_count() are collective:
+  /// every rank calls them, in the same order.
   void set_decomposition(std::shared_ptr<const Decomposition> d) { dec_ = std::move(d); }
   bool decomposed() const { return dec_ && dec_->distributed(); }
   /// The communicator of the decomposition (this process alone when there is none).
