@@ -23,15 +23,6 @@ SANDFLOW=$(realpath -m "${SANDFLOW:-$REPO_DIR/build/sandflow}")
 OUT=$BENCH_DIR/results/dem_weak_$(date -u +%Y%m%dT%H%M%SZ).jsonl
 mkdir -p "$BENCH_DIR/results"
 
-launch() {  # ranks command...
-  local np=$1; shift
-  case $LAUNCHER in
-    srun) srun -n "$np" -c "$THREADS" "$@" ;;
-    mpirun) $(mpi_prefix "$np") "$@" ;;
-    *) echo "LAUNCHER must be mpirun or srun, not '$LAUNCHER'" >&2; exit 2 ;;
-  esac
-}
-
 machine_note | tee "$OUT.machine"
 for np in $RANKS; do
   grains=$((GRAINS_PER_RANK * np))

@@ -2,6 +2,7 @@
 #
 #   need_packages PKG...        apt-get install the Debian packages that are missing
 #   $(mpi_prefix NP) CMD...     CMD on NP MPI ranks (NP=1: CMD alone, no launcher)
+#   launch NP CMD...            CMD on NP ranks through LAUNCHER (mpirun or srun)
 #   timed PREFIX CMD...         run CMD, output to PREFIX.log; sets WALL_S (wall seconds),
 #                               OWN_CPU_S (user+system of CMD and its children) and
 #                               OTHER_CPU_S (CPU seconds the rest of the machine used meanwhile)
@@ -33,6 +34,17 @@ need_packages() {
 # a busy core instead of stalling its partner.
 mpi_prefix() {
   [ "$1" -eq 1 ] || echo "mpirun --allow-run-as-root -np $1 --bind-to ${MPI_BIND:-core}"
+}
+
+# A command on NP ranks through LAUNCHER (mpirun: Open MPI's, see mpi_prefix; srun: Slurm's,
+# THREADS cores per task, inside an allocation), for the weak-scaling ladders.
+launch() {
+  local np=$1; shift
+  case ${LAUNCHER:-mpirun} in
+    srun) srun -n "$np" -c "${THREADS:-1}" "$@" ;;
+    mpirun) $(mpi_prefix "$np") "$@" ;;
+    *) echo "LAUNCHER must be mpirun or srun, not '$LAUNCHER'" >&2; exit 2 ;;
+  esac
 }
 
 # Busy CPU ticks of the whole machine (user+nice+system+irq+softirq over all cores).

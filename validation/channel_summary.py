@@ -14,6 +14,8 @@ import sys
 import tomllib
 from pathlib import Path
 
+from channel_friction import friction
+
 run = Path(sys.argv[1])
 start = float(sys.argv[2])
 here = Path(__file__).resolve().parent
@@ -24,24 +26,8 @@ closed = fl.get("top", "free_slip") == "no_slip"
 h = gr["ly"] / 2 if closed else gr["ly"]
 rho, ub, nu = fl.get("rho", 1000.0), fl["u_bulk"], fl["nu"]
 
-rows = list(csv.DictReader(open(run / "diagnostics.csv")))
-t = [float(r["time"]) for r in rows]
-f = [-float(r["dpdx"]) / rho for r in rows]
-samples = [(t[n] - t[n - 1], 0.5 * (f[n] + f[n - 1]), t[n]) for n in range(1, len(t)) if t[n - 1] >= start]
-T = sum(s[0] for s in samples)
-fm = sum(s[0] * s[1] for s in samples) / T
-cf = 2 * fm * h / ub**2
-nb = 8
-bt, bf = [0.0] * nb, [0.0] * nb
-for dt, fv, tv in samples:
-    b = min(nb - 1, int(nb * (tv - start) / (t[-1] - start)))
-    bt[b] += dt
-    bf[b] += dt * fv
-cfb = [2 * bf[b] / bt[b] * h / ub**2 for b in range(nb)]
-mb = sum(cfb) / nb
-se = math.sqrt(sum((c - mb) ** 2 for c in cfb) / (nb - 1) / nb)
-utau = math.sqrt(fm * h)
-print(f"averaging {start:.1f}-{t[-1]:.1f} s = {T * utau / h:.1f} h/u_tau; Re_tau {utau * h / nu:.1f}; "
+utau, cf, se, T, t_end = friction(run, start, h, ub, rho)
+print(f"averaging {start:.1f}-{t_end:.1f} s = {T * utau / h:.1f} h/u_tau; Re_tau {utau * h / nu:.1f}; "
       f"C_f {cf:.5f} +- {se:.5f}")
 
 dns = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(

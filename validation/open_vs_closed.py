@@ -19,6 +19,8 @@ import sys
 import tomllib
 from pathlib import Path
 
+from channel_friction import friction
+
 run = Path(sys.argv[1])
 start = float(sys.argv[2])
 data = Path(__file__).resolve().parent / "data"
@@ -28,25 +30,7 @@ if fl.get("top", "free_slip") != "free_slip":
     sys.exit("open_vs_closed.py: the run has no free-slip top")
 h, nu, ub, rho = cfg["grid"]["ly"], fl["nu"], fl["u_bulk"], fl.get("rho", 1000.0)
 
-def friction(run_dir, start, h):
-    """Mean driving force after start: u_tau = sqrt(f h), C_f and its batch-means s.e., the time."""
-    rows = list(csv.DictReader(open(run_dir / "diagnostics.csv")))
-    t = [float(r["time"]) for r in rows]
-    f = [-float(r["dpdx"]) / rho for r in rows]
-    samples = [(t[n] - t[n - 1], 0.5 * (f[n] + f[n - 1]), t[n]) for n in range(1, len(t)) if t[n - 1] >= start]
-    T = sum(s[0] for s in samples)
-    nb = 8
-    bt, bf = [0.0] * nb, [0.0] * nb
-    for dt, fv, tv in samples:
-        b = min(nb - 1, int(nb * (tv - start) / (t[-1] - start)))
-        bt[b] += dt
-        bf[b] += dt * fv
-    fm = sum(bf) / T
-    cfb = [2 * bf[b] / bt[b] * h / ub**2 for b in range(nb)]
-    se = math.sqrt(sum((c - sum(cfb) / nb) ** 2 for c in cfb) / (nb - 1) / nb)
-    return math.sqrt(fm * h), 2 * fm * h / ub**2, se, T, t[-1]
-
-utau, cf, se, T, t_end = friction(run, start, h)
+utau, cf, se, T, t_end = friction(run, start, h, ub, rho)
 re_tau = utau * h / nu
 
 scal = [r for r in csv.DictReader(l for l in open(data / "channel_dns_scalars.csv") if not l.startswith("#"))
@@ -94,7 +78,7 @@ if len(sys.argv) > 4:
     if ccfg["fluid"]["u_bulk"] != ub or ccfg["fluid"]["nu"] != nu:
         sys.exit("open_vs_closed.py: the closed run needs the open run's u_bulk and nu")
     hc = ccfg["grid"]["ly"] / 2
-    cut, ccf, cse, cT, ct_end = friction(crun, float(sys.argv[4]), hc)
+    cut, ccf, cse, cT, ct_end = friction(crun, float(sys.argv[4]), hc, ub, ccfg["fluid"].get("rho", 1000.0))
     cprof = [p for p in profile(crun) if p["y"] <= hc]
     closed_les = (cprof, cut)
     print(f"closed-channel LES {crun}, h = {hc:g} m, {sys.argv[4]}-{ct_end:.2f} s = {cT * cut / hc:.1f} h/u_tau: "
