@@ -130,10 +130,7 @@ void run_bench_coupled(const BenchCoupledOptions& o) {
   std::string scaling;
   Timing t{};
   if (world.size() > 1) {
-    double one = 0;
-    if (world.is_root()) one = measure(Comm::self()).per_step;
-    world.sleeping_barrier();
-    one = world.max(one);
+    const double one = time_on_root_alone([&] { return measure(Comm::self()).per_step; });
     t = measure(world);
     scaling = fmt::format(",\"ranks\":{},\"one_rank_seconds_per_fluid_step\":{:.6g},"
                           "\"strong_scaling_efficiency\":{:.3f},\"comm_share\":{:.3f}",

@@ -185,46 +185,34 @@ void run_bench(long grains, long steps, const std::vector<int>& threads,
         return Timing{comm.max(sec), comm.sum(cpu_seconds() - cpu0),
                       comm.max(comm.comm_seconds() / sec), s.rebuilds() - r0};
       };
-      std::string scaling;
       const double work = static_cast<double>(base.particles().size()) * static_cast<double>(steps);
-      if (world.size() > 1) {
-        double one = 0;
-        if (world.is_root()) {
-          dem::System s1;
-          one = measure(Comm::self(), s1).seconds;
-        }
-        world.sleeping_barrier();
-        one = world.max(one);
-        dem::System sp;
-        const Timing tp = measure(world, sp);
+      const double one = world.size() > 1 ? time_on_root_alone([&] {
+        dem::System s1;
+        return measure(Comm::self(), s1).seconds;
+      }) : 0.0;
+      dem::System s;  // decomposed over the ranks when there are several
+      const Timing tm = measure(world, s);
+      std::string scaling;
+      if (world.size() > 1)
         scaling = fmt::format(",\"ranks\":{},\"one_rank_particle_steps_per_s\":{:.4g},"
                               "\"strong_scaling_efficiency\":{:.3f},\"comm_share\":{:.3f}",
-                              world.size(), work / one, one / (world.size() * tp.seconds), tp.comm);
-        if (world.is_root())
-          std::printf("{\"bench\":\"dem\",\"grains\":%zu,\"threads\":%d,\"steps\":%ld,"
-                      "\"particle_steps_per_s\":%.4g,\"seconds\":%.4g,\"particle_steps_per_cpu_s\":%.4g,"
-                      "\"isa\":\"%s\",\"skin\":%g,\"bed\":\"%s\"%s}\n",
-                      base.particles().size(), t, steps, work / tp.seconds, tp.seconds,
-                      work / tp.cpu, dem::pair_pass_target(), skin, source.c_str(), scaling.c_str());
-        std::fflush(stdout);
-        continue;
-      }
-      dem::System s;
-      const Timing tm = measure(world, s);
-      const double sec = tm.seconds, cpu = tm.cpu;
-      const std::size_t n = s.particles().size();
-      std::printf(
-          "{\"bench\":\"dem\",\"grains\":%zu,\"threads\":%d,\"steps\":%ld,"
-          "\"particle_steps_per_s\":%.4g,\"seconds\":%.4g,\"particle_steps_per_cpu_s\":%.4g,"
-          "\"cpu_seconds\":%.4g,\"contacts_per_grain\":%.3f,"
-          "\"neighbours_per_grain\":%.3f,\"rebuilds\":%ld,\"isa\":\"%s\",\"list_padding\":%.3f,\"skin\":%g,"
-          "\"bed\":\"%s\"}\n",
-          n, t, steps, static_cast<double>(n) * static_cast<double>(steps) / sec, sec,
-          static_cast<double>(n) * static_cast<double>(steps) / cpu, cpu,
-          static_cast<double>(s.contacts()) / static_cast<double>(n),
-          s.listed_pairs() / static_cast<double>(n), tm.rebuilds, dem::pair_pass_target(),
-          static_cast<double>(s.neighbours().slots()) / static_cast<double>(s.neighbours().entries()),
-          skin, source.c_str());
+                              world.size(), work / one, one / (world.size() * tm.seconds), tm.comm);
+      // Sums over the ranks (a pair across a boundary counts half on each side).
+      const double n = static_cast<double>(s.global_count());
+      const double contacts = static_cast<double>(s.diagnostics().contacts);
+      const double pairs = world.sum(s.listed_pairs());
+      const double padding = world.sum(static_cast<double>(s.neighbours().slots())) /
+                             world.sum(static_cast<double>(s.neighbours().entries()));
+      if (world.is_root())
+        std::printf(
+            "{\"bench\":\"dem\",\"grains\":%.0f,\"threads\":%d,\"steps\":%ld,"
+            "\"particle_steps_per_s\":%.4g,\"seconds\":%.4g,\"particle_steps_per_cpu_s\":%.4g,"
+            "\"cpu_seconds\":%.4g,\"contacts_per_grain\":%.3f,"
+            "\"neighbours_per_grain\":%.3f,\"rebuilds\":%ld,\"isa\":\"%s\",\"list_padding\":%.3f,\"skin\":%g,"
+            "\"bed\":\"%s\"%s}\n",
+            n, t, steps, work / tm.seconds, tm.seconds, work / tm.cpu, tm.cpu, contacts / n,
+            pairs / n, tm.rebuilds, dem::pair_pass_target(), padding, skin, source.c_str(),
+            scaling.c_str());
       std::fflush(stdout);
     }
 }

@@ -106,10 +106,7 @@ void run_bench_fluid(const BenchFluidOptions& o, const std::string& sgs) {
   std::string scaling;
   Timing t{};
   if (world.size() > 1) {
-    double one = 0;
-    if (world.is_root()) one = measure(Comm::self()).wall;
-    world.sleeping_barrier();
-    one = world.max(one);
+    const double one = time_on_root_alone([&] { return measure(Comm::self()).wall; });
     t = measure(world);
     scaling = fmt::format(",\"one_rank_cell_steps_per_s\":{:.6g},\"strong_scaling_efficiency\":{:.3f}",
                           work / one, one / (world.size() * t.wall));

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "core/comm.hpp"
+
 namespace sandflow::app {
 
 /// Adds a subcommand to `root`. Its callback may throw InputError (exit 2) or RunError (exit 1);
@@ -20,6 +22,18 @@ CLI::App& bench_command(CLI::App& root);
 /// InputError when the program runs on more than one rank: `what` (a command, a case type) is
 /// not decomposed yet.
 void require_one_rank(const std::string& what);
+
+/// The one-rank reference of a benchmark under mpirun: `measure()` (seconds) on rank 0 alone
+/// while the other ranks sleep (spinning neighbours would slow it on shared cores); the result
+/// on every rank.
+template <class Measure>
+double time_on_root_alone(Measure&& measure) {
+  const Comm& world = Comm::world();
+  double one = 0;
+  if (world.is_root()) one = measure();
+  world.sleeping_barrier();
+  return world.max(one);
+}
 
 struct RegisterCommand {
   explicit RegisterCommand(Registrar r) { command_registry().push_back(r); }

@@ -76,8 +76,8 @@ void CoupledStep::step(bool grains_move) {
 
 void CoupledStep::grains_to_grid() {
   const dem::Particles& p = dem_.particles();
-  const std::size_t n = dem_.owned();
-  sort_.build(g_, p.x, p.y, p.z, n);
+  const std::size_t n = p.size();
+  sort_.build(g_, p.x, p.y, p.z);
   vol_.resize(n);
   q_.resize(n);
   for (std::size_t i = 0; i < n; ++i) vol_[i] = coupling::sphere_volume(2 * p.radius[i]);
@@ -116,16 +116,16 @@ void CoupledStep::fluid_to_grains() {
   coupling::vorticity(g_, flow_.u, flow_.v, flow_.w, ox_, oy_, oz_);
   coupling::interpolate_to_grains(
       g_, {flow_.u, flow_.v, flow_.w, flow_.eps_f, gpx_, gpy_, gpz_, ox_, oy_, oz_},
-      dem_.particles(), at_, dem_.owned());
+      dem_.particles(), at_);
   for (auto* a : {&at_.gpx, &at_.gpy, &at_.gpz})
     for (real& x : *a) x *= rho_f_;
   coupling::fluid_forces(prm_.forces, {rho_f_, flow_.params().nu}, dem_.gravity(), at_,
-                         dem_.particles(), k_, dem_.owned());
+                         dem_.particles(), k_);
 }
 
 void CoupledStep::reaction_on_fluid() {
   // f = F / rho_f on the faces: minus the averaged grain forces without the buoyancy.
-  const std::size_t n = dem_.owned();
+  const std::size_t n = dem_.particles().size();
   Field* target[3] = {&flow_.fx, &flow_.fy, &flow_.fz};
   for (int a = 0; a < 3; ++a) {
     for (std::size_t i = 0; i < n; ++i) q_[i] = -exchanged(i, a) / rho_f_;
@@ -145,7 +145,7 @@ void CoupledStep::advance_fluid() {
   if (flow_.params().hold_vertical_flux) {  // zero mixture flux: the fluid's is minus the grains'
     const dem::Particles& p = dem_.particles();
     real s = 0;
-    for (std::size_t i = 0; i < dem_.owned(); ++i) s += vol_[i] * p.vy[i];
+    for (std::size_t i = 0; i < p.size(); ++i) s += vol_[i] * p.vy[i];
     flow_.set_vertical_flux_target(-flow_.comm().sum(s) / (g_.lx * g_.ly * g_.lz));
   }
   u0_ = flow_.u;
@@ -175,7 +175,7 @@ void CoupledStep::implicit_correction() {
   // The grains take +K A^T(U^{n+1} - U^n): by the adjoint identity the sum over the grains
   // equals minus what the fluid received, sum_faces V rho_f B (U^n - U^{n+1}).
   dem::Particles& p = dem_.particles();
-  const std::size_t n = dem_.owned();
+  const std::size_t n = p.size();
   std::vector<real>* force[3] = {&p.fex, &p.fey, &p.fez};
   Field* du[3] = {&u0_, &v0_, &w0_};
   for (int a = 0; a < 3; ++a) {
@@ -194,12 +194,13 @@ real CoupledStep::exchanged(std::size_t i, int a) const {
   // The volume from the radius, not vol_: after the DEM sub-steps the grains may have been
   // re-sorted or have moved to another rank.
   const Vec3 g = dem_.gravity();
-  return f + coupling::sphere_volume(2 * p.radius[i]) * rho_f_ * (a == 0 ? g.x : (a == 1 ? g.y : g.z));
+  const real ga = a == 0 ? g.x : (a == 1 ? g.y : g.z);
+  return f + coupling::sphere_volume(2 * p.radius[i]) * rho_f_ * ga;
 }
 
 Vec3 CoupledStep::force_on_grains() const {
   std::vector<real> s(3, 0.0);
-  const std::size_t n = vol_.empty() ? 0 : dem_.owned();  // no force before the first step
+  const std::size_t n = vol_.empty() ? 0 : dem_.particles().size();  // none before a step
   for (int a = 0; a < 3; ++a)
     for (std::size_t i = 0; i < n; ++i) s[a] += exchanged(i, a);
   flow_.comm().sum(s);

@@ -20,7 +20,7 @@
 // the drag law's own, and nothing is counted twice.
 //
 // Decomposed runs (fluid and grains in the same z slabs): each rank couples the grains it owns
-// (dem::System::owned(); the ghost copies after them are skipped) with its slab of the fluid.
+// (dem::System::particles(); the ghost copies of its neighbours' grains are the DEM's own) with its slab of the fluid.
 // Deposits of grains near the slab's ends spill into the halo planes and are added into the
 // neighbours' cells, the operators that reach a neighbouring plane read the exchanged halos, and
 // every sum over grains or faces goes through the flow's communicator: a step gives the
@@ -83,7 +83,7 @@ class CoupledStep {
   coupling::CellSort sort_;
   coupling::Smoother smoother_;
   coupling::FluidAtGrains at_;
-  // Per owned grain: volume, a deposited quantity, K, a correction.
+  // Per grain this rank owns: volume, a deposited quantity, K, a correction.
   std::vector<real> vol_, q_, k_, corr_;
   field::Field eps_s_, cell_, sux_, suy_, suz_, gpx_, gpy_, gpz_, ox_, oy_, oz_;
   field::Field u0_, v0_, w0_;  // U^n, for the implicit part of the drag

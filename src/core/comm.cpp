@@ -136,6 +136,14 @@ bool Comm::any(bool local) const {
   return out != 0;
 }
 
+std::uint32_t Comm::any_bits(std::uint32_t local) const {
+  if (size_ == 1) return local;
+  CommTimer t(*this);
+  std::uint32_t out = 0;
+  MPI_Allreduce(&local, &out, 1, MPI_UINT32_T, MPI_BOR, handle(kind_ == Kind::world));
+  return out;
+}
+
 void Comm::sendrecv(const double* send, std::size_t n, int dest, double* recv, std::size_t m,
                     int source) const {
   if (dest == rank_ && source == rank_) {
@@ -221,6 +229,7 @@ void Comm::sum(std::vector<double>&) const {}
 double Comm::max(double local) const { return local; }
 double Comm::min(double local) const { return local; }
 bool Comm::any(bool local) const { return local; }
+std::uint32_t Comm::any_bits(std::uint32_t local) const { return local; }
 
 void Comm::sendrecv(const double* send, std::size_t n, int, double* recv, std::size_t m,
                     int) const {

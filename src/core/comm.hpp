@@ -33,6 +33,8 @@ class Comm {
   double min(double local) const;
   /// True on every rank when it is true on any.
   bool any(bool local) const;
+  /// The bitwise or over the ranks: several such votes in one collective.
+  std::uint32_t any_bits(std::uint32_t local) const;
 
   /// Sends n values to rank `dest` and receives m values from rank `source` (halo exchange).
   void sendrecv(const double* send, std::size_t n, int dest, double* recv, std::size_t m,

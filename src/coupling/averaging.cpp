@@ -26,10 +26,8 @@ void exchange_on_slab(field::Field& f) {
 }  // namespace
 
 void CellSort::build(const grid::Grid& g, const std::vector<real>& x, const std::vector<real>& y,
-                     const std::vector<real>& z, std::size_t n) {
-  if (n > x.size() || n > y.size() || n > z.size())
-    throw RunError("CellSort: " + std::to_string(n) + " grains asked of coordinate arrays of " +
-                   std::to_string(std::min({x.size(), y.size(), z.size()})));
+                     const std::vector<real>& z) {
+  const std::size_t n = x.size();
   const bool slab = g.nz < g.nz_global;
   first_plane_ = slab ? -1 : 0;
   planes_ = slab ? g.nz + 2 : g.nz;

@@ -35,14 +35,9 @@ namespace sandflow::coupling {
 /// cells (RunError for a grain further out). Rebuilt whenever grains have moved.
 class CellSort {
  public:
-  /// Sorts the grains 0 .. n-1 of the coordinate arrays (a decomposed run passes its owned
-  /// grains, leaving out the ghost copies of its neighbours' grains after them).
+  /// Sorts the grains of the coordinate arrays (a decomposed run: those the rank owns).
   void build(const grid::Grid& g, const std::vector<real>& x, const std::vector<real>& y,
-             const std::vector<real>& z, std::size_t n);
-  void build(const grid::Grid& g, const std::vector<real>& x, const std::vector<real>& y,
-             const std::vector<real>& z) {
-    build(g, x, y, z, x.size());
-  }
+             const std::vector<real>& z);
   /// Grains of cell c = i + nx (j + ny (k - first_plane())): order()[offset(c)] ..
   /// order()[offset(c + 1) - 1].
   std::size_t offset(std::size_t c) const { return offsets_[c]; }

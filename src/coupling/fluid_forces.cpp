@@ -15,7 +15,7 @@ namespace {
 template <class Law>
 void fluid_forces_kernel(Law law, const FluidForceSwitches& sw, FluidProps fluid, Vec3 gravity,
                          const FluidAtGrains& at, dem::Particles& p, std::vector<real>& kd) {
-  const long n = static_cast<long>(at.size());
+  const long n = static_cast<long>(p.size());
   const real rho_f = fluid.rho_f, nu = fluid.nu, mu = rho_f * nu;
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
@@ -39,12 +39,11 @@ void fluid_forces_kernel(Law law, const FluidForceSwitches& sw, FluidProps fluid
 }  // namespace
 
 void fluid_forces(const FluidForceSwitches& sw, FluidProps fluid, Vec3 gravity,
-                  const FluidAtGrains& at, dem::Particles& p, std::vector<real>& k,
-                  std::size_t n) {
-  if (at.size() != n || n > p.size())
-    throw RunError("fluid_forces: fluid values for " + std::to_string(at.size()) + " grains, " +
-                   std::to_string(n) + " asked, of " + std::to_string(p.size()));
-  k.resize(n);
+                  const FluidAtGrains& at, dem::Particles& p, std::vector<real>& k) {
+  if (at.size() != p.size())
+    throw RunError("fluid_forces: fluid values for " + std::to_string(at.size()) +
+                   " grains, but there are " + std::to_string(p.size()));
+  k.resize(p.size());
   with_drag_law(sw.law, [&](auto law) { fluid_forces_kernel(law, sw, fluid, gravity, at, p, k); });
 }
 

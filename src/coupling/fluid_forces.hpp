@@ -65,16 +65,9 @@ struct FluidAtGrains {
 /// Writes the hydrodynamic force into p.fex/fey/fez, the torque into p.tex/tey/tez and the drag
 /// coefficient K [kg/s] of each grain into k (resized). Fixed grains get theirs too: they never
 /// move (the DEM ignores their forces), but the fluid feels the fixed bed through the reaction.
-/// The grains 0 .. n-1 (a decomposed run: those the rank owns; the others are left alone);
-/// at.size() must equal n, n at most p.size() (RunError otherwise). OpenMP over grains, each
-/// grain independent: the same bits on any thread count.
+/// at.size() must equal p.size() (RunError otherwise). OpenMP over grains, each grain
+/// independent: the same bits on any thread count.
 void fluid_forces(const FluidForceSwitches& sw, FluidProps fluid, Vec3 gravity,
-                  const FluidAtGrains& at, dem::Particles& p, std::vector<real>& k,
-                  std::size_t n);
-/// Every grain of p.
-inline void fluid_forces(const FluidForceSwitches& sw, FluidProps fluid, Vec3 gravity,
-                         const FluidAtGrains& at, dem::Particles& p, std::vector<real>& k) {
-  fluid_forces(sw, fluid, gravity, at, p, k, p.size());
-}
+                  const FluidAtGrains& at, dem::Particles& p, std::vector<real>& k);
 
 }  // namespace sandflow::coupling

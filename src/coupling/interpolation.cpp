@@ -131,17 +131,14 @@ void interpolate_to_points(const grid::Grid& g, const field::Field& f, const std
 }
 
 void interpolate_to_grains(const grid::Grid& g, const FluidFields& f, const dem::Particles& p,
-                           FluidAtGrains& at, std::size_t n_grains) {
-  if (n_grains > p.size())
-    throw RunError("interpolate_to_grains: " + std::to_string(n_grains) + " grains asked of " +
-                   std::to_string(p.size()));
-  at.resize(n_grains);
+                           FluidAtGrains& at) {
+  at.resize(p.size());
   const std::vector<real> yf = g.y_faces();
   const std::pair<const field::Field*, std::vector<real>*> pairs[] = {
       {&f.u, &at.ux},    {&f.v, &at.uy},    {&f.w, &at.uz},    {&f.eps_f, &at.eps},
       {&f.gpx, &at.gpx}, {&f.gpy, &at.gpy}, {&f.gpz, &at.gpz}, {&f.ox, &at.ox},
       {&f.oy, &at.oy},   {&f.oz, &at.oz}};
-  const long n = static_cast<long>(n_grains);
+  const long n = static_cast<long>(p.size());
   // On a slab: every field of it (the brackets are shared), the grains on its planes, and the
   // plane above for the z-face fields (w, grad_z p).
   const bool slab = slab_of(f.u) != nullptr;

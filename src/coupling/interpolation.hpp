@@ -40,18 +40,14 @@ void interpolate_to_points(const grid::Grid& g, const field::Field& f, const std
                            std::vector<real>& out);
 
 /// The fluid fields the grains need (face velocities, fluid fraction at centres, the gradient on
-/// faces and the vorticity at centres, y ghosts filled), interpolated to the centres of the
-/// grains 0 .. n-1 (a decomposed run: the grains the rank owns; at resized to n). All ten fields
-/// of the whole domain, or all of one slab (collective then).
+/// faces and the vorticity at centres, y ghosts filled), interpolated to the centre of every grain
+/// of p (a decomposed run: the grains the rank owns; at resized). All ten fields of the whole
+/// domain, or all of one slab (collective then).
 struct FluidFields {
   const field::Field &u, &v, &w, &eps_f, &gpx, &gpy, &gpz, &ox, &oy, &oz;
 };
 void interpolate_to_grains(const grid::Grid& g, const FluidFields& f, const dem::Particles& p,
-                           FluidAtGrains& at, std::size_t n);
-inline void interpolate_to_grains(const grid::Grid& g, const FluidFields& f,
-                                  const dem::Particles& p, FluidAtGrains& at) {
-  interpolate_to_grains(g, f, p, at, p.size());
-}
+                           FluidAtGrains& at);
 
 /// grad p on the faces: gpx on x faces, gpy on y faces, gpz on z faces, plus a uniform `mean`
 /// (the imposed driving gradient, which is not part of the periodic p). p's ghosts must be

@@ -132,19 +132,8 @@ void System::wrap_positions() {
 }
 
 void System::collect_history() {
-  // Every non-zero spring, keyed by the (smaller id, larger id) pair, oriented from the
-  // smaller id's side: xi_t of (b, a) is -xi_t of (a, b).
   saved_.clear();
-  // A pair listed from both sides holds exact opposites, so either side's entry will do.
-  const std::size_t rows = std::min(nl_.rows(), hist_ids_.size());
-  for (std::size_t i = 0; i < rows; ++i)
-    for (std::size_t m = 0; m < nl_.length[i]; ++m) {
-      const Vec3 h = spring(nl_.slot(i, m));
-      if (h.x == 0 && h.y == 0 && h.z == 0) continue;
-      const std::int64_t a = hist_ids_[i], b = hist_ids_[nl_.nbr[nl_.slot(i, m)]];
-      if (a < b) saved_[{a, b}] = h;
-      else saved_[{b, a}] = {-h.x, -h.y, -h.z};
-    }
+  each_row_spring([this](const PairKey& k, const Vec3& h) { saved_[k] = h; });
 }
 
 void System::rebuild(bool allow_sort, bool dedupe) {
@@ -285,9 +274,9 @@ void System::migrate(bool dedupe) {
 
 void System::exchange_ghosts() {
   // The grains within the list's cut-off of a slab end (by reference position) go to the
-  // neighbour beyond it, as a ghost record: id, kind, material, radius, mass, the current x, v,
-  // w and the reference position. With two ranks both ends face the same neighbour, which gets
-  // each grain once: minimum image finds the pair across either end.
+  // neighbour beyond it: the grain's record and its reference position. With two ranks both
+  // ends face the same neighbour, which gets each grain once: minimum image finds the pair
+  // across either end.
   const std::vector<int>& nb = dec_->neighbours();
   const int P = comm().size(), me = comm().rank();
   const int lower = (me + P - 1) % P, upper = (me + 1) % P;
@@ -299,37 +288,25 @@ void System::exchange_ghosts() {
       if ((down && nb[k] == lower) || (up && nb[k] == upper))
         ghost_send_[k].push_back(static_cast<std::uint32_t>(i));
   }
-  constexpr std::size_t G = 17;
+  const std::size_t rec = Particles::record_size(), G = rec + 3;
   std::vector<std::vector<double>> send(nb.size()), recv;
   for (std::size_t k = 0; k < nb.size(); ++k)
-    for (const std::uint32_t i : ghost_send_[k])
-      send[k].insert(send[k].end(),
-                     {static_cast<double>(p_.id[i]), static_cast<double>(p_.kind[i]),
-                      static_cast<double>(p_.material[i]), p_.radius[i], p_.mass[i], p_.x[i],
-                      p_.y[i], p_.z[i], p_.vx[i], p_.vy[i], p_.vz[i], p_.wx[i], p_.wy[i], p_.wz[i],
-                      rx_[i], ry_[i], rz_[i]});
-  dec_->exchange_neighbours_sized(send, recv);
-  std::size_t ng = 0;
-  ghost_recv_.resize(nb.size());
-  for (std::size_t k = 0; k < nb.size(); ++k) ng += ghost_recv_[k] = recv[k].size() / G;
-  Particles& g = ghosts_;
-  g.resize(ng);
-  std::size_t q = 0;
-  for (std::size_t k = 0; k < nb.size(); ++k)
-    for (std::size_t m = 0; m < recv[k].size(); m += G, ++q) {
-      const double* v = &recv[k][m];
-      g.id[q] = static_cast<std::int64_t>(v[0]);
-      g.kind[q] = static_cast<std::uint8_t>(v[1]);
-      g.material[q] = static_cast<std::uint16_t>(v[2]);
-      g.radius[q] = v[3];
-      g.mass[q] = v[4];
-      g.x[q] = v[5]; g.y[q] = v[6]; g.z[q] = v[7];
-      g.vx[q] = v[8]; g.vy[q] = v[9]; g.vz[q] = v[10];
-      g.wx[q] = v[11]; g.wy[q] = v[12]; g.wz[q] = v[13];
-      rx_.push_back(v[14]);
-      ry_.push_back(v[15]);
-      rz_.push_back(v[16]);
+    for (const std::uint32_t i : ghost_send_[k]) {
+      p_.pack(i, send[k]);
+      send[k].insert(send[k].end(), {rx_[i], ry_[i], rz_[i]});
     }
+  dec_->exchange_neighbours_sized(send, recv);
+  ghosts_.clear();
+  ghost_recv_.resize(nb.size());
+  for (std::size_t k = 0; k < nb.size(); ++k) {
+    ghost_recv_[k] = recv[k].size() / G;
+    for (std::size_t m = 0; m < recv[k].size(); m += G) {
+      ghosts_.unpack(&recv[k][m]);
+      rx_.push_back(recv[k][m + rec]);
+      ry_.push_back(recv[k][m + rec + 1]);
+      rz_.push_back(recv[k][m + rec + 2]);
+    }
+  }
 }
 
 void System::refresh_ghosts() {

@@ -6,6 +6,7 @@
 // Set-up: set_from_config() (sections [dem], [material], [domain]) or the setters, then add
 // grains to particles(), then init(). After changing grains from outside (adding, removing,
 // moving them), call init() again: contact history is carried over by grain id.
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <unordered_map>
@@ -52,10 +53,6 @@ class System {
   // --- set-up (before init) ---
   Particles& particles() { return p_; }
   const Particles& particles() const { return p_; }
-  /// Grains this rank owns: all of particles() (the ghost copies of other ranks' grains are
-  /// kept apart, in the engine).
-  std::size_t owned() const { return p_.size(); }
-
   /// Decomposes the grains over the ranks of d's communicator by z slabs (dem/decomposition.hpp;
   /// kept until replaced). Before init(), every rank may hold any grains, the same ones on several
   /// ranks included (set-up code that runs alike on every rank): init() sends each grain to its
@@ -123,6 +120,22 @@ class System {
   void build_from_reference();
   void wrap_positions();
   void collect_history();
+  /// put(key, xi_t) for every non-zero spring of the rows, keyed by (smaller id, larger id) and
+  /// oriented from the smaller id's side (xi_t of (b, a) is -xi_t of (a, b)); a pair listed from
+  /// both sides comes twice, with exactly opposite springs, so the same value.
+  template <class Put>
+  void each_row_spring(Put&& put) const {
+    const std::size_t rows = std::min(nl_.rows(), hist_ids_.size());
+    for (std::size_t i = 0; i < rows; ++i)
+      for (std::size_t m = 0; m < nl_.length[i]; ++m) {
+        const std::size_t s = nl_.slot(i, m);
+        const Vec3 h = spring(s);
+        if (h.x == 0 && h.y == 0 && h.z == 0) continue;
+        const std::int64_t a = hist_ids_[i], b = hist_ids_[nl_.nbr[s]];
+        if (a < b) put(PairKey{a, b}, h);
+        else put(PairKey{b, a}, Vec3{-h.x, -h.y, -h.z});
+      }
+  }
   /// After build_from_reference: the springs of saved_ into the slots of their pairs.
   void restore_springs();
   void inverse_masses();

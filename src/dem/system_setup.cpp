@@ -99,33 +99,23 @@ void System::save(io::CheckpointWriter& w) const {
     w.put(name, gather_array(c, std::vector<real>(a->begin(), a->begin() + n)));
   // The springs by id pair, (smaller id, larger id) with the smaller one's spring, each pair
   // once and sorted: the list rebuilt from the reference positions finds them on any ranks.
-  std::map<std::pair<std::int64_t, std::int64_t>, Vec3> pairs;
-  for (std::size_t i = 0; i < nl_.rows(); ++i)
-    for (std::size_t m = 0; m < nl_.length[i]; ++m) {
-      const std::size_t s = nl_.slot(i, m);
-      const Vec3 h = spring(s);
-      if (h.x == 0 && h.y == 0 && h.z == 0) continue;
-      const std::int64_t a = hist_ids_[i], b = hist_ids_[nl_.nbr[s]];
-      pairs[a < b ? std::pair{a, b} : std::pair{b, a}] = a < b ? h : Vec3{-h.x, -h.y, -h.z};
-    }
   std::vector<std::int64_t> ids;
   std::vector<real> h;
+  each_row_spring([&](const PairKey& k, const Vec3& v) {
+    ids.insert(ids.end(), {k.a, k.b});
+    h.insert(h.end(), {v.x, v.y, v.z});
+  });
+  ids = gather_array(c, ids);
+  h = gather_array(c, h);
+  // Pairs listed from both sides (on one rank or across a boundary) come twice: once each.
+  std::map<std::pair<std::int64_t, std::int64_t>, Vec3> pairs;
+  for (std::size_t q = 0; q < ids.size() / 2; ++q)
+    pairs[{ids[2 * q], ids[2 * q + 1]}] = {h[3 * q], h[3 * q + 1], h[3 * q + 2]};
+  ids.clear();
+  h.clear();
   for (const auto& [k, v] : pairs) {
     ids.insert(ids.end(), {k.first, k.second});
     h.insert(h.end(), {v.x, v.y, v.z});
-  }
-  ids = gather_array(c, ids);
-  h = gather_array(c, h);
-  if (c.size() > 1) {  // pairs across a boundary came from both sides: once each, sorted
-    pairs.clear();
-    for (std::size_t q = 0; q < ids.size() / 2; ++q)
-      pairs[{ids[2 * q], ids[2 * q + 1]}] = {h[3 * q], h[3 * q + 1], h[3 * q + 2]};
-    ids.clear();
-    h.clear();
-    for (const auto& [k, v] : pairs) {
-      ids.insert(ids.end(), {k.first, k.second});
-      h.insert(h.end(), {v.x, v.y, v.z});
-    }
   }
   w.put("dem/spring_pairs", ids);
   w.put("dem/springs", h);

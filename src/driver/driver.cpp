@@ -155,18 +155,23 @@ bool Driver::run_stage(RunOutcome& outcome) {
       write_snapshot();
     if (sched_.checkpoint_interval > 0 && crossed(t_prev - t0, t - t0, sched_.checkpoint_interval))
       write_checkpoint();
-    if (comm_.any(checkpoint_requested.exchange(false))) {
+    // What any rank asks this step, in one vote: a checkpoint (SIGUSR1), a progress line (its
+    // status costs a pass over the grains and is collective: only when one is due), a stop.
+    enum : std::uint32_t { ask_checkpoint = 1, ask_progress = 2, ask_stop = 4 };
+    const std::uint32_t asks = comm_.any_bits(
+        (checkpoint_requested.exchange(false) ? ask_checkpoint : 0u) |
+        (progress.due(sim_.step_count()) ? ask_progress : 0u) | (stop_signal != 0 ? ask_stop : 0u));
+    if (asks & ask_checkpoint) {
       write_checkpoint();
       log::info("SIGUSR1: checkpoint at step {} (t = {:.9g} s) in {}; the run goes on",
                 sim_.step_count(), t, dir_.checkpoint_dir().string());
     }
-    // The status line costs a pass over the grains, and is collective: only when one is due.
-    if (comm_.any(progress.due(sim_.step_count()))) progress.update(t, sim_.step_count(), sim_.status());
+    if (asks & ask_progress) progress.update(t, sim_.step_count(), sim_.status());
     bool stop = true;
     if (last && sim_.finished()) outcome = RunOutcome::finished;
     else if (sched_.max_steps > 0 && sim_.step_count() - run_step0_ >= sched_.max_steps)
       outcome = RunOutcome::max_steps;
-    else if (comm_.any(stop_signal != 0)) outcome = RunOutcome::interrupted;
+    else if (asks & ask_stop) outcome = RunOutcome::interrupted;
     else stop = false;
     if (stop) {
       progress.finish(sim_.time(), sim_.step_count());

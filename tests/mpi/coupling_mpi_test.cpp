@@ -6,7 +6,7 @@
 // Every rank builds the same deterministic grain set and keeps the grains its slab owns: those
 // whose z lies in it, and grains placed deliberately just outside its ends (up to 0.3 dz, below
 // z = 0 on the first rank and above lz on the last), as the DEM leaves its own grains between two
-// re-decompositions (dem::System::owned()). The one-rank reference, on Comm::self() inside the
+// re-decompositions. The one-rank reference, on Comm::self() inside the
 // same program, holds every grain, in the same order.
 #include <gtest/gtest.h>
 
@@ -254,7 +254,7 @@ TEST(DecomposedCoupling, InterpolationToGrainsEqualsOneRank) {
   };
   coupling::FluidAtGrains at1, atn;
   coupling::interpolate_to_grains(g, fields(whole), p1, at1);
-  coupling::interpolate_to_grains(gs, fields(slab), pn, atn, pn.size());
+  coupling::interpolate_to_grains(gs, fields(slab), pn, atn);
   const std::vector<real>* out1[10] = {&at1.ux, &at1.uy, &at1.uz, &at1.eps, &at1.gpx,
                                        &at1.gpy, &at1.gpz, &at1.ox, &at1.oy, &at1.oz};
   const std::vector<real>* outn[10] = {&atn.ux, &atn.uy, &atn.uz, &atn.eps, &atn.gpx,
