@@ -35,17 +35,6 @@ struct BenchFluidOptions {
   int dynamic_interval = fluid::SgsParams{}.dynamic_interval;
 };
 
-fluid::SgsModel sgs_from_string(const std::string& s) {
-  if (s == "k_equation") return fluid::SgsModel::k_equation;
-  if (s == "vreman") return fluid::SgsModel::vreman;
-  if (s == "dynamic_vreman") return fluid::SgsModel::dynamic_vreman;
-  if (s == "wale") return fluid::SgsModel::wale;
-  if (s == "smagorinsky") return fluid::SgsModel::smagorinsky;
-  if (s == "none") return fluid::SgsModel::none;
-  throw InputError("--sgs: unknown model '" + s +
-                   "' (k_equation, vreman, dynamic_vreman, wale, smagorinsky, none)");
-}
-
 template <class Timing>
 void print_line(const BenchFluidOptions& o, const std::string& sgs, long cells, double work,
                 const Timing& t, int ranks, const std::string& scaling) {
@@ -79,7 +68,7 @@ void run_bench_fluid(const BenchFluidOptions& o, const std::string& sgs) {
   spec.grid.beta = 2.0;
   spec.flow.nu = 1.5e-6;
   spec.flow.walls = {fluid::Wall::no_slip, fluid::Wall::free_slip};
-  spec.flow.sgs.model = sgs_from_string(sgs);
+  spec.flow.sgs.model = fluid::sgs_model_from_string(sgs);
   spec.flow.sgs.dynamic_interval = o.dynamic_interval;
   spec.flow.forcing = fluid::Forcing::bulk_velocity;
   spec.flow.u_bulk = 0.39;
@@ -130,13 +119,13 @@ void add(CLI::App& root, int& exit_code) {
   c->add_option("--threads", opts->threads, "OpenMP threads (default: OpenMP's choice)");
   c->add_option("--sgs", opts->sgs,
                 "subgrid models, measured in turn (e.g. --sgs k_equation vreman k_equation vreman)")
-      ->default_val(opts->sgs);
+      ->default_val(opts->sgs)
+      ->check(CLI::IsMember(fluid::sgs_model_names()));
   c->add_option("--dynamic-interval", opts->dynamic_interval,
                 "dynamic_vreman: steps between updates of its coefficient")
       ->default_val(opts->dynamic_interval)
       ->check(CLI::Range(1, 1000));
   c->callback([opts, &exit_code] {
-    for (const std::string& m : opts->sgs) sgs_from_string(m);  // reject a bad name before running
     for (const std::string& m : opts->sgs) run_bench_fluid(*opts, m);
     exit_code = 0;
   });

@@ -73,8 +73,7 @@ std::uint64_t ChannelFlow::memory_bytes() const {
   // cell). A test checks it against a measured peak. The dynamic subgrid model adds its inputs.
   const double n = static_cast<double>(grid_.cells());
   const double with_ghosts = static_cast<double>(grid_.nx + 2) * (grid_.ny + 2) * (grid_.nz + 2);
-  const int model =
-      spec_.flow.sgs.model == fluid::SgsModel::dynamic_vreman ? fluid::DynamicInputs::fields : 0;
+  const int model = fluid::sgs_model_fields(spec_.flow.sgs.model);
   return static_cast<std::uint64_t>(8 * ((24 + 2 * 17 + 24 + model) * with_ghosts + 3.5 * n));
 }
 

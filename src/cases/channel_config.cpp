@@ -31,15 +31,8 @@ ChannelSpec read_channel_spec(Config& cfg, const Box* domain) {
     FlowParams& f = c.flow;
     f.nu = s.real("nu", 1.5e-6, positive());
     c.rho = s.real("rho", 1000, positive());
-    const std::string sgs =
-        s.choice("sgs", "k_equation",
-                 {"k_equation", "vreman", "dynamic_vreman", "wale", "smagorinsky", "none"});
-    f.sgs.model = sgs == "k_equation"       ? SgsModel::k_equation
-                  : sgs == "vreman"         ? SgsModel::vreman
-                  : sgs == "dynamic_vreman" ? SgsModel::dynamic_vreman
-                  : sgs == "wale"           ? SgsModel::wale
-                  : sgs == "smagorinsky"    ? SgsModel::smagorinsky
-                                            : SgsModel::none;
+    f.sgs.model =
+        fluid::sgs_model_from_string(s.choice("sgs", "k_equation", fluid::sgs_model_names()));
     f.sgs.ck = s.real("ck", 0.094, positive());
     f.sgs.ce = s.real("ce", 1.048, positive());
     f.sgs.cs = s.real("cs", 0.1, positive());

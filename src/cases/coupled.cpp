@@ -369,9 +369,7 @@ std::uint64_t CoupledSimulation::memory_bytes() const {
   const double grains = static_cast<double>(plan_.fixed + plan_.mobile);
   const double with_ghosts =
       static_cast<double>(grid_->nx + 2) * (grid_->ny + 2) * (grid_->nz + 2);
-  const int model = spec_.fluid.flow.sgs.model == fluid::SgsModel::dynamic_vreman
-                        ? fluid::DynamicInputs::fields
-                        : 0;
+  const int model = fluid::sgs_model_fields(spec_.fluid.flow.sgs.model);
   return static_cast<std::uint64_t>(1.1 * (2400 * grains + 8 * (178 + model) * with_ghosts));
 }
 

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "field/field.hpp"
+#include "fluid/sgs.hpp"
 #include "grid/grid.hpp"
 
 namespace sandflow::fluid {
@@ -38,6 +39,11 @@ struct DynamicInputs {
   /// Fields held: what the model adds to a run's memory.
   static constexpr int fields = 13;
 };
+
+/// Cell fields a subgrid model adds to a run's memory: the dynamic model's inputs.
+inline int sgs_model_fields(SgsModel m) {
+  return m == SgsModel::dynamic_vreman ? DynamicInputs::fields : 0;
+}
 
 /// Fills the inputs' interior cells from the staggered velocity (ghosts filled), then their
 /// periodic x and z ghosts (from the neighbouring slabs on several ranks).

@@ -1,10 +1,40 @@
 #include "fluid/sgs.hpp"
 
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <utility>
 
+#include "core/error.hpp"
+
 namespace sandflow::fluid {
+
+namespace {
+// One table for the config's choice and the benchmark's option.
+const std::array<std::pair<const char*, SgsModel>, 6> models{{
+    {"k_equation", SgsModel::k_equation},
+    {"vreman", SgsModel::vreman},
+    {"dynamic_vreman", SgsModel::dynamic_vreman},
+    {"wale", SgsModel::wale},
+    {"smagorinsky", SgsModel::smagorinsky},
+    {"none", SgsModel::none},
+}};
+}  // namespace
+
+const std::vector<std::string>& sgs_model_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& m : models) n.emplace_back(m.first);
+    return n;
+  }();
+  return names;
+}
+
+SgsModel sgs_model_from_string(const std::string& name) {
+  for (const auto& m : models)
+    if (name == m.first) return m.second;
+  throw InputError("unknown subgrid model '" + name + "'");
+}
 
 using field::Field;
 

@@ -16,6 +16,7 @@
 //    fluid/dynamic_vreman.hpp.
 //  - wale: the algebraic model of Nicoud & Ducros (1999), fluid/wale.hpp.
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "field/field.hpp"
@@ -38,6 +39,11 @@ struct SgsParams {
   int dynamic_interval = 5;
   real cw = 0.325;  // WALE's C_w (fluid/wale.hpp)
 };
+
+/// The models' names in configs and on the command line, the paper's first.
+const std::vector<std::string>& sgs_model_names();
+/// The model of a name of sgs_model_names() (InputError for any other).
+SgsModel sgs_model_from_string(const std::string& name);
 
 inline constexpr real karman = 0.41, c_delta = 0.158;
 

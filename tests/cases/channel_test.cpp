@@ -63,7 +63,7 @@ std::string input_error(const std::string& text, const std::vector<std::string>&
 }  // namespace
 
 // After each projection the discrete divergence is round-off: |div U| <= 1e-12 max|U| / dy_min
-// (double precision, ~10^3 operations per cell), for the four SGS models and both tops.
+// (double precision, ~10^3 operations per cell), for every SGS model and both tops.
 TEST(Channel, DivergenceAtRoundOffAfterEveryProjection) {
   for (const char* sgs : {"k_equation", "vreman", "dynamic_vreman", "wale", "smagorinsky", "none"})
     for (const char* top : {"free_slip", "no_slip"}) {
@@ -143,7 +143,7 @@ TEST(Channel, VremanUsesTheInterstitialVelocity) {
 }
 
 // N + N steps through a checkpoint equal 2N steps bit for bit (velocity, pressure, subgrid k,
-// AB2 history, adapted dt, statistics), with the one-equation model and with Vreman's; the
+// AB2 history, adapted dt, statistics), with the one-equation model, Vreman's and WALE; the
 // dynamic coefficient is updated every 5 steps, so the restart at step 6 needs the stored one.
 TEST(Channel, RestartBitForBit) {
   for (const char* sgs : {"k_equation", "vreman", "dynamic_vreman", "wale"}) {
