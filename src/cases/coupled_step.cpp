@@ -58,6 +58,7 @@ Field CoupledStep::make_field(Loc loc) const {
 void CoupledStep::step(bool grains_move) {
   {
     Timer t(times_.coupling);
+    dem_.withdraw_external();  // the last fluid force leaves the grains' totals
     grains_to_grid();     // 1
     fluid_to_grains();    // 2
     reaction_on_fluid();  // 3
@@ -69,6 +70,7 @@ void CoupledStep::step(bool grains_move) {
   {
     Timer t(times_.coupling);
     implicit_correction();  // 5
+    dem_.restore_external();  // this one is felt from the first sub-step's opening half kick
   }
   Timer t(times_.dem);
   if (grains_move) dem_.run(prm_.substeps);  // 6
@@ -135,7 +137,7 @@ void CoupledStep::reaction_on_fluid() {
   // The drag coefficient B = A(K) / rho_f on the faces of each direction.
   for (std::size_t i = 0; i < n; ++i) q_[i] = k_[i] / rho_f_;
   coupling::grains_to_cells(g_, sort_, smoother_, q_, cell_);
-  fluid::fill_periodic_xz(cell_);  // the cells below the z faces of plane 0
+  fluid::fill_periodic_xz(cell_);  // the cells above the z faces of plane nz - 1
   coupling::cells_to_faces(g_, cell_, flow_.bx);
   coupling::cells_to_faces(g_, cell_, flow_.by);
   coupling::cells_to_faces(g_, cell_, flow_.bz);
@@ -179,7 +181,7 @@ void CoupledStep::implicit_correction() {
   std::vector<real>* force[3] = {&p.fex, &p.fey, &p.fez};
   Field* du[3] = {&u0_, &v0_, &w0_};
   for (int a = 0; a < 3; ++a) {
-    fluid::fill_periodic_xz(*du[a]);  // the z faces above plane nz - 1
+    fluid::fill_periodic_xz(*du[a]);  // the z faces below plane 0
     coupling::faces_to_grains(g_, sort_, smoother_, *du[a], cell_, corr_);
     for (std::size_t i = 0; i < n; ++i) (*force[a])[i] += k_[i] * corr_[i];
   }

@@ -8,7 +8,9 @@
 //   4. the fluid step (predictor, implicit drag, projection, constant discharge);
 //   5. the implicit part of the drag back to the grains through the averaging's adjoint, so
 //      that Newton's third law between the phases holds to round-off;
-//   6. dt_f / dt_p DEM sub-steps with the fluid force held.
+//   6. dt_f / dt_p DEM sub-steps with the fluid force held, from the first sub-step's opening
+//      half kick on (dem::System::withdraw_external), so that the momentum the fluid gives in
+//      the step is what the grains receive in it.
 //
 // Formulation (Zhou et al. 2010 "set I", model A; docs/coupling.md): a grain feels the
 // model-A drag eps_f K (U_f - u_p), the Saffman lift, -V_p grad(p + P_drive) of the resolved

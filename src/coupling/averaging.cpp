@@ -145,10 +145,11 @@ void cells_to_faces(const grid::Grid& g, const field::Field& c, field::Field& f)
   for (int k = 0; k < nz; ++k)
     for (int j = -1; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
+        // Each face between its cell and the next one up (field/layout.hpp).
         if (loc == field::Loc::face_x) {
-          if (j >= 0) f(i, j, k) = 0.5 * (c(i == 0 ? nx - 1 : i - 1, j, k) + c(i, j, k));
+          if (j >= 0) f(i, j, k) = 0.5 * (c(i, j, k) + c(i + 1 == nx ? 0 : i + 1, j, k));
         } else if (loc == field::Loc::face_z) {
-          if (j >= 0) f(i, j, k) = 0.5 * (c(i, j, k == 0 && !slab ? nz - 1 : k - 1) + c(i, j, k));
+          if (j >= 0) f(i, j, k) = 0.5 * (c(i, j, k) + c(i, j, k + 1 == nz && !slab ? 0 : k + 1));
         } else if (g.periodic_y) {
           if (j >= 0) f(i, j, k) = 0.5 * (c(i, j, k) + c(i, j + 1 == ny ? 0 : j + 1, k));
         } else if (j < 0 || j == ny - 1) {
@@ -174,9 +175,9 @@ void faces_to_cells(const grid::Grid& g, const field::Field& f, field::Field& c)
       for (int i = 0; i < nx; ++i) {
         real v;
         if (loc == field::Loc::face_x) {
-          v = 0.5 * (f(i, j, k) + f(i + 1 == nx ? 0 : i + 1, j, k));
+          v = 0.5 * (f(i == 0 ? nx - 1 : i - 1, j, k) + f(i, j, k));
         } else if (loc == field::Loc::face_z) {
-          v = 0.5 * (f(i, j, k) + f(i, j, k + 1 == nz && !slab ? 0 : k + 1));
+          v = 0.5 * (f(i, j, k == 0 && !slab ? nz - 1 : k - 1) + f(i, j, k));
         } else if (g.periodic_y) {
           v = 0.5 * (f(i, j == 0 ? ny - 1 : j - 1, k) + f(i, j, k));
         } else if (j == 0) {

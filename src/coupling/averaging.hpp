@@ -86,14 +86,15 @@ class Smoother {
   std::unique_ptr<fluid::SpectralSolver> solver_;
 };
 
-/// P: a cell-centred density to the faces of f.loc() (face_x, face_y or face_z). Wall faces of
-/// face_y get 0. Conserves sum V c = sum V_face f (face_volume). z faces: the cell below is the
-/// periodic image on a whole domain, the ghost plane k = -1 on a slab (c of a distributed
+/// P: a cell-centred density to the faces of f.loc() (face_x, face_y or face_z; each face value
+/// the mean of the cells either side of it, field/layout.hpp). Wall faces of face_y get 0.
+/// Conserves sum V c = sum V_face f (face_volume). z faces: the cell above the last plane is the
+/// periodic image on a whole domain, the ghost plane k = nz on a slab (c of a distributed
 /// decomposition), which must then be filled (fluid::fill_periodic_xz).
 void cells_to_faces(const grid::Grid& g, const field::Field& c, field::Field& f);
 /// P^T (in the volume-weighted inner products): each cell the mean of its two faces of that
-/// direction; at the walls the cell takes its interior face. z faces: the face above is the
-/// periodic image on a whole domain, the ghost plane k = nz on a slab (filled by the caller).
+/// direction; at the walls the cell takes its interior face. z faces: the face below plane 0 is
+/// the periodic image on a whole domain, the ghost plane k = -1 on a slab (filled by the caller).
 void faces_to_cells(const grid::Grid& g, const field::Field& f, field::Field& c);
 /// The control volume of face (i, j, k) of `loc` for the integrals above (0 on y walls).
 real face_volume(const grid::Grid& g, field::Loc loc, int j);

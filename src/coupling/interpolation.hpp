@@ -1,13 +1,13 @@
 #pragma once
 // Fluid -> grain-centre interpolation: trilinear on the staggered grid, each field from its own
-// sample points (field/field.hpp):
-//   cell    (xc(i), yc(j),   zc(k))      face_x (xf(i), yc(j),   zc(k))
-//   face_y  (xc(i), yf(j+1), zc(k))      face_z (xc(i), yc(j),   zf(k))
+// sample points (field/layout.hpp):
+//   cell    (xc(i), yc(j),   zc(k))      face_x (xf(i+1), yc(j),   zc(k))
+//   face_y  (xc(i), yf(j+1), zc(k))      face_z (xc(i),   yc(j),   zf(k+1))
 // x and z wrap periodically (indices taken modulo nx, nz: x and z ghosts are not read), except
 // on a slab of a decomposed run (fields of a distributed decomposition), where z is not wrapped:
 // a point reads the slab's planes and its ghost planes, which hold the neighbouring slabs'
-// values (filled: fluid::fill_periodic_xz), and a z-face sample above the top ghost plane comes
-// from the neighbour (Decomposition::plane_above). A point must then lie within half a cell of
+// values (filled: fluid::fill_periodic_xz), and a z-face sample below the bottom ghost plane comes
+// from the neighbour (Decomposition::plane_below). A point must then lie within half a cell of
 // the slab (RunError otherwise), as the grains a rank owns do; it gets the whole domain's value
 // bit for bit (the same samples, the same weights). In y a
 // point between a wall and the first centre uses the ghost value at the mirrored centre yc(-1)
@@ -30,7 +30,7 @@ namespace sandflow::coupling {
 
 /// f at the point (x, y, z), from f's sample points (f.loc()); f's y ghosts filled. Builds the
 /// y-face table per call: for many points use interpolate_to_points. On a slab, not for a
-/// z-face field above the slab's top face (RunError: it needs the neighbour's plane).
+/// z-face field below the slab's lowest face (RunError: it needs the neighbour's plane).
 real interpolate(const grid::Grid& g, const field::Field& f, real x, real y, real z);
 
 /// out[n] = f at (x[n], y[n], z[n]) for every point (out resized); OpenMP over points.
@@ -51,8 +51,8 @@ void interpolate_to_grains(const grid::Grid& g, const FluidFields& f, const dem:
 
 /// grad p on the faces: gpx on x faces, gpy on y faces, gpz on z faces, plus a uniform `mean`
 /// (the imposed driving gradient, which is not part of the periodic p). p's ghosts must be
-/// filled (fill_scalar_halo: zero normal gradient at walls, so gpy = mean.y on the walls); gpx
-/// and gpz are also computed on the ghost rows j = -1, ny (mirroring p's ghosts) so that
+/// filled (fill_scalar_halo: zero normal gradient at walls, so gpy = mean.y on the walls; the x
+/// and z ghosts for the last faces); gpx and gpz are also computed on the ghost rows j = -1, ny (mirroring p's ghosts) so that
 /// interpolation near walls has them. On a slab the outputs' z ghost planes are exchanged
 /// (collective), for grains near the slab's ends.
 void pressure_gradient(const grid::Grid& g, const field::Field& p, Vec3 mean, field::Field& gpx,
@@ -63,8 +63,9 @@ void pressure_gradient(const grid::Grid& g, const field::Field& p, Vec3 mean, fi
 /// of that direction. Velocity ghosts must be filled (fill_velocity_halo). The y ghost rows are
 /// set so that interpolation puts the wall vorticity on the wall: x and z components
 /// 2 w_wall - w(first centre), w_wall the mean of the wall edges; the y component from the
-/// velocity ghosts (zero on a no-slip wall). On a slab the edges above the top plane come from
-/// the velocity's z ghost planes and the outputs' z ghost planes are exchanged (collective).
+/// velocity ghosts (zero on a no-slip wall). Velocity x and z ghosts are read (the edges beyond
+/// the first and last planes); on a slab they are the neighbours' planes, and the outputs' z
+/// ghost planes are exchanged (collective).
 void vorticity(const grid::Grid& g, const field::Field& u, const field::Field& v,
                const field::Field& w, field::Field& ox, field::Field& oy, field::Field& oz);
 

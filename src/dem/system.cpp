@@ -574,6 +574,18 @@ bool System::kick_drift() {
   return 4 * maxd2 > skin_ * skin_;
 }
 
+void System::shift_external(real sign) {
+  Particles& p = p_;
+  const auto fixed = static_cast<std::uint8_t>(Kind::fixed);
+  const long n = static_cast<long>(p.size());
+#pragma omp parallel for schedule(static) num_threads(threads())
+  for (long i = 0; i < n; ++i) {
+    if (p.kind[i] == fixed) continue;
+    p.fx[i] += sign * p.fex[i], p.fy[i] += sign * p.fey[i], p.fz[i] += sign * p.fez[i];
+    p.tx[i] += sign * p.tex[i], p.ty[i] += sign * p.tey[i], p.tz[i] += sign * p.tez[i];
+  }
+}
+
 void System::step() {
   bool stale = kick_drift();
   if (decomposed()) stale = comm().any(stale);  // every rank rebuilds at the same step

@@ -89,6 +89,14 @@ class System {
   void init();
   void step();
   void run(long steps) { for (long s = 0; s < steps; ++s) step(); }
+  /// The totals fx..tz of the last force pass carry the external force and torque fex..tez of
+  /// that pass, and the next step opens with a half kick of them. A caller that changes the
+  /// external force between steps (the coupled step: a new fluid force each fluid step) takes the
+  /// old one out of the totals before and puts the new one in after, so that the grains feel
+  /// each fluid force over exactly the steps it is held: the momentum the fluid gives in a fluid
+  /// step is then what the grains receive. Fixed grains keep zero totals.
+  void withdraw_external() { shift_external(-1); }
+  void restore_external() { shift_external(1); }
 
   real time() const { return time_; }
   void set_time(real t) { time_ = t; }
@@ -157,6 +165,8 @@ class System {
   void compute_forces(bool update, bool kick);
   /// Opening half kick and drift; true when the list must be rebuilt.
   bool kick_drift();
+  /// fx..tz += sign (fex..tez) on the mobile grains.
+  void shift_external(real sign);
   int threads() const;
 
   Particles p_;

@@ -58,10 +58,10 @@ void Decomposition::accumulate_z(Field& f) const {
   add(n - 1);
 }
 
-void Decomposition::plane_above(const Field& f, std::vector<real>& out) const {
+void Decomposition::plane_below(const Field& f, std::vector<real>& out) const {
   const std::size_t plane = static_cast<std::size_t>(f.sz());
   out.resize(plane);
-  comm_.sendrecv(&f(-1, -1, 1), plane, lower_, out.data(), plane, upper_);
+  comm_.sendrecv(&f(-1, -1, f.nz() - 2), plane, upper_, out.data(), plane, lower_);
 }
 
 }  // namespace sandflow::field

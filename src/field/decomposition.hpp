@@ -48,11 +48,12 @@ class Decomposition {
   /// reaches the rank that holds the cell. Adds the lower neighbour's plane first, then the
   /// upper one's: the same order on every run (on 2 ranks both come from the same rank).
   void accumulate_z(Field& f) const;
-  /// The plane k = nz + 1 of this slab, beyond its upper ghost (ghost rows and columns included,
-  /// `f.sz()` values into `out`): the upper neighbour's plane 1 (its ghost plane when it holds
-  /// one plane: ghosts filled). For interpolating z-face fields at grains that drifted just
-  /// above the slab. Collective.
-  void plane_above(const Field& f, std::vector<real>& out) const;
+  /// The plane k = -2 of this slab, beyond its lower ghost (ghost rows and columns included,
+  /// `f.sz()` values into `out`): the lower neighbour's plane nz - 2 (its ghost plane -1 when it
+  /// holds one plane: ghosts filled). For interpolating z-face fields, whose values sit on the
+  /// faces above their planes (field/layout.hpp), at grains that drifted just below the slab.
+  /// Collective.
+  void plane_below(const Field& f, std::vector<real>& out) const;
 
  private:
   const Comm& comm_;

@@ -55,10 +55,12 @@ struct Tank {
 // Paper Table 1: a lone grain settles at about 0.06 m/s. Tolerance 2 % (the issue's): what
 // separates the grain's fall from the force balance's w_t in still water is the water it drags
 // along, the reaction spread over the kernel, of order 0.4 d / b times the Stokes share of the
-// drag: about 1 % with b = 8 d_p here.
+// drag: about 1 % with b = 8 d_p here. The grain falls through the centres of its cells, where
+// the deposit puts its reaction: on a cell face it would sit half a cell beside it, and the water
+// it drags down would push it sideways (1.7e-3 w_t measured).
 TEST(CoupledStep, LoneGrainSettlesAtTheDragLawsTerminalVelocity) {
   Tank t(8, 40, 8, 0.008, 0.040, 0.008, 5e-4, 8 * d_p);
-  t.dem.particles().add(0, dem::Kind::mobile, 0, d_p / 2, rho_s, {0.004, 0.035, 0.004});
+  t.dem.particles().add(0, dem::Kind::mobile, 0, d_p / 2, rho_s, {0.0045, 0.035, 0.0045});
   t.dem.init();
   cases::CoupledStep step(t.g, t.flow, t.dem, t.prm, rho_f);
   for (int s = 0; s < 120; ++s) step.step(true);  // 0.06 s: about ten relaxation times
@@ -272,4 +274,169 @@ TEST(CoupledStep, HinderedSettlingOfAHomogeneousSuspension) {
                 "Richardson-Zaki n = %.2f\n", eps_s, -up, eps_f * w, 100 * (-up / (eps_f * w) - 1),
                 std::log(-up / w_t) / std::log(eps_f));
   }
+}
+
+namespace {
+
+// An all-periodic box (no walls to take momentum) with a jittered lattice of moving grains, one
+// per cell, in a sheared, stirred flow driven along x: every force term is active, the drag
+// implicit, contacts possible. The viscosity is nearly nil: the fluid's stress acts on its own
+// fraction, eps_f div(tau) (paper eq. 2), which model A does not pass to the grains, so with
+// viscosity the mixture's momentum changes by the stress on the grains' volume as well.
+struct StirredSuspension {
+  static constexpr int n = 8;
+  static constexpr real a = 4 * d_p, dt_f = 2e-4, dt_p = 1e-6, f_drive = 0.5;
+  grid::Grid g{n, n, n, n * a, n * a, n * a, grid::Stretch::uniform, 0, true};
+  fluid::FlowSolver flow{g, params()};
+  dem::System dem;
+  cases::CouplingParams prm;
+  StirredSuspension() {
+    dem::Material m;
+    m.density = rho_s;
+    dem.materials().add(m);
+    dem::Domain dom;
+    dom.lo = {0, -1, 0};
+    dom.hi = {n * a, 1, n * a};
+    dom.wall_bottom = false;
+    dem.set_domain(dom);
+    dem.set_dt(dt_p);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<real> u(-1, 1);
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const Vec3 x = Vec3{i + 0.5, j + 0.5, k + 0.5} * a + Vec3{u(rng), u(rng), u(rng)} * (0.7 * d_p);
+          dem.particles().add((k * n + j) * n + i, dem::Kind::mobile, 0, d_p / 2, rho_s, x,
+                              Vec3{u(rng), u(rng), u(rng)} * 0.05);
+        }
+    dem.init();
+    const real l = n * a;
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          flow.u(i, j, k) = 0.1 * std::sin(2 * pi * g.yc(j) / l) + 0.02 * std::sin(2 * pi * g.zc(k) / l);
+          flow.w(i, j, k) = 0.03 * std::cos(2 * pi * g.xc(i) / l);
+        }
+    flow.project_initial();
+    prm.bandwidth_h = prm.bandwidth_v = 1.5 * a;
+    prm.substeps = std::lround(dt_f / dt_p);
+    prm.forces.model_a = true;
+  }
+  static fluid::FlowParams params() {
+    fluid::FlowParams f;
+    f.nu = 1e-12;
+    f.walls = {fluid::Wall::periodic, fluid::Wall::periodic};
+    f.sgs.model = fluid::SgsModel::none;
+    f.forcing = fluid::Forcing::pressure_gradient;
+    f.f_fixed = f_drive;
+    f.dt = dt_f;
+    return f;
+  }
+  // The grains' momentum [kg m/s].
+  Vec3 grain_momentum() const {
+    const dem::Particles& p = dem.particles();
+    Vec3 s{};
+    for (std::size_t i = 0; i < p.size(); ++i) s += Vec3{p.vx[i], p.vy[i], p.vz[i]} * p.mass[i];
+    return s;
+  }
+};
+
+}  // namespace
+
+// The momentum of water and grains together, per step, to round-off: its change equals what
+// acts from outside, the driving gradient on the whole volume, rho_f f V_box dt along x, and the
+// grains' weight less the hydrostatic buoyancy, sum (m - rho_f V_p) g dt (walls: none). The
+// fluid's momentum is rho_f sum_faces V eps_f U with the face fraction the step used (the mean of
+// the two cells, field/layout.hpp). Contact forces cancel in pairs; the exchange cancels by
+// Newton's third law when the grains feel each fluid force over exactly the fluid step (as many
+// sub-steps, and the implicit drag's share with its sign). 1e-11 of the external impulse allows
+// the round-off of sums of O(1e3) terms (observed 1e-14); one sub-step too few misses 1/200 of
+// the grains' impulse, a flipped implicit share twice its size, 1e-4 to 1e-2 of the scale.
+TEST(CoupledStep, MixtureMomentumChangesByTheExternalForcesEveryStep) {
+  StirredSuspension b;
+  cases::CoupledStep step(b.g, b.flow, b.dem, b.prm, rho_f);
+  const grid::Grid& g = b.g;
+  const real vol_box = g.lx * g.ly * g.lz;
+  real submerged = 0;  // sum (m - rho_f V_p) [kg]
+  for (std::size_t i = 0; i < b.dem.particles().size(); ++i)
+    submerged += b.dem.particles().mass[i] - rho_f * coupling::sphere_volume(d_p);
+  const Vec3 gravity = b.dem.gravity();
+  for (int s = 0; s < 6; ++s) {
+    const field::Field u0 = b.flow.u, v0 = b.flow.v, w0 = b.flow.w;
+    const Vec3 p0 = b.dem.particles().size() ? b.grain_momentum() : Vec3{};
+    step.step(true);
+    const real dt = b.flow.dt();
+    ASSERT_EQ(dt, StirredSuspension::dt_f);
+    // The fluid's change, face by face with the face fractions of the step.
+    const field::Field& e = b.flow.eps_f;
+    Vec3 fluid{};
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          const real vol = g.dx * g.dyf(j) * g.dz, c = e(i, j, k);
+          fluid.x += vol * 0.5 * (c + e(i + 1, j, k)) * (b.flow.u(i, j, k) - u0(i, j, k));
+          fluid.y += vol * 0.5 * (c + e(i, j + 1, k)) * (b.flow.v(i, j, k) - v0(i, j, k));
+          fluid.z += vol * 0.5 * (c + e(i, j, k + 1)) * (b.flow.w(i, j, k) - w0(i, j, k));
+        }
+    const Vec3 change = fluid * rho_f + (b.grain_momentum() - p0);
+    const Vec3 external = Vec3{rho_f * StirredSuspension::f_drive * vol_box, 0, 0} * dt +
+                          gravity * (submerged * dt);
+    const real scale = (std::abs(external.x) + std::abs(external.y));
+    EXPECT_NEAR(change.x, external.x, 1e-11 * scale) << "step " << s;
+    EXPECT_NEAR(change.y, external.y, 1e-11 * scale) << "step " << s;
+    EXPECT_NEAR(change.z, external.z, 1e-11 * scale) << "step " << s;
+    std::printf("step %d: mixture momentum change - external impulse = (%.2e, %.2e, %.2e) of "
+                "%.3e kg m/s\n", s, change.x - external.x, change.y - external.y,
+                change.z - external.z, scale);
+  }
+}
+
+// A grain released from rest in still water: its fall against the drag law's equation of motion
+// m dv/dt = -(m - rho_f V_p) g - K(|v|) v (RK4, steps of 1e-6 s), at every fluid step to
+// t = 5 relaxation times (0.05 s), and the distance fallen. The coupled grain feels each fluid
+// force from the start of its step (the first step's is the buoyancy alone: it lags the ODE's by
+// dt_f, 1 % of the relaxation time) and drags water along (1 % at terminal speed with b = 8 d_p:
+// the terminal-velocity test above, less while it accelerates): 1 % of w_t for the velocity, 1 %
+// of the distance (observed 0.16 % and 0.05 %). One DEM sub-step too few in ten runs the grain's
+// clock 10 % slow: up to 10 % off while it accelerates.
+TEST(CoupledStep, GrainReleasedFromRestFollowsTheDragLawsEquationOfMotion) {
+  const real dt_f = 1e-4, dt_p = 1e-5;
+  Tank t(8, 40, 8, 0.008, 0.040, 0.008, dt_f, 8 * d_p);
+  t.dem.set_dt(dt_p);
+  t.dem.set_allow_large_dt(true);  // a lone grain: no contact to resolve
+  t.prm.substeps = 10;
+  const real y0 = 0.035;
+  t.dem.particles().add(0, dem::Kind::mobile, 0, d_p / 2, rho_s, {0.0045, y0, 0.0045});
+  t.dem.init();
+  cases::CoupledStep step(t.g, t.flow, t.dem, t.prm, rho_f);
+  const real m = rho_s * coupling::sphere_volume(d_p), g = 9.81;
+  const real weight = (m - rho_f * coupling::sphere_volume(d_p)) * g;
+  // dv/dt of the ODE, v the vertical velocity (negative down).
+  const auto accel = [&](real v) {
+    const real k = coupling::with_drag_law(coupling::DragLaw::syamlal_obrien,
+                                           [&](auto l) { return l(1.0, std::abs(v), d_p, rho_f, nu); });
+    return (-weight - k * v) / m;
+  };
+  const real w_t = coupling::settling_velocity(coupling::DragLaw::syamlal_obrien, 1.0,
+                                               {d_p, rho_s}, {rho_f, nu}, g);
+  real v = 0, fall = 0, worst = 0;
+  for (int s = 1; s <= 500; ++s) {
+    step.step(true);
+    for (int r = 0; r < 100; ++r) {  // RK4 over the fluid step
+      const real h = dt_f / 100;
+      const real k1 = accel(v), k2 = accel(v + 0.5 * h * k1), k3 = accel(v + 0.5 * h * k2),
+                 k4 = accel(v + h * k3);
+      const real v1 = v + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      fall -= 0.5 * h * (v + v1);  // trapezoid: 1e-9 of the distance at these steps
+      v = v1;
+    }
+    const real vg = t.dem.particles().vy[0];
+    worst = std::max(worst, std::abs(vg - v) / w_t);
+    ASSERT_NEAR(vg, v, 0.01 * w_t) << "t = " << s * dt_f << " s";
+  }
+  const real fallen = y0 - t.dem.particles().y[0];
+  EXPECT_NEAR(fallen, fall, 0.01 * fall);
+  std::printf("released grain: velocity within %.2f %% of w_t of the ODE's over 0.05 s; fell "
+              "%.4f mm, ODE %.4f mm (%+.2f %%)\n", 100 * worst, 1e3 * fallen, 1e3 * fall,
+              100 * (fallen / fall - 1));
 }

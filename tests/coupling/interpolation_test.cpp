@@ -11,6 +11,7 @@
 
 #include "../convergence.hpp"
 #include "dem/particles.hpp"
+#include "field/layout.hpp"
 #include "fluid/boundary.hpp"
 
 using namespace sandflow;
@@ -23,14 +24,7 @@ grid::Grid stretched() { return grid::Grid(8, 10, 6, 1.0, 0.5, 0.7, grid::Stretc
 
 // Where sample (i, j, k) of a field at `loc` sits, ghosts included (ghost rows in y mirrored).
 Vec3 sample_point(const grid::Grid& g, Loc loc, int i, int j, int k) {
-  const real x = loc == Loc::face_x ? i * g.dx : (i + 0.5) * g.dx;
-  const real z = loc == Loc::face_z ? k * g.dz : (k + 0.5) * g.dz;
-  real y;
-  if (loc == Loc::face_y)
-    y = j < g.ny ? g.yf(j + 1) : 2 * g.ly - g.yf(g.ny - 1);
-  else
-    y = g.yc(j);
-  return {x, y, z};
+  return field::position(g, loc, i, j, k);
 }
 
 // Fills every sample, ghosts included, with f(position).
@@ -62,7 +56,7 @@ TEST(Interpolation, ExactForLinearFieldsOnEveryStagger) {
     Field f(g.nx, g.ny, g.nz, loc);
     fill_with(g, f, linear);
     // Stay where the x and z stencils do not wrap (a linear field is not periodic).
-    const real x0 = loc == Loc::face_x ? 0 : 0.5 * g.dx, z0 = loc == Loc::face_z ? 0 : 0.5 * g.dz;
+    const real x0 = field::x_shift(loc) * g.dx, z0 = field::z_shift(loc) * g.dz;
     std::uniform_real_distribution<real> X(x0, x0 + (g.nx - 1) * g.dx), Y(0, g.ly),
         Z(z0, z0 + (g.nz - 1) * g.dz);
     for (int n = 0; n < 200; ++n) {
@@ -117,10 +111,10 @@ TEST(Interpolation, RecoversWallValues) {
       EXPECT_NEAR(coupling::interpolate(g, v, x, g.ly, z), 0, 1e-15);
     }
   // Free slip: zero gradient, the top value is the first-cell value on its face.
-  EXPECT_NEAR(coupling::interpolate(g, u, g.xf(3), g.ly, g.zc(2)), u(3, g.ny - 1, 2), 1e-15);
+  EXPECT_NEAR(coupling::interpolate(g, u, g.xf(4), g.ly, g.zc(2)), u(3, g.ny - 1, 2), 1e-15);
   // Between the wall and the first centre: linear from 0 to the first value.
   const real y = 0.3 * g.yc(0);
-  EXPECT_NEAR(coupling::interpolate(g, u, g.xf(3), y, g.zc(2)), 0.3 * u(3, 0, 2), 1e-15);
+  EXPECT_NEAR(coupling::interpolate(g, u, g.xf(4), y, g.zc(2)), 0.3 * u(3, 0, 2), 1e-15);
 }
 
 // Each point alone: the same bits on 1 and 2 threads, 5000 points.

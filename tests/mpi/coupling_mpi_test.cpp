@@ -25,6 +25,7 @@
 #include "coupling/interpolation.hpp"
 #include "dem/system.hpp"
 #include "field/decomposition.hpp"
+#include "field/layout.hpp"
 #include "fluid/boundary.hpp"
 #include "fluid/flow_solver.hpp"
 #include "grid/grid.hpp"
@@ -209,8 +210,8 @@ real analytic(int n, real x, real y, real z, const grid::Grid& g) {
 TEST(DecomposedCoupling, InterpolationToGrainsEqualsOneRank) {
   // The slab reads the same samples with the same weights as the whole domain (the z bracket's
   // weight is the same bits: coupling/interpolation.cpp), so each grain's values are the
-  // one-rank values exactly, for grains inside the slab, in its halo planes, above its top face
-  // (z faces: the neighbour's second plane) and across the periodic end (below z = 0 on the
+  // one-rank values exactly, for grains inside the slab, in its halo planes, below its lowest
+  // face (z faces: the neighbour's second plane from the top) and across the periodic end (below z = 0 on the
   // first rank, above lz on the last). Any wrong plane errs by the field's variation over a
   // cell, 1e-1 here.
   const grid::Grid g = test_grids()[0];
@@ -223,10 +224,8 @@ TEST(DecomposedCoupling, InterpolationToGrainsEqualsOneRank) {
     whole.emplace_back(g.nx, g.ny, g.nz, locs[n]);
     slab.emplace_back(gs.nx, gs.ny, gs.nz, locs[n], dec);
     const auto at = [&](int i, int j, int k) {
-      const real x = locs[n] == Loc::face_x ? g.xf(i) : g.xc(i);
-      const real y = locs[n] == Loc::face_y ? g.yf(j + 1) : g.yc(j);
-      const real z = locs[n] == Loc::face_z ? g.zf(k) : g.zc(k);
-      return analytic(n, x, y, z, g);
+      const Vec3 r = field::position(g, locs[n], i, j, k);
+      return analytic(n, r.x, r.y, r.z, g);
     };
     // The y ghost rows too (the interpolation reads them near the walls).
     const int j_end = locs[n] == Loc::face_y ? g.ny - 1 : g.ny;
