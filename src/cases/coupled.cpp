@@ -55,6 +55,12 @@ void CoupledSimulation::build() {
   fluid::FlowParams f = spec_.fluid.flow;
   flow_ = std::make_unique<fluid::FlowSolver>(*grid_, f, comm_);
   step_ = std::make_unique<CoupledStep>(flow_->grid(), *flow_, sys_, spec_.coupling, spec_.fluid.rho);
+  development_ = DevelopmentMonitor(spec_.coupling.development);
+  reference_row_ = reference_row(*grid_, flow_depth());
+}
+
+real CoupledSimulation::flow_depth() const {
+  return spec_.coupling.flow_depth > 0 ? spec_.coupling.flow_depth : grid_->ly;
 }
 
 void CoupledSimulation::check_grains_in_domain() const {
@@ -102,6 +108,11 @@ void CoupledSimulation::begin_stage(int k) {
   if (!first_wet) {
     log::info("[coupled] grains released at t = {:.6g} s; skin-friction u*' = {:.4g} m/s over "
               "the frozen bed", time_, skin_friction_velocity());
+    if (phases_[k - 1] == Phase::frozen && !development_.developed())
+      log::warn("[coupled] the flow over the frozen bed did not meet the development criterion "
+                "within frozen_duration = {:.4g} s: it may not be turbulent ({}). Lengthen "
+                "[coupling] frozen_duration, or see docs/coupling.md (turbulence before release)",
+                spec_.coupling.frozen_duration, development_.status());
     return;
   }
   release_bed(sys_, bed_);
@@ -139,6 +150,8 @@ void CoupledSimulation::check_solid_fraction() const {
 }
 
 bool CoupledSimulation::stage_done(int k) const {
+  if (phases_[k] == Phase::frozen)
+    return spec_.coupling.frozen_until_developed && development_.developed();
   return phases_[k] == Phase::settle && monitor_.settled();
 }
 
@@ -159,20 +172,19 @@ void CoupledSimulation::advance() {
     if (bed_surface_ && crossed(t_prev - stage_t0_, time_ - stage_t0_, bed_interval_))
       bed_surface_->record(time_, step_->eps_s());
     sys_.set_time(time_);
-    if (ph == Phase::frozen && time_ - stage_t0_ > 0.5 * spec_.coupling.frozen_duration) {
-      drive_sum_ += flow_->driving() * spec_.fluid.flow.dt;
-      drive_time_ += spec_.fluid.flow.dt;
+    if (ph == Phase::frozen) {
+      const int before = development_.windows();
+      development_.add(spec_.fluid.flow.dt, flow_indicators(*flow_, flow_depth(), reference_row_));
+      if (development_.windows() > before)
+        log::info("[coupled] frozen bed at t = {:.6g} s: {}{}", time_, development_.status(),
+                  development_.developed() ? ": developed" : "");
     }
   }
   ++steps_;
 }
 
 real CoupledSimulation::shear_velocity() const {
-  return std::sqrt(std::abs(flow_->driving()) * grid_->ly);
-}
-
-real CoupledSimulation::skin_friction_velocity() const {
-  return drive_time_ > 0 ? std::sqrt(std::abs(drive_sum_ / drive_time_) * grid_->ly) : 0.0;
+  return std::sqrt(std::abs(flow_->driving()) * flow_depth());
 }
 
 std::vector<std::pair<std::string, double>> CoupledSimulation::diagnostics() {
@@ -195,11 +207,15 @@ std::vector<std::pair<std::string, double>> CoupledSimulation::diagnostics() {
   }
   const Vec3 fg = step_->force_on_grains(), ff = step_->force_on_fluid();
   const real scale = std::max({std::abs(fg.x), std::abs(fg.y), std::abs(ff.x), std::abs(ff.y), 1e-300});
-  const real h_b = spec_.coupling.flow_depth > 0 ? spec_.coupling.flow_depth : grid_->ly;
+  const real h_b = flow_depth();
+  const FlowIndicators fi = flow_indicators(*flow_, h_b, reference_row_);
   return {{"dt", dt()},
           {"u_bulk", flow_->bulk_velocity() * grid_->ly / h_b},
           {"dpdx", -spec_.fluid.rho * flow_->driving()},
           {"u_star", shear_velocity()},
+          {"u_rms_bed", fi.u_rms},
+          {"v_rms_bed", fi.v_rms},
+          {"w_rms_bed", fi.w_rms},
           {"max_div", wet ? flow_->max_divergence() : 0.0},
           {"pcg_iterations", static_cast<double>(flow_->last_pcg().iterations)},
           {"eps_s_max", eps_max},
@@ -237,8 +253,7 @@ void CoupledSimulation::save(io::CheckpointWriter& w) const {
   w.put("coupled/time", time_);
   w.put("coupled/stage_t0", stage_t0_);
   w.put("coupled/steps", steps_);
-  w.put("coupled/drive_sum", drive_sum_);
-  w.put("coupled/drive_time", drive_time_);
+  development_.save(w, "coupled/development/");
   monitor_.save(w, "coupled/settle/");
   bed_.save(w, "coupled/bed/");
   sys_.save(w);
@@ -251,8 +266,7 @@ void CoupledSimulation::load(const io::CheckpointReader& r) {
   time_ = r.get<double>("coupled/time");
   stage_t0_ = r.get<double>("coupled/stage_t0");
   steps_ = r.get<long>("coupled/steps");
-  drive_sum_ = r.get<double>("coupled/drive_sum");
-  drive_time_ = r.get<double>("coupled/drive_time");
+  development_.load(r, "coupled/development/");
   monitor_.load(r, "coupled/settle/");
   bed_.load(r, "coupled/bed/");
   bed_.full = sys_.domain();
@@ -276,9 +290,8 @@ std::string CoupledSimulation::status() {
     return fmt::format("KE/grain {:.3g} J (target {:.3g}), {} contacts", monitor_.ke_per_grain(),
                        monitor_.threshold(), d.contacts);
   return fmt::format("U_b {:.4g} m/s, u* {:.3g} m/s, max |u_p| {:.3g} m/s",
-                     flow_->bulk_velocity() * grid_->ly /
-                         (spec_.coupling.flow_depth > 0 ? spec_.coupling.flow_depth : grid_->ly),
-                     shear_velocity(), d.max_speed);
+                     flow_->bulk_velocity() * grid_->ly / flow_depth(), shear_velocity(),
+                     d.max_speed);
 }
 
 std::vector<std::pair<std::string, std::string>> CoupledSimulation::derived() const {
@@ -308,7 +321,13 @@ std::vector<std::pair<std::string, std::string>> CoupledSimulation::derived() co
   d.emplace_back("bandwidth b (horizontal, vertical)",
                  fmt::format("{:.3g} m, {:.3g} m ({:.3g}, {:.3g} d_p)", c.bandwidth_h, c.bandwidth_v,
                              c.bandwidth_h / dp, c.bandwidth_v / dp));
-  d.emplace_back("frozen-bed stage", fmt::format("{:.4g} s", c.frozen_duration));
+  d.emplace_back("frozen-bed stage",
+                 c.frozen_until_developed
+                     ? fmt::format("until developed (windows of {:.4g} s: u*' within {:.3g} %, "
+                                   "v'/u*' >= {:.3g}), at most {:.4g} s",
+                                   c.development.window, 100 * c.development.tolerance,
+                                   c.development.v_floor, c.frozen_duration)
+                     : fmt::format("{:.4g} s", c.frozen_duration));
   return d;
 }
 

@@ -2,9 +2,10 @@
 // The coupled LES-DEM case for the driver (paper sections 2 and 4): the grains of dem::System
 // and the water of fluid::FlowSolver joined by CoupledStep, run as stages
 //   settle       the mobile grains fall and settle without fluid (collisions only)
-//   frozen_flow  the flow develops over the bed with every grain frozen ([coupling]
-//                frozen_duration; the paper: 20 flow-through times); the skin-friction shear
-//                velocity u*' is recorded here
+//   frozen_flow  the flow develops over the bed with every grain frozen, until it has developed
+//                by the criterion of flow_development.hpp, at most [coupling] frozen_duration
+//                (the paper: 20 flow-through times); the skin-friction shear velocity u*' is
+//                recorded here
 //   release      the grains are free: four-way coupling, for [run] t_end
 // (settle is skipped for a bed read from a file, frozen_flow when frozen_duration = 0: the
 // avalanche in quiescent water).
@@ -13,6 +14,7 @@
 #include "cases/bed_preparation.hpp"
 #include "cases/coupled_config.hpp"
 #include "cases/coupled_step.hpp"
+#include "cases/flow_development.hpp"
 #include "cases/settle.hpp"
 #include "analysis/bed_surface.hpp"
 #include "core/comm.hpp"
@@ -56,12 +58,12 @@ class CoupledSimulation final : public Simulation {
   CoupledStep& coupler() { return *step_; }
   const CoupledSpec& spec() const { return spec_; }
   const grid::Grid& grid() const { return *grid_; }
-  /// The shear velocity from the driving force, sqrt(f_drive H) with H = ly (the total stress
-  /// on the bottom: fluid and bed) [m/s].
+  /// The bed shear velocity from the driving force, sqrt(|f_drive| H_b): the force on the fluid
+  /// column above the bed per unit bed area, as `analyze bedforms` has it [m/s].
   real shear_velocity() const;
-  /// Skin-friction shear velocity u*' over the frozen bed (mean driving of the stage's second
-  /// half; 0 before) [m/s].
-  real skin_friction_velocity() const;
+  /// Skin-friction shear velocity u*' over the frozen bed: the mean of shear_velocity() over the
+  /// last closed window of the development criterion (0 before) [m/s].
+  real skin_friction_velocity() const { return development_.u_star(); }
 
  private:
   enum class Phase { settle, frozen, release };
@@ -69,6 +71,8 @@ class CoupledSimulation final : public Simulation {
   void build();
   void check_grains_in_domain() const;
   void check_solid_fraction() const;
+  /// H_b ([coupling] flow_depth; ly without one).
+  real flow_depth() const;
   const Comm& comm_;
   Config* cfg_;
   dem::System sys_;
@@ -83,8 +87,8 @@ class CoupledSimulation final : public Simulation {
   int stage_ = 0;
   double time_ = 0, stage_t0_ = 0;
   long steps_ = 0;
-  double drive_sum_ = 0;  // sum of f_drive dt over the frozen stage's second half
-  double drive_time_ = 0;
+  DevelopmentMonitor development_;  // the frozen stage's turbulence criterion
+  int reference_row_ = 0;            // its row near the bed
   double bed_interval_ = 0;  // [s]
   double t_end_ = 0;         // [run] t_end: the release stage's length [s]
   std::unique_ptr<analysis::BedSurfaceRecorder> bed_surface_;

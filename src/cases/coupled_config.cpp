@@ -65,6 +65,17 @@ CoupledSpec read_coupled_spec(Config& cfg, const dem::DemSetup& dem, real d_p) {
   // The frozen-bed stage: default 20 flow-through times lx / U_b (paper section 4).
   const real through = k.u_bulk > 0 ? box.length(0) / k.u_bulk : 0.0;
   k.frozen_duration = s.real("frozen_duration", 20 * through, non_negative());
+  // Its end: once the flow over the bed has developed (u*' steady over two windows of two
+  // flow-through times, v' near the bed at least 0.3 u*'), or at the limit (warned then).
+  k.frozen_until_developed =
+      s.choice("frozen_end", "developed", {"developed", "duration"}) == "developed";
+  DevelopmentCriterion& dc = k.development;
+  dc.window = s.real("frozen_window", through > 0 ? 2 * through : 0.1 * k.frozen_duration,
+                     non_negative());
+  if (k.frozen_duration > 0 && !(dc.window > 0))
+    s.fail("frozen_window", "must be > 0 with a frozen-bed stage");
+  dc.tolerance = s.real("frozen_tolerance", 0.05, positive());
+  dc.v_floor = s.real("frozen_v_floor", 0.3, non_negative());
   return c;
 }
 

@@ -3,6 +3,7 @@
 // [material], [domain], [bed.*]) and the fluid's ([grid] without lengths, [fluid], [initial],
 // [statistics]), read and checked before anything is allocated (docs/coupling.md lists the keys).
 #include "cases/channel_config.hpp"
+#include "cases/flow_development.hpp"
 #include "config/config.hpp"
 #include "coupling/fluid_forces.hpp"
 #include "dem/params.hpp"
@@ -18,7 +19,9 @@ struct CouplingParams {
   long substeps = 1;                      // DEM steps per fluid step, dt_f / dt_p
   real flow_depth = 0;                    // H_b: the depth U_b refers to [m]
   real u_bulk = 0;                        // U_b [m/s]: discharge per unit width U_b H_b
-  real frozen_duration = 0;               // the frozen-bed flow stage [s] (0: none)
+  real frozen_duration = 0;               // the frozen-bed flow stage [s] (0: none): its limit
+  bool frozen_until_developed = true;     // end it once the flow has developed (criterion)
+  DevelopmentCriterion development;       // the criterion (flow_development.hpp)
 };
 
 struct CoupledSpec {
