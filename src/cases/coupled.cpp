@@ -111,7 +111,8 @@ void CoupledSimulation::begin_stage(int k) {
     if (phases_[k - 1] == Phase::frozen && !development_.developed())
       log::warn("[coupled] the flow over the frozen bed did not meet the development criterion "
                 "within frozen_duration = {:.4g} s: it may not be turbulent ({}). Lengthen "
-                "[coupling] frozen_duration, or see docs/coupling.md (turbulence before release)",
+                "[coupling] frozen_duration, or see docs/coupling.md, 'When the flow over the frozen "
+                "bed has developed'",
                 spec_.coupling.frozen_duration, development_.status());
     return;
   }

@@ -87,6 +87,34 @@ TEST(CoupledCli, StagesRunAndRestartReproducesTheUninterruptedRun) {
     EXPECT_TRUE(fs::exists(whole / f)) << f;
 }
 
+// The frozen stage and its development criterion through a run. The tiny box's flow is laminar
+// and its default window (two flow-through times, 0.04 s) outlasts the 0.004 s stage: the stage
+// reaches its limit and the release warns. With the criterion made trivial (windows of 1 ms,
+// any change, any v'), it is met after two windows and the stage ends there, after 10 of its 20
+// fluid steps, without the warning. The diagnostics carry the indicators.
+TEST(CoupledCli, FrozenStageEndsOnItsCriterionOrWarnsAtItsLimit) {
+  const auto dir = scratch("coupled_frozen");
+  const std::string c = write_case(dir, coupled_case).string();
+  const std::string warning = "did not meet the development criterion";
+  const Result limit = sandflow("run " + c + " --threads 1 --out " + (dir / "limit").string());
+  ASSERT_EQ(limit.code, 0) << limit.output;
+  EXPECT_NE(limit.output.find("stage 2 (frozen_flow) ended at t = 0.009 s after 20 steps: time "
+                              "limit reached before its criterion"), std::string::npos)
+      << limit.output;
+  EXPECT_NE(limit.output.find(warning), std::string::npos) << limit.output;
+  const std::string header = slurp(dir / "limit" / "diagnostics.csv").substr(0, 200);
+  for (const char* col : {"u_star", "u_rms_bed", "v_rms_bed", "w_rms_bed"})
+    EXPECT_NE(header.find(col), std::string::npos) << col << " in " << header;
+  const Result met = sandflow("run " + c + " --threads 1 --out " + (dir / "met").string() +
+                              " --set coupling.frozen_window=0.001 --set "
+                              "coupling.frozen_tolerance=1e9 --set coupling.frozen_v_floor=0");
+  ASSERT_EQ(met.code, 0) << met.output;
+  EXPECT_NE(met.output.find("stage 2 (frozen_flow) ended at t = 0.007 s after 10 steps\n"),
+            std::string::npos)
+      << met.output;
+  EXPECT_EQ(met.output.find(warning), std::string::npos) << met.output;
+}
+
 TEST(CoupledCli, BadConfigsNameTheirKey) {
   const auto dir = scratch("coupled_bad");
   const std::string c = write_case(dir, coupled_case).string();
@@ -102,6 +130,9 @@ TEST(CoupledCli, BadConfigsNameTheirKey) {
            {"coupling.eps_s_max=1.5", "eps_s_max"},
            {"domain.lo=[0.001,0.0,0.0]", "lo"},
            {"grid.lx=0.01", "lx"},
+           {"coupling.frozen_end=\\\"never\\\"", "frozen_end"},
+           {"coupling.frozen_window=0", "frozen_window"},
+           {"coupling.frozen_tolerance=0", "frozen_tolerance"},
        }) {
     const auto out = dir / "run";
     const Result r = sandflow("run " + c + " --out " + out.string() + " --overwrite --set " + k.set);
