@@ -59,7 +59,9 @@ void CoupledStep::step(bool grains_move) {
   {
     Timer t(times_.coupling);
     dem_.withdraw_external();  // the last fluid force leaves the grains' totals
-    grains_to_grid();     // 1
+    // 1; a frozen bed's solid fraction and flux stand from its first frozen step on
+    if (grains_move || !frozen_grid_) grains_to_grid();
+    frozen_grid_ = !grains_move;
     fluid_to_grains();    // 2
     reaction_on_fluid();  // 3
   }

@@ -53,7 +53,8 @@ class CoupledStep {
               const CouplingParams& prm, real rho_f);
 
   /// One fluid step; with grains_move = false the bed is frozen: the fluid feels it, the grains
-  /// keep their places (the frozen-bed stage).
+  /// keep their places (the frozen-bed stage), and consecutive frozen steps keep step 1's fields
+  /// (the grains must not be moved between them but through step()).
   void step(bool grains_move);
   /// Step 1 alone: the solid fraction and flux on the grid from the present grains.
   void grains_to_grid();
@@ -90,6 +91,7 @@ class CoupledStep {
   field::Field eps_s_, cell_, sux_, suy_, suz_, gpx_, gpy_, gpz_, ox_, oy_, oz_;
   field::Field u0_, v0_, w0_;  // U^n, for the implicit part of the drag
   StepTimes times_;
+  bool frozen_grid_ = false;  // step 1's fields are those of the frozen grains (set by step(false))
 };
 
 }  // namespace sandflow::cases
