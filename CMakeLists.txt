@@ -144,6 +144,11 @@ if(SANDFLOW_MPI)
     LABELS "unit;mpi" TIMEOUT 300 PROCESSORS 3 ENVIRONMENT "${SANDFLOW_MPI_ENV}")
 endif()
 
+# The folders of src/ as layers: no folder cycles, the engines include nothing from io.
+add_test(NAME layering
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/layering/check_layering.py ${PROJECT_SOURCE_DIR}/src)
+set_tests_properties(layering PROPERTIES LABELS unit)
+
 # Against a peer engine run live: LAMMPS (Debian's lmp) on the collision cases of
 # tests/data/lammps_collisions; skipped (return code 77) where lmp is absent.
 add_test(NAME lammps_collisions_live

@@ -56,7 +56,7 @@ void JumpStatistics::add(double, const dem::Particles& p) {
   }
 }
 
-void JumpStatistics::save(io::CheckpointWriter& w, const std::string& prefix) const {
+void JumpStatistics::save(ArchiveWriter& w, const std::string& prefix) const {
   w.put(prefix + ".params", std::vector<real>{prm_.threshold, prm_.length, prm_.bin_width,
                                               static_cast<real>(prm_.bins)});
   w.put(prefix + ".id", id_);
@@ -69,14 +69,14 @@ void JumpStatistics::save(io::CheckpointWriter& w, const std::string& prefix) co
   w.put(prefix + ".sums", std::vector<real>{sum_, max_});
 }
 
-void JumpStatistics::load(const io::CheckpointReader& r, const std::string& prefix) {
+void JumpStatistics::load(const ArchiveReader& r, const std::string& prefix) {
   const std::vector<real> mine{prm_.threshold, prm_.length, prm_.bin_width,
                                static_cast<real>(prm_.bins)};
   if (r.get_vector<real>(prefix + ".params") != mine)
     throw InputError(
         fmt::format("{}: the jump statistics saved under \"{}\" were set up with "
                     "another threshold, length or histogram",
-                    r.path().string(), prefix));
+                    r.source(), prefix));
   id_ = r.get_vector<std::int64_t>(prefix + ".id");
   last_x_ = r.get_vector<real>(prefix + ".last_x");
   unwrapped_ = r.get_vector<real>(prefix + ".unwrapped");
@@ -90,7 +90,7 @@ void JumpStatistics::load(const io::CheckpointReader& r, const std::string& pref
       counts_.size() != static_cast<std::size_t>(prm_.bins) || totals.size() != 2 ||
       sums.size() != 2)
     throw InputError(fmt::format("{}: the jump statistics under \"{}\" are inconsistent",
-                                 r.path().string(), prefix));
+                                 r.source(), prefix));
   overflow_ = totals[0];
   jumps_ = totals[1];
   sum_ = sums[0];

@@ -13,7 +13,7 @@
 
 #include "core/types.hpp"
 #include "dem/particles.hpp"
-#include "io/checkpoint.hpp"
+#include "core/archive.hpp"
 
 namespace sandflow::analysis {
 
@@ -29,8 +29,8 @@ class JumpStatistics {
   explicit JumpStatistics(JumpParams prm);
   /// One output time; fixed grains are ignored.
   void add(double time, const dem::Particles& p);
-  void save(io::CheckpointWriter& w, const std::string& prefix) const;
-  void load(const io::CheckpointReader& r, const std::string& prefix);
+  void save(ArchiveWriter& w, const std::string& prefix) const;
+  void load(const ArchiveReader& r, const std::string& prefix);
   /// dir/jump_lengths.csv: bin edges, counts and the probability density [1/m] (of all jumps,
   /// the overflow included); dir/jump_lengths_meta.csv: jumps, overflow, mean and max [m].
   void write(const std::filesystem::path& dir) const;

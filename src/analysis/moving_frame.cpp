@@ -104,7 +104,7 @@ void MovingFrameAverage::add_fluid_centres(double time, const std::vector<real>&
   ++fluid_samples_;
 }
 
-void MovingFrameAverage::save(io::CheckpointWriter& w, const std::string& prefix) const {
+void MovingFrameAverage::save(ArchiveWriter& w, const std::string& prefix) const {
   w.put(prefix + ".y_edges", bins_.y_edges);
   w.put(prefix + ".frame",
         std::vector<real>{bins_.length, bins_.width, bins_.velocity, static_cast<real>(bins_.t0),
@@ -120,7 +120,7 @@ void MovingFrameAverage::save(io::CheckpointWriter& w, const std::string& prefix
   w.put(prefix + ".nf", nf_);
 }
 
-void MovingFrameAverage::load(const io::CheckpointReader& r, const std::string& prefix) {
+void MovingFrameAverage::load(const ArchiveReader& r, const std::string& prefix) {
   const auto edges = r.get_vector<real>(prefix + ".y_edges");
   const auto frame = r.get_vector<real>(prefix + ".frame");
   const std::vector<real> mine{bins_.length, bins_.width, bins_.velocity,
@@ -129,10 +129,10 @@ void MovingFrameAverage::load(const io::CheckpointReader& r, const std::string& 
     throw InputError(
         fmt::format("{}: the moving-frame bins saved under \"{}\" differ from the "
                     "configured ones",
-                    r.path().string(), prefix));
+                    r.source(), prefix));
   const auto s = r.get_vector<long>(prefix + ".samples");
   if (s.size() != 2)
-    throw InputError(fmt::format("{}: bad \"{}.samples\"", r.path().string(), prefix));
+    throw InputError(fmt::format("{}: bad \"{}.samples\"", r.source(), prefix));
   samples_ = s[0];
   fluid_samples_ = s[1];
   const std::pair<const char*, std::vector<real>*> arrays[] = {
@@ -141,7 +141,7 @@ void MovingFrameAverage::load(const io::CheckpointReader& r, const std::string& 
   for (const auto& [name, v] : arrays) {
     auto a = r.get_vector<real>(prefix + name);
     if (a.size() != v->size())
-      throw InputError(fmt::format("{}: \"{}{}\" has {} values, expected {}", r.path().string(),
+      throw InputError(fmt::format("{}: \"{}{}\" has {} values, expected {}", r.source(),
                                    prefix, name, a.size(), v->size()));
     *v = std::move(a);
   }

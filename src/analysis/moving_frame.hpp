@@ -16,7 +16,7 @@
 #include "dem/particles.hpp"
 #include "field/field.hpp"
 #include "grid/grid.hpp"
-#include "io/checkpoint.hpp"
+#include "core/archive.hpp"
 
 namespace sandflow::analysis {
 
@@ -54,9 +54,9 @@ class MovingFrameAverage {
   /// (i, j, k) at ((k ny + j) nx + i) * 3, with centres xc (nx) and yc (ny).
   void add_fluid_centres(double time, const std::vector<real>& xc, const std::vector<real>& yc,
                          int nz, const std::vector<real>& vel);
-  void save(io::CheckpointWriter& w, const std::string& prefix) const;
+  void save(ArchiveWriter& w, const std::string& prefix) const;
   /// InputError when the checkpoint's bins differ from this accumulator's.
-  void load(const io::CheckpointReader& r, const std::string& prefix);
+  void load(const ArchiveReader& r, const std::string& prefix);
   FrameFields fields() const;
   /// dir/moving_frame.csv and dir/moving_frame_meta.csv (write_frame_fields); a run writes
   /// them into RUN/analysis/accumulated/.

@@ -118,7 +118,7 @@ BedPlan read_plan(const dem::System& sys, Config& cfg, BedReport& rep, bool open
 
 }  // namespace
 
-void BedBuild::save(io::CheckpointWriter& w, const std::string& pre) const {
+void BedBuild::save(ArchiveWriter& w, const std::string& pre) const {
   w.put(pre + "gated", static_cast<int>(gated));
   const dem::Domain& d = settle_domain;
   w.put(pre + "settle_lo", std::vector<real>{d.lo.x, d.lo.y, d.lo.z});
@@ -129,12 +129,12 @@ void BedBuild::save(io::CheckpointWriter& w, const std::string& pre) const {
   });
 }
 
-void BedBuild::load(const io::CheckpointReader& r, const std::string& pre) {
+void BedBuild::load(const ArchiveReader& r, const std::string& pre) {
   gated = r.get<int>(pre + "gated") != 0;
   const auto lo = r.get_vector<real>(pre + "settle_lo"), hi = r.get_vector<real>(pre + "settle_hi");
   const auto f = r.get_vector<int>(pre + "settle_periodic");
   if (lo.size() != 3 || hi.size() != 3 || f.size() != 4)
-    throw RunError(r.path().string() + ": malformed settling domain");
+    throw RunError(r.source() + ": malformed settling domain");
   settle_domain.lo = {lo[0], lo[1], lo[2]};
   settle_domain.hi = {hi[0], hi[1], hi[2]};
   settle_domain.periodic_x = f[0] != 0;

@@ -36,8 +36,8 @@ struct BedBuild {
   dem::Domain full;             // the whole domain (restored at the release)
   dem::Domain settle_domain;    // the gated box while settling
   dem::Particles outside;       // grains outside the gate, held out while the others settle
-  void save(io::CheckpointWriter& w, const std::string& prefix) const;
-  void load(const io::CheckpointReader& r, const std::string& prefix);
+  void save(ArchiveWriter& w, const std::string& prefix) const;
+  void load(const ArchiveReader& r, const std::string& prefix);
 };
 
 /// The stages up to settling: fixed grains, insertion, the gate (or the initial-condition

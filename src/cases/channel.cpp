@@ -129,12 +129,12 @@ void ChannelFlow::write_snapshot(const std::filesystem::path& dir, int index) {
   if (stats_->samples() > 0) stats_->write_csv(dir / "fluid_profiles.csv", grid_, spec_.flow.nu);
 }
 
-void ChannelFlow::save(io::CheckpointWriter& w) const {
+void ChannelFlow::save(ArchiveWriter& w) const {
   flow_->save(w, "fluid.");
   if (comm_.is_root()) stats_->save(w, "fluid.stats.");  // the same sums on every rank
 }
 
-void ChannelFlow::load(const io::CheckpointReader& r) {
+void ChannelFlow::load(const ArchiveReader& r) {
   build();
   flow_->load(r, "fluid.");
   stats_->load(r, "fluid.stats.");

@@ -31,8 +31,8 @@ class ChannelFlow : public Simulation {
   /// fluid_NNNNNN.h5/.xmf (velocity, pressure [Pa], nu_t, k at cell centres) and, once
   /// statistics have samples, fluid_profiles.csv.
   void write_snapshot(const std::filesystem::path& dir, int index) override;
-  void save(io::CheckpointWriter& w) const override;
-  void load(const io::CheckpointReader& r) override;
+  void save(ArchiveWriter& w) const override;
+  void load(const ArchiveReader& r) override;
   std::string status() override;
 
   const FlowSolver& flow() const { return *flow_; }

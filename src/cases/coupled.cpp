@@ -249,7 +249,7 @@ void CoupledSimulation::write_snapshot(const std::filesystem::path& dir, int ind
                             {"k_sgs", 1, c.k.data(), "m^2/s^2"}});
 }
 
-void CoupledSimulation::save(io::CheckpointWriter& w) const {
+void CoupledSimulation::save(ArchiveWriter& w) const {
   w.put("coupled/stage", stage_);
   w.put("coupled/time", time_);
   w.put("coupled/stage_t0", stage_t0_);
@@ -261,7 +261,7 @@ void CoupledSimulation::save(io::CheckpointWriter& w) const {
   flow_->save(w, "fluid.");
 }
 
-void CoupledSimulation::load(const io::CheckpointReader& r) {
+void CoupledSimulation::load(const ArchiveReader& r) {
   build();
   stage_ = r.get<int>("coupled/stage");
   time_ = r.get<double>("coupled/time");

@@ -46,8 +46,8 @@ class CoupledSimulation final : public Simulation {
   std::vector<std::pair<std::string, double>> diagnostics() override;
   /// particles_NNNNNN and fluid_NNNNNN (velocity, pressure [Pa], eps_s, nu_t, k at cell centres).
   void write_snapshot(const std::filesystem::path& dir, int index) override;
-  void save(io::CheckpointWriter& w) const override;
-  void load(const io::CheckpointReader& r) override;
+  void save(ArchiveWriter& w) const override;
+  void load(const ArchiveReader& r) override;
   std::string status() override;
   /// RUN/bed_surface.csv: eta(x, t) at the eps_s = 0.1 iso-surface every [output] bed_interval
   /// in the wet stages (the space-time diagram of the bed).

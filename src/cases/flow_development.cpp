@@ -72,13 +72,13 @@ std::string DevelopmentMonitor::status() const {
                      100 * v_change(), 100 * c_.tolerance);
 }
 
-void DevelopmentMonitor::save(io::CheckpointWriter& w, const std::string& prefix) const {
+void DevelopmentMonitor::save(ArchiveWriter& w, const std::string& prefix) const {
   w.put(prefix + "acc",
         std::vector<double>{acc_t_, acc_u_, acc_v_, prev_u_, last_u_, prev_v_, last_v_});
   w.put(prefix + "windows", windows_);
 }
 
-void DevelopmentMonitor::load(const io::CheckpointReader& r, const std::string& prefix) {
+void DevelopmentMonitor::load(const ArchiveReader& r, const std::string& prefix) {
   const auto a = r.get_vector<double>(prefix + "acc");
   acc_t_ = a.at(0), acc_u_ = a.at(1), acc_v_ = a.at(2);
   prev_u_ = a.at(3), last_u_ = a.at(4), prev_v_ = a.at(5), last_v_ = a.at(6);

@@ -14,7 +14,7 @@
 
 #include "core/types.hpp"
 #include "fluid/flow_solver.hpp"
-#include "io/checkpoint.hpp"
+#include "core/archive.hpp"
 
 namespace sandflow::cases {
 
@@ -51,8 +51,8 @@ class DevelopmentMonitor {
   real v_change() const;
   /// One line for the log: windows, u*', its change and v' / u*' against the criterion.
   std::string status() const;
-  void save(io::CheckpointWriter& w, const std::string& prefix) const;
-  void load(const io::CheckpointReader& r, const std::string& prefix);
+  void save(ArchiveWriter& w, const std::string& prefix) const;
+  void load(const ArchiveReader& r, const std::string& prefix);
 
  private:
   DevelopmentCriterion c_;

@@ -92,7 +92,7 @@ void GranularSimulation::write_snapshot(const std::filesystem::path& dir, int in
   if (sys_.comm().is_root()) io::write_particle_snapshot(dir, index, sys_.time(), all);
 }
 
-void GranularSimulation::save(io::CheckpointWriter& w) const {
+void GranularSimulation::save(ArchiveWriter& w) const {
   w.put("granular/stage", stage_);
   w.put("granular/release_time", release_time_);
   w.put("granular/release_step", release_step_);
@@ -101,7 +101,7 @@ void GranularSimulation::save(io::CheckpointWriter& w) const {
   sys_.save(w);
 }
 
-void GranularSimulation::load(const io::CheckpointReader& r) {
+void GranularSimulation::load(const ArchiveReader& r) {
   stage_ = r.get<int>("granular/stage");
   release_time_ = r.get<real>("granular/release_time");
   release_step_ = r.get<long>("granular/release_step");

@@ -41,8 +41,8 @@ class GranularSimulation final : public Simulation {
   bool finished() const override { return finished_; }
   std::vector<std::pair<std::string, double>> diagnostics() override;
   void write_snapshot(const std::filesystem::path& dir, int index) override;
-  void save(io::CheckpointWriter& w) const override;
-  void load(const io::CheckpointReader& r) override;
+  void save(ArchiveWriter& w) const override;
+  void load(const ArchiveReader& r) override;
   std::string status() override;
 
   dem::System& system() { return sys_; }

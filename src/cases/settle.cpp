@@ -57,14 +57,14 @@ bool SettleMonitor::after_step(const dem::System& sys, const std::string& label)
   return settled_;
 }
 
-void SettleMonitor::save(io::CheckpointWriter& w, const std::string& pre) const {
+void SettleMonitor::save(ArchiveWriter& w, const std::string& pre) const {
   w.put(pre + "steps", steps_);
   w.put(pre + "ke", ke_);
   w.put(pre + "fallen", static_cast<int>(fallen_));
   w.put(pre + "settled", static_cast<int>(settled_));
 }
 
-void SettleMonitor::load(const io::CheckpointReader& r, const std::string& pre) {
+void SettleMonitor::load(const ArchiveReader& r, const std::string& pre) {
   steps_ = r.get<long>(pre + "steps");
   ke_ = r.get<real>(pre + "ke");
   fallen_ = r.get<int>(pre + "fallen") != 0;

@@ -7,7 +7,7 @@
 
 #include "config/config.hpp"
 #include "dem/system.hpp"
-#include "io/checkpoint.hpp"
+#include "core/archive.hpp"
 
 namespace sandflow::cases {
 
@@ -46,8 +46,8 @@ class SettleMonitor {
   real ke_per_grain() const { return ke_; }
   real threshold() const { return threshold_; }
   long mobile() const { return mobile_; }
-  void save(io::CheckpointWriter& w, const std::string& prefix) const;
-  void load(const io::CheckpointReader& r, const std::string& prefix);
+  void save(ArchiveWriter& w, const std::string& prefix) const;
+  void load(const ArchiveReader& r, const std::string& prefix);
 
  private:
   long check_every_ = 1000, mobile_ = 0, steps_ = 0;

@@ -69,17 +69,17 @@ void ChannelStatistics::write_csv(const std::filesystem::path& path, const grid:
   write_file_atomic(path, out);
 }
 
-void ChannelStatistics::save(io::CheckpointWriter& w, const std::string& pre) const {
+void ChannelStatistics::save(ArchiveWriter& w, const std::string& pre) const {
   w.put(pre + "sums", sums_);
   w.put(pre + "tau", tau_);
   w.put(pre + "drive", drive_);
   w.put(pre + "n", n_);
 }
 
-void ChannelStatistics::load(const io::CheckpointReader& r, const std::string& pre) {
+void ChannelStatistics::load(const ArchiveReader& r, const std::string& pre) {
   auto s = r.get_vector<real>(pre + "sums");
   if (s.size() != sums_.size())
-    throw InputError(fmt::format("checkpoint {}: statistics for another grid", r.path().string()));
+    throw InputError(r.source() + ": statistics for another grid");
   sums_ = std::move(s);
   tau_ = r.get<real>(pre + "tau");
   drive_ = r.get<real>(pre + "drive");

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "fluid/flow_solver.hpp"
-#include "io/checkpoint.hpp"
+#include "core/archive.hpp"
 
 namespace sandflow::cases {
 
@@ -27,8 +27,8 @@ class ChannelStatistics {
   /// CSV profiles: y, y_plus, U, U_plus, u_rms, v_rms, w_rms, uv, nu_t, k (SI units; + in wall
   /// units of the mean bottom wall shear). Written atomically.
   void write_csv(const std::filesystem::path& path, const grid::Grid& g, real nu) const;
-  void save(io::CheckpointWriter& w, const std::string& prefix) const;
-  void load(const io::CheckpointReader& r, const std::string& prefix);
+  void save(ArchiveWriter& w, const std::string& prefix) const;
+  void load(const ArchiveReader& r, const std::string& prefix);
 
   enum Column { U, V, W, UU, VV, WW, UV, NUT, K, ncolumns };
 

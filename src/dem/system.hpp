@@ -21,10 +21,10 @@
 #include "dem/params.hpp"
 #include "dem/particles.hpp"
 
-namespace sandflow::io {
-class CheckpointWriter;
-class CheckpointReader;
-}  // namespace sandflow::io
+namespace sandflow {
+class ArchiveWriter;
+class ArchiveReader;
+}  // namespace sandflow
 
 namespace sandflow::dem {
 
@@ -115,8 +115,8 @@ class System {
   /// Complete state (grains, forces, contact history, reference positions, counters), so that
   /// a run continued after load() is bit for bit the uninterrupted one. The materials, domain
   /// and [dem] settings come from the config, as for the first run.
-  void save(io::CheckpointWriter& w) const;
-  void load(const io::CheckpointReader& r);
+  void save(ArchiveWriter& w) const;
+  void load(const ArchiveReader& r);
 
   /// Tangential spring of a grain-grain contact (by grain ids; zero if none), for tests.
   Vec3 tangential_history(std::int64_t id_a, std::int64_t id_b) const;

@@ -6,7 +6,7 @@
 
 #include "core/error.hpp"
 #include "dem/system.hpp"
-#include "io/checkpoint.hpp"
+#include "core/archive.hpp"
 
 namespace sandflow::dem {
 
@@ -80,7 +80,7 @@ std::vector<T> select(const std::vector<T>& a, const std::vector<std::uint32_t>&
 
 }  // namespace
 
-void System::save(io::CheckpointWriter& w) const {
+void System::save(ArchiveWriter& w) const {
   // Collective. The grains of every rank go to the root in rank order, each rank's in its own:
   // restarted on as many ranks, each rank takes back its grains in their order and continues
   // bit for bit; on another number of ranks each takes the grains of its slab.
@@ -124,7 +124,7 @@ void System::save(io::CheckpointWriter& w) const {
   w.put("dem/wall_history", gather_array(c, wall_hist_));
 }
 
-void System::load(const io::CheckpointReader& r) {
+void System::load(const ArchiveReader& r) {
   Particles all;
   Particles::for_each_array(all, [&r](const char* name, auto& a) {
     r.get(std::string("dem/p/") + name, a);
@@ -152,7 +152,7 @@ void System::load(const io::CheckpointReader& r) {
   setup_derived();
   if (r.get<std::uint64_t>("dem/walls") != walls_.size())
     throw InputError(fmt::format("{}: the checkpoint has {} DEM walls, the config gives {}",
-                                 r.path().string(), r.get<std::uint64_t>("dem/walls"),
+                                 r.source(), r.get<std::uint64_t>("dem/walls"),
                                  walls_.size()));
   // The list from the saved reference positions is the list of the uninterrupted run, so the
   // saved springs go back into the slots of their pairs.
@@ -161,7 +161,7 @@ void System::load(const io::CheckpointReader& r) {
   build_from_reference();
   if (comm().sum(static_cast<std::int64_t>(nl_.entries())) != r.get<std::int64_t>("dem/entries"))
     throw RunError(fmt::format("{}: the DEM neighbour list rebuilt from the checkpoint differs "
-                               "(config changed?)", r.path().string()));
+                               "(config changed?)", r.source()));
   std::vector<std::int64_t> ids;
   std::vector<real> h;
   r.get("dem/spring_pairs", ids);

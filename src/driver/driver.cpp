@@ -83,7 +83,7 @@ void Driver::write_checkpoint() {
   dir_.prune_checkpoints(static_cast<std::size_t>(sched_.checkpoint_keep));
 }
 
-void Driver::load(const io::CheckpointReader& r) {
+void Driver::load(const ArchiveReader& r) {
   snapshot_index_ = r.get<int>("driver/snapshot_index");
   // Nothing is written again for the checkpoint's own step: its row of diagnostics.csv, its
   // snapshot and the checkpoint itself are there.

@@ -25,7 +25,7 @@ class Driver {
   /// Runs from the simulation's current state. A resumed run appends to the existing output.
   RunOutcome run(bool resumed);
   /// The driver's own state from a checkpoint (snapshot numbering).
-  void load(const io::CheckpointReader& r);
+  void load(const ArchiveReader& r);
 
  private:
   void write_checkpoint();

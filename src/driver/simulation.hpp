@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "io/checkpoint.hpp"
+#include "core/archive.hpp"
 
 namespace sandflow {
 
@@ -56,8 +56,8 @@ class Simulation {
   virtual std::vector<std::pair<std::string, double>> diagnostics() = 0;
   /// Writes snapshot number `index` into `dir` (HDF5 + XDMF).
   virtual void write_snapshot(const std::filesystem::path& dir, int index) = 0;
-  virtual void save(io::CheckpointWriter& w) const = 0;
-  virtual void load(const io::CheckpointReader& r) = 0;
+  virtual void save(ArchiveWriter& w) const = 0;
+  virtual void load(const ArchiveReader& r) = 0;
   /// Opens the case's own records in the run directory (e.g. the bed surface eta(x, t)) before
   /// the run; `resumed`: a restart from a checkpoint at `time`, whose later rows are dropped.
   virtual void open_records(const std::filesystem::path& /*run_dir*/, bool /*resumed*/,

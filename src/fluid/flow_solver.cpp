@@ -429,7 +429,7 @@ void FlowSolver::scatter(const std::vector<real>& all, Field& f) const {
   std::copy_n(all.begin() + static_cast<std::ptrdiff_t>(begin), f.values().size(), f.data());
 }
 
-void FlowSolver::save(io::CheckpointWriter& wr, const std::string& pre) const {
+void FlowSolver::save(ArchiveWriter& wr, const std::string& pre) const {
   std::vector<std::pair<std::string, const Field*>> fields = {
       {"u", &u}, {"v", &v}, {"w", &w}, {"p", &p}, {"k", &k}, {"eu", &eu_}, {"ev", &ev_},
       {"ew", &ew_}, {"ek", &ek_},
@@ -452,13 +452,13 @@ void FlowSolver::save(io::CheckpointWriter& wr, const std::string& pre) const {
   if (!c_dyn_.empty()) wr.put(pre + "sgs_coefficient", c_dyn_);
 }
 
-void FlowSolver::load(const io::CheckpointReader& rd, const std::string& pre) {
+void FlowSolver::load(const ArchiveReader& rd, const std::string& pre) {
   const std::size_t whole = static_cast<std::size_t>(g_.nx + 2) * (g_.ny + 2) * (g_.nz_global + 2);
   auto get = [&](const std::string& name, Field& f) {
     auto vals = rd.get_vector<real>(pre + name);
     if (vals.size() != whole)
       throw InputError(fmt::format("checkpoint {}: field '{}' has {} values, this grid needs {}",
-                                   rd.path().string(), name, vals.size(), whole));
+                                   rd.source(), name, vals.size(), whole));
     if (comm().size() == 1) f.values() = std::move(vals);
     else scatter(vals, f);
   };
@@ -496,7 +496,7 @@ void FlowSolver::load(const io::CheckpointReader& rd, const std::string& pre) {
     c_dyn_ = rd.get_vector<real>(pre + "sgs_coefficient");
     if (c_dyn_.size() != static_cast<std::size_t>(g_.ny))
       throw InputError(fmt::format("checkpoint {}: 'sgs_coefficient' has {} rows, this grid {}",
-                                   rd.path().string(), c_dyn_.size(), g_.ny));
+                                   rd.source(), c_dyn_.size(), g_.ny));
   }
 }
 

@@ -33,7 +33,7 @@
 #include "fluid/spectral_solver.hpp"
 #include "fluid/variable_poisson.hpp"
 #include "grid/grid.hpp"
-#include "io/checkpoint.hpp"
+#include "core/archive.hpp"
 
 namespace sandflow::fluid {
 
@@ -137,8 +137,8 @@ class FlowSolver {
   /// A checkpoint holds the whole domain as one rank has it: save() gathers the slabs to the
   /// root, which alone writes into `w`; load() gives every rank its slab of the stored arrays,
   /// so a run written on N ranks goes on on M. Both collective.
-  void save(io::CheckpointWriter& w, const std::string& prefix) const;
-  void load(const io::CheckpointReader& r, const std::string& prefix);
+  void save(ArchiveWriter& w, const std::string& prefix) const;
+  void load(const ArchiveReader& r, const std::string& prefix);
   /// The whole-domain array of a field of this solver, ghost planes included (the layout of a
   /// one-rank Field's values()), on the root; empty elsewhere. Collective.
   std::vector<real> gather(const field::Field& f) const;

@@ -20,20 +20,13 @@ void append(std::string& s, const T& v) {
 }
 }  // namespace
 
-void CheckpointWriter::put_bytes(const std::string& name, std::size_t elem, const void* data,
-                                 std::size_t n) {
-  Entry e{elem, std::vector<char>(n)};
-  if (n) std::memcpy(e.bytes.data(), data, n);
-  entries_[name] = std::move(e);
-}
-
 void CheckpointWriter::write(const std::filesystem::path& path) const {
   // Layout: magic, then the payload: entry count, per entry: name length, name, element size,
   // byte count, bytes; then the CRC-32C of the payload, and a trailing magic that marks a
   // complete file.
   std::string out(magic, sizeof(magic));
-  append(out, static_cast<std::uint64_t>(entries_.size()));
-  for (const auto& [name, e] : entries_) {
+  append(out, static_cast<std::uint64_t>(entries().size()));
+  for (const auto& [name, e] : entries()) {
     append(out, static_cast<std::uint64_t>(name.size()));
     out += name;
     append(out, e.elem_size);
@@ -45,7 +38,10 @@ void CheckpointWriter::write(const std::filesystem::path& path) const {
   write_file_atomic(path, out);
 }
 
-CheckpointReader::CheckpointReader(const std::filesystem::path& path) : path_(path) {
+namespace {
+
+// The entries of the checkpoint file at `path`.
+ArchiveEntries read_checkpoint(const std::filesystem::path& path) {
   const std::string data = read_file(path);
   const bool v1 = data.size() >= 8 && std::memcmp(data.data(), magic_v1, 8) == 0;
   if (data.size() < 8 || (!v1 && std::memcmp(data.data(), magic, 8) != 0))
@@ -72,6 +68,7 @@ CheckpointReader::CheckpointReader(const std::filesystem::path& path) : path_(pa
     std::memcpy(dst, data.data() + pos, n);
     pos += n;
   };
+  ArchiveEntries entries;
   std::uint64_t count = 0;
   take(&count, 8);
   for (std::uint64_t k = 0; k < count; ++k) {
@@ -83,25 +80,19 @@ CheckpointReader::CheckpointReader(const std::filesystem::path& path) : path_(pa
     take(&elem, 8);
     take(&n, 8);
     if (n > end - pos) throw RunError(fmt::format("checkpoint {} is truncated", path.string()));
-    Entry e{elem, std::vector<char>(n)};
+    ArchiveEntry e{elem, std::vector<char>(n)};
     take(e.bytes.data(), n);
-    entries_[name] = std::move(e);
+    entries[name] = std::move(e);
   }
   if (pos != end)
     throw RunError(fmt::format("checkpoint {} has {} bytes after its last entry", path.string(),
                                end - pos));
+  return entries;
 }
 
-const CheckpointReader::Entry& CheckpointReader::entry(const std::string& name,
-                                                       std::size_t elem) const {
-  const auto it = entries_.find(name);
-  if (it == entries_.end()) throw RunError(bad(name, "is missing"));
-  if (it->second.elem_size != elem) throw RunError(bad(name, "has the wrong element type"));
-  return it->second;
-}
+}  // namespace
 
-std::string CheckpointReader::bad(const std::string& name, const std::string& what) const {
-  return fmt::format("checkpoint {}: entry '{}' {}", path_.string(), name, what);
-}
+CheckpointReader::CheckpointReader(const std::filesystem::path& path)
+    : ArchiveReader(read_checkpoint(path), "checkpoint " + path.string()), path_(path) {}
 
 }  // namespace sandflow::io

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "../io/io_test_support.hpp"
+#include "io/checkpoint.hpp"
 
 using namespace sandflow;
 using namespace sandflow::analysis;

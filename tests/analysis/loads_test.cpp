@@ -6,6 +6,7 @@
 
 #include "../io/io_test_support.hpp"
 #include "analysis/moving_frame.hpp"
+#include "io/checkpoint.hpp"
 #include "synthetic_grains.hpp"
 
 using namespace sandflow;

@@ -12,6 +12,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/checkpoint.hpp"
 
 using namespace sandflow;
 

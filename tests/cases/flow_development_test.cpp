@@ -11,6 +11,8 @@
 #include <random>
 #include <string>
 
+#include "io/checkpoint.hpp"
+
 using namespace sandflow;
 using cases::DevelopmentMonitor;
 using cases::FlowIndicators;

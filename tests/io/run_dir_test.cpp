@@ -13,6 +13,7 @@
 
 #include "core/error.hpp"
 #include "../input_error.hpp"
+#include "io/checkpoint.hpp"
 #include "io_test_support.hpp"
 
 using namespace sandflow;
