@@ -64,6 +64,26 @@ add_executable(sandflow ${SANDFLOW_APP_SOURCES})
 target_compile_options(sandflow PRIVATE ${SANDFLOW_WARNINGS})
 target_link_libraries(sandflow PRIVATE sandflow_lib)
 set_target_properties(sandflow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# The commit `sandflow --version` names, refreshed at every build (cmake/git_commit.cmake); the
+# source tree's scripts/ as the last place `analyze` looks for its plotting script.
+set(SANDFLOW_GENERATED ${PROJECT_BINARY_DIR}/generated)
+add_custom_target(sandflow_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${SANDFLOW_GENERATED}/git_commit.hpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${SANDFLOW_GENERATED}/git_commit.hpp)
+add_dependencies(sandflow sandflow_git_commit)
+target_include_directories(sandflow PRIVATE ${SANDFLOW_GENERATED})
+target_compile_definitions(sandflow PRIVATE SANDFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# cmake --install BUILD --prefix P: P/bin/sandflow, the plotting scripts in
+# P/share/sandflow/scripts (where the installed binary looks for them), the cases in
+# P/share/sandflow/cases, the docs in P/share/doc/sandflow.
+include(GNUInstallDirs)
+install(TARGETS sandflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sandflow/scripts
+  FILES_MATCHING PATTERN "*.py")
+install(DIRECTORY cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sandflow/cases)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 enable_testing()
 include(GoogleTest)
@@ -143,6 +163,12 @@ if(SANDFLOW_MPI)
   set_tests_properties(mpi_channel_run_restart mpi_granular_run_restart mpi_coupled_run_restart PROPERTIES
     LABELS "unit;mpi" TIMEOUT 300 PROCESSORS 3 ENVIRONMENT "${SANDFLOW_MPI_ENV}")
 endif()
+
+# Installed into a temporary prefix and run from another directory: check, a small run,
+# analyze bedforms with its figures (tests/install/install_test.sh).
+add_test(NAME install
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install PROPERTIES LABELS unit)
 
 # The folders of src/ as layers: no folder cycles, the engines include nothing from io.
 add_test(NAME layering

@@ -6,6 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include "analysis/bedform_analysis.hpp"
 #include "analysis/repose.hpp"
@@ -154,19 +157,21 @@ std::pair<real, real> parse_range(const std::string& s, const char* option) {
   return {lo, hi};
 }
 
-/// The plotting script: --plot-script, else scripts/plot_bedforms.py beside the build folder
-/// holding the executable (build/sandflow -> scripts/), else $SANDFLOW_SCRIPTS.
+/// The plotting script: --plot-script; else $SANDFLOW_SCRIPTS/plot_bedforms.py; else
+/// share/sandflow/scripts beside the binary's bin/ (an installed sandflow, `cmake --install`);
+/// else the scripts/ of the source tree it was built from (a build in place or in a folder of
+/// its own). The first that exists; empty when none does.
 std::filesystem::path plot_script(const std::string& given) {
   if (!given.empty()) return given;
+  const std::string name = "plot_bedforms.py";
+  std::vector<std::filesystem::path> where;
+  if (const char* env = std::getenv("SANDFLOW_SCRIPTS")) where.push_back(std::filesystem::path(env) / name);
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec)
-    for (auto dir = exe.parent_path(); !dir.empty() && dir != dir.root_path();
-         dir = dir.parent_path())
-      if (std::filesystem::exists(dir / "scripts" / "plot_bedforms.py"))
-        return dir / "scripts" / "plot_bedforms.py";
-  if (const char* env = std::getenv("SANDFLOW_SCRIPTS"))
-    return std::filesystem::path(env) / "plot_bedforms.py";
+  if (!ec) where.push_back(exe.parent_path().parent_path() / "share" / "sandflow" / "scripts" / name);
+  where.push_back(std::filesystem::path(SANDFLOW_SOURCE_DIR) / "scripts" / name);
+  for (const auto& p : where)
+    if (std::filesystem::exists(p)) return p;
   return {};
 }
 
@@ -199,9 +204,12 @@ void run_bedforms(BedformCli& cli) {
     fmt::print("figures skipped: {}\n",
                !have_mpl ? "/usr/bin/python3 with matplotlib and numpy not found "
                            "(apt-get install python3-matplotlib python3-numpy)"
-                         : "scripts/plot_bedforms.py not found (pass --plot-script)");
+                         : "plot_bedforms.py not found (pass --plot-script, or set "
+                           "SANDFLOW_SCRIPTS to the folder that holds it)");
     return;
   }
+  fmt::print("figures by {}\n", script.string());
+  std::fflush(stdout);
   const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}'", script.string(), out.string());
   if (std::system(cmd.c_str()) != 0)
     throw RunError(fmt::format("the plotting script failed: {}", cmd));
@@ -249,7 +257,8 @@ void add_bedforms(CLI::App& root, int& exit_code) {
   c->add_option("--track-surface", o.trajectories.surface_count, "surface grains tracked")
       ->capture_default_str();
   c->add_option("--plot-script", cli->plot_script, "the plotting script (default: "
-                "scripts/plot_bedforms.py of this build)");
+                "$SANDFLOW_SCRIPTS/plot_bedforms.py, else share/sandflow/scripts of an installed "
+                "sandflow, else scripts/ of the source tree it was built from)");
   c->add_flag("--no-plots", cli->no_plots, "write the tables only");
   c->callback([cli, &exit_code] {
     require_one_rank("sandflow analyze");

@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "core/guard.hpp"
 #include "core/log.hpp"
+#include "git_commit.hpp"
 
 namespace sandflow::app {
 std::vector<Registrar>& command_registry() {
@@ -32,7 +33,7 @@ int main(int argc, char** argv) {
   CLI::App root{"sandflow " SANDFLOW_VERSION
                 " - LES-DEM of sediment transport: grains (DEM) in turbulent water (LES)"};
   root.require_subcommand(1);
-  root.set_version_flag("--version", SANDFLOW_VERSION);
+  root.set_version_flag("--version", "sandflow " SANDFLOW_VERSION " (commit " SANDFLOW_GIT_COMMIT ")");
   int exit_code = 0;
   for (auto r : app::command_registry()) r(root, exit_code);
   const int rc = run_guarded(world, [&] {
