@@ -12,11 +12,11 @@
 
 #include "analysis/bedform_analysis.hpp"
 #include "analysis/repose.hpp"
-#include "analysis/snapshot_reader.hpp"
 #include "analyze.hpp"
 #include "command.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/particle_snapshot.hpp"
 
 namespace sandflow::app {
 
@@ -50,9 +50,9 @@ void run_repose(const ReposeOptions& o) {
   const std::filesystem::path dir(o.run_dir);
   if (!std::filesystem::is_directory(dir))
     throw InputError(fmt::format("{} is not a run directory", o.run_dir));
-  const auto file = o.snapshot.empty() ? analysis::last_particle_snapshot(dir)
+  const auto file = o.snapshot.empty() ? io::last_particle_snapshot(dir)
                                        : std::filesystem::path(o.snapshot);
-  const auto snap = analysis::read_particle_snapshot(file);
+  const auto snap = io::read_particle_snapshot(file);
   const auto r = analysis::repose_angle(snap.particles, o.prm);
   real max_speed = 0;
   const auto& p = snap.particles;

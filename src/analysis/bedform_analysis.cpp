@@ -12,15 +12,15 @@
 #include "analysis/bedforms.hpp"
 #include "analysis/csv_table.hpp"
 #include "analysis/figure_tables.hpp"
-#include "analysis/fluid_snapshot_reader.hpp"
 #include "analysis/jumps.hpp"
 #include "analysis/loads.hpp"
 #include "analysis/moving_frame.hpp"
-#include "analysis/snapshot_reader.hpp"
 #include "analysis/summary_table.hpp"
 #include "config/config.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/field_snapshot.hpp"
+#include "io/particle_snapshot.hpp"
 
 namespace sandflow::analysis {
 
@@ -231,7 +231,7 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
   std::map<std::int64_t, real> unwrapped;
   long used = 0;
   for (const auto& file : snapshot_files(run, "particles")) {
-    const auto snap = read_particle_snapshot(file);
+    const auto snap = io::read_particle_snapshot(file);
     const real ts = static_cast<real>(snap.time) * tscale;
     if (ts < s.t_star_lo || ts > s.t_star_hi) continue;
     const auto& p = snap.particles;
@@ -262,7 +262,7 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
     ++used;
   }
   for (const auto& file : snapshot_files(run, "fluid")) {
-    const auto snap = read_fluid_snapshot(file);
+    const auto snap = io::read_fluid_snapshot(file);
     const real ts = static_cast<real>(snap.time) * tscale;
     if (ts >= s.t_star_lo && ts <= s.t_star_hi)
       frame.add_fluid_centres(snap.time, snap.xc, snap.yc, snap.nz, snap.velocity);

@@ -4,11 +4,11 @@
 
 #include <algorithm>
 
-#include "analysis/snapshot_reader.hpp"
 #include "cases/fixed_bed.hpp"
 #include "cases/insertion.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "io/particle_snapshot.hpp"
 
 namespace sandflow::cases {
 
@@ -43,7 +43,7 @@ std::optional<Gate> read_gate(Section bed, const Box& domain) {
 }  // namespace
 
 void load_initial_state(dem::Particles& p, const std::filesystem::path& file, real density) {
-  const auto snap = analysis::read_particle_snapshot(file);
+  const auto snap = io::read_particle_snapshot(file);
   const auto& q = snap.particles;
   for (std::size_t i = 0; i < q.size(); ++i) {
     p.add(q.id[i], static_cast<dem::Kind>(q.kind[i]), 0, q.radius[i], density,
@@ -103,7 +103,7 @@ BedPlan read_plan(const dem::System& sys, Config& cfg, BedReport& rep, bool open
   } else if (open_from) {
     // The file is opened here too, so that `check` fails on a missing one and its counts and
     // diameters (time step, memory) are those of the grains the run will start from.
-    const auto snap = analysis::read_particle_snapshot(plan.from);
+    const auto snap = io::read_particle_snapshot(plan.from);
     const auto& q = snap.particles;
     rep.mobile_diameter = rep.min_diameter = 0;
     for (std::size_t i = 0; i < q.size(); ++i) {

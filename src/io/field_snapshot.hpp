@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/types.hpp"
 #include "io/xdmf.hpp"
 
 namespace sandflow::io {
@@ -50,5 +51,17 @@ void write_field_snapshot(const std::filesystem::path& dir, const std::string& n
                           const std::vector<double>& yfaces, const std::vector<double>& zfaces,
                           std::size_t nx, std::size_t ny, std::size_t nz,
                           const std::vector<FieldOutput>& fields);
+
+/// A fluid snapshot read back (face coordinates x_faces, y_faces, z_faces and the cell-centred
+/// "velocity", root attribute time), for the moving-frame fluid averages of `analyze bedforms`.
+struct FluidSnapshot {
+  double time = 0;
+  std::vector<real> xc, yc;  // cell centres [m]
+  int nz = 0;
+  std::vector<real> velocity;  // (u, v, w) of cell (i, j, k) at ((k ny + j) nx + i) * 3 [m/s]
+};
+
+/// InputError naming the file and dataset when it cannot be read.
+FluidSnapshot read_fluid_snapshot(const std::filesystem::path& file);
 
 }  // namespace sandflow::io

@@ -1,6 +1,6 @@
 // Particle snapshots read back exactly, the last one is found by number, and `sandflow analyze
 // repose RUN_DIR` measures a synthetic heap of known slope from its snapshot.
-#include "analysis/snapshot_reader.hpp"
+#include "io/particle_snapshot.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,6 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "io/particle_snapshot.hpp"
 
 using namespace sandflow;
 
@@ -51,9 +50,9 @@ TEST(SnapshotReader, RoundTripIsExactAndLastIsFound) {
   const auto p = wedge(1);
   io::write_particle_snapshot(dir / "snapshots", 0, 0.0, p);
   io::write_particle_snapshot(dir / "snapshots", 12, 0.25, p);
-  const auto last = analysis::last_particle_snapshot(dir);
+  const auto last = io::last_particle_snapshot(dir);
   EXPECT_EQ(last.filename(), "particles_000012.h5");
-  const auto s = analysis::read_particle_snapshot(last);
+  const auto s = io::read_particle_snapshot(last);
   EXPECT_EQ(s.time, 0.25);
   // HDF5 stores the doubles and integers as they are: equality, not a tolerance.
   EXPECT_EQ(s.particles.id, p.id);
@@ -63,8 +62,8 @@ TEST(SnapshotReader, RoundTripIsExactAndLastIsFound) {
   EXPECT_EQ(s.particles.y, p.y);
   EXPECT_EQ(s.particles.z, p.z);
   EXPECT_EQ(s.particles.vx, p.vx);
-  EXPECT_THROW(analysis::last_particle_snapshot(dir / "none"), InputError);
-  EXPECT_THROW(analysis::read_particle_snapshot(dir / "missing.h5"), InputError);
+  EXPECT_THROW(io::last_particle_snapshot(dir / "none"), InputError);
+  EXPECT_THROW(io::read_particle_snapshot(dir / "missing.h5"), InputError);
   std::filesystem::remove_all(dir);
 }
 

@@ -10,7 +10,7 @@
 
 #include "core/error.hpp"
 
-namespace sandflow::analysis {
+namespace sandflow::io {
 
 class Hdf5Reader {
  public:
@@ -58,4 +58,4 @@ class Hdf5Reader {
   hid_t id_ = -1;
 };
 
-}  // namespace sandflow::analysis
+}  // namespace sandflow::io
