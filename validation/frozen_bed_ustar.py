@@ -3,8 +3,9 @@
 
     validation/frozen_bed_ustar.py OUT.csv LABEL=RUN_DIR:U_B [LABEL=RUN_DIR:U_B ...]
 
-For each run: u*' = sqrt(-dpdx / rho_f H_b) (the u_star column of diagnostics.csv) averaged over
-the second half of the frozen stage, its standard error from 8 blocks, and v_rms_bed / u*' over
+For each run: when its log first says the flow has developed (the frozen stage's criterion),
+u*' = sqrt(-dpdx / rho_f H_b) (the u_star column of diagnostics.csv) averaged over the second
+half of the frozen stage, its standard error from 8 blocks, and v_rms_bed / u*' over
 the same span; beside it the paper's u*' for the U_b (Table 2), a smooth-wall correlation (Dean's
 C_f = 0.073 Re_m^-1/4, Re_m = 2 U_b H_b / nu, for a channel of half-height H_b) and the rough-wall
 log law averaged over the depth, U_b / u* = (ln(H_b / z0) - 1) / kappa, z0 = k_s / 30, with
@@ -12,6 +13,7 @@ k_s = 2.5 d_p. Writes OUT.csv and prints a markdown table.
 """
 import csv
 import math
+import re
 import sys
 
 RHO_F, NU, H_B, D_P, KAPPA = 1000.0, 1.5e-6, 0.0115, 0.5e-3, 0.41
@@ -46,6 +48,17 @@ def summary(run):
     return mean, se, (sum(v) / len(v)) / mean, t_end - t0
 
 
+def developed_at(run):
+    """When the run's log first says the development criterion is met (s after the stage began)."""
+    t0, _ = frozen_span(run)
+    with open(f"{run}/log.txt") as f:
+        for line in f:
+            m = re.search(r"frozen bed at t = ([0-9.e+-]+) s: .*: developed$", line.strip())
+            if m:
+                return float(m.group(1)) - t0
+    return float("nan")
+
+
 def dean(u_b):
     re_m = 2 * u_b * H_B / NU
     return u_b * math.sqrt(0.073 * re_m ** -0.25 / 2)
@@ -64,7 +77,8 @@ def main():
         u_b = float(u_b)
         mean, se, v_ratio, span = summary(run)
         paper = PAPER.get(u_b, float("nan"))
-        table.append(dict(label=label, u_b=u_b, frozen_s=f"{span:.2f}", u_star=f"{mean:.4f}",
+        table.append(dict(label=label, u_b=u_b, frozen_s=f"{span:.2f}",
+                          developed_s=f"{developed_at(run):.2f}", u_star=f"{mean:.4f}",
                           u_star_se=f"{se:.4f}", v_over_u_star=f"{v_ratio:.2f}",
                           paper=f"{paper:.3f}", vs_paper_pct=f"{100 * (mean / paper - 1):+.0f}",
                           dean_smooth=f"{dean(u_b):.4f}", rough_log=f"{rough_log(u_b):.4f}"))
