@@ -79,13 +79,20 @@ def main():
     # Flux and shear velocity over time, stages shaded.
     head, diag = read_csv(os.path.join(run, "diagnostics.csv"))
     col = {h: i for i, h in enumerate(head)}
-    fig, ax = plt.subplots(2, 1, figsize=(6.5, 5), sharex=True)
+    fig, ax = plt.subplots(3, 1, figsize=(6.5, 7), sharex=True)
     tt = diag[:, col["time"]]
     ax[0].plot(tt, diag[:, col["particle_flux"]] / q_scale, "k-", lw=1)
     ax[0].set_ylabel(r"$q^* = q / (d_p \sqrt{g R_s d_p})$")
     ax[1].plot(tt, diag[:, col["u_star"]], "C0-", lw=1)
-    ax[1].set_ylabel(r"$u_* = \sqrt{f_{drive} L_y}$ [m/s]")
-    ax[1].set_xlabel("t [s]")
+    ax[1].set_ylabel(r"$u_*' = \sqrt{f_{drive} H_b}$ [m/s]")
+    # The frozen stage's turbulence indicator: v' near the bed against u*' (developed: ~0.8-1).
+    u = diag[:, col["u_star"]]
+    ratio = np.where(u > 0, diag[:, col["v_rms_bed"]] / np.where(u > 0, u, 1), np.nan)
+    ax[2].plot(tt, ratio, "C3-", lw=1)
+    ax[2].axhline(0.3, color="0.5", ls=":", lw=1)
+    ax[2].set_ylabel(r"$v'/u_*'$ near the bed")
+    ax[2].text(tt[0], 0.31, "development criterion's floor", fontsize=7, color="0.4", va="bottom")
+    ax[2].set_xlabel("t [s]")
     ends = list(stages[1:, 0]) + [tt[-1]]
     for k, (t0, t1) in enumerate(zip(stages[:, 0], ends)):
         for a in ax:
