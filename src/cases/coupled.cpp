@@ -108,7 +108,7 @@ void CoupledSimulation::begin_stage(int k) {
   if (!first_wet) {
     log::info("[coupled] grains released at t = {:.6g} s; skin-friction u*' = {:.4g} m/s over "
               "the frozen bed", time_, skin_friction_velocity());
-    if (phases_[k - 1] == Phase::frozen && !development_.developed())
+    if (phases_[k - 1] == Phase::frozen && !development_.met())
       log::warn("[coupled] the flow over the frozen bed did not meet the development criterion "
                 "within frozen_duration = {:.4g} s: it may not be turbulent ({}). Lengthen "
                 "[coupling] frozen_duration, or see docs/coupling.md, 'When the flow over the frozen "

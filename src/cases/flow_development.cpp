@@ -48,6 +48,7 @@ void DevelopmentMonitor::add(real dt, const FlowIndicators& i) {
   last_v_ = acc_v_ / acc_t_;
   acc_t_ = acc_u_ = acc_v_ = 0;
   ++windows_;
+  if (!met_ && developed()) met_ = windows_;
 }
 
 namespace {
@@ -66,23 +67,26 @@ bool DevelopmentMonitor::developed() const {
 
 std::string DevelopmentMonitor::status() const {
   if (windows_ == 0) return "no window of the criterion closed yet";
+  const std::string met =
+      met_ ? fmt::format("; first met after window {} ({:.4g} s)", met_, met_ * c_.window) : "";
   return fmt::format("{} windows of {:.4g} s: u*' = {:.4g} m/s, v'/u*' = {:.3f} near the bed (at "
-                     "least {:.3f}); changes {:.1f} % and {:.1f} % (at most {:.1f} %)",
+                     "least {:.3f}); changes {:.1f} % and {:.1f} % (at most {:.1f} %){}",
                      windows_, c_.window, last_u_, v_ratio(), c_.v_floor, 100 * change(),
-                     100 * v_change(), 100 * c_.tolerance);
+                     100 * v_change(), 100 * c_.tolerance, met);
 }
 
 void DevelopmentMonitor::save(ArchiveWriter& w, const std::string& prefix) const {
   w.put(prefix + "acc",
         std::vector<double>{acc_t_, acc_u_, acc_v_, prev_u_, last_u_, prev_v_, last_v_});
-  w.put(prefix + "windows", windows_);
+  w.put(prefix + "windows", std::vector<int>{windows_, met_});
 }
 
 void DevelopmentMonitor::load(const ArchiveReader& r, const std::string& prefix) {
   const auto a = r.get_vector<double>(prefix + "acc");
   acc_t_ = a.at(0), acc_u_ = a.at(1), acc_v_ = a.at(2);
   prev_u_ = a.at(3), last_u_ = a.at(4), prev_v_ = a.at(5), last_v_ = a.at(6);
-  windows_ = r.get<int>(prefix + "windows");
+  const auto n = r.get_vector<int>(prefix + "windows");
+  windows_ = n.at(0), met_ = n.at(1);
 }
 
 }  // namespace sandflow::cases

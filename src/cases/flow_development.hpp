@@ -40,7 +40,10 @@ class DevelopmentMonitor {
   explicit DevelopmentMonitor(DevelopmentCriterion c) : c_(c) {}
   /// A fluid step of dt that ended with the indicators `i`.
   void add(real dt, const FlowIndicators& i);
+  /// The criterion holds for the last two windows.
   bool developed() const;
+  /// It has held at some window so far (a stage run to its limit may fluctuate past it after).
+  bool met() const { return met_ > 0; }
   int windows() const { return windows_; }
   /// Means over the last closed window (0 before the first).
   real u_star() const { return last_u_; }
@@ -59,6 +62,7 @@ class DevelopmentMonitor {
   double acc_t_ = 0, acc_u_ = 0, acc_v_ = 0;  // the open window: time and time integrals
   double prev_u_ = 0, last_u_ = 0, prev_v_ = 0, last_v_ = 0;
   int windows_ = 0;
+  int met_ = 0;  // the first window after which the criterion held (0: none yet)
 };
 
 }  // namespace sandflow::cases

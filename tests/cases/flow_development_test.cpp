@@ -83,6 +83,7 @@ TEST(FlowDevelopment, DevelopedTurbulenceMeetsTheCriterion) {
   EXPECT_NEAR(m.u_star(), 0.045, 0.002);
   EXPECT_NEAR(m.v_ratio(), 0.9, 0.05);
   EXPECT_TRUE(m.developed()) << m.status();
+  EXPECT_TRUE(m.met());
   // One window is not enough: no change to measure.
   EXPECT_FALSE(feed(0.3, [](real) { return FlowIndicators{0.045, 0, 0.04, 0}; }).developed());
 }
@@ -100,11 +101,26 @@ TEST(FlowDevelopment, LaminarizingFlowNeverMeetsIt) {
     EXPECT_LT(m.change(), 0.05);
     EXPECT_GT(m.v_change(), 0.05);
     EXPECT_EQ(m.developed(), false) << "t = " << t << ": " << m.status();
+    EXPECT_FALSE(m.met());
   }
   // A transient whose u*' still moves by 20 % a window is not steady either, with v' high.
   const auto m = feed(0.6, [](real t) { return FlowIndicators{0.035 * (1 + t), 0, 0.03, 0}; });
   EXPECT_GT(m.change(), 0.05);
   EXPECT_FALSE(m.developed());
+}
+
+// A developed flow whose window means then jump by 20 % (a small box's large eddies): the
+// criterion no longer holds for the last two windows, but it has been met, which is what the
+// warning at the release asks (a stage run to its limit, frozen_end = "duration").
+TEST(FlowDevelopment, MetOnceStaysMetThroughLaterFluctuations) {
+  const auto m = feed(0.85, [](real t) {
+    const real u = t > 0.6 ? 0.054 : 0.045;
+    return FlowIndicators{u, 0, 0.9 * u, 0};
+  });
+  EXPECT_EQ(m.windows(), 4);
+  EXPECT_FALSE(m.developed()) << m.status();
+  EXPECT_TRUE(m.met()) << m.status();
+  EXPECT_NE(m.status().find("first met after window 2"), std::string::npos) << m.status();
 }
 
 // A steady laminar flow: u*' constant, v' zero: steady but not turbulent.
@@ -136,4 +152,5 @@ TEST(FlowDevelopment, RestartKeepsTheOpenWindow) {
   EXPECT_EQ(a.v_ratio(), b.v_ratio());
   EXPECT_EQ(a.change(), b.change());
   EXPECT_EQ(a.v_change(), b.v_change());
+  EXPECT_EQ(a.met(), b.met());
 }
