@@ -185,7 +185,7 @@ void CoupledSimulation::advance() {
 }
 
 real CoupledSimulation::shear_velocity() const {
-  return std::sqrt(std::abs(flow_->driving()) * flow_depth());
+  return bed_shear_velocity(*flow_, flow_depth());
 }
 
 std::vector<std::pair<std::string, double>> CoupledSimulation::diagnostics() {
@@ -213,7 +213,7 @@ std::vector<std::pair<std::string, double>> CoupledSimulation::diagnostics() {
   return {{"dt", dt()},
           {"u_bulk", flow_->bulk_velocity() * grid_->ly / h_b},
           {"dpdx", -spec_.fluid.rho * flow_->driving()},
-          {"u_star", shear_velocity()},
+          {"u_star", fi.u_star},
           {"u_rms_bed", fi.u_rms},
           {"v_rms_bed", fi.v_rms},
           {"w_rms_bed", fi.w_rms},

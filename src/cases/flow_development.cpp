@@ -8,6 +8,10 @@
 
 namespace sandflow::cases {
 
+real bed_shear_velocity(const fluid::FlowSolver& flow, real h_b) {
+  return std::sqrt(std::abs(flow.driving()) * h_b);
+}
+
 int reference_row(const grid::Grid& g, real h_b) {
   const real y = g.ly - h_b + 0.15 * h_b;
   int best = 0;
@@ -34,7 +38,7 @@ FlowIndicators flow_indicators(const fluid::FlowSolver& flow, real h_b, int row)
     const real m = s[2 * a] / n;
     return std::sqrt(std::max(0.0, s[2 * a + 1] / n - m * m));
   };
-  return {std::sqrt(std::abs(flow.driving()) * h_b), rms(0), rms(1), rms(2)};
+  return {bed_shear_velocity(flow, h_b), rms(0), rms(1), rms(2)};
 }
 
 void DevelopmentMonitor::add(real dt, const FlowIndicators& i) {

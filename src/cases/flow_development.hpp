@@ -23,6 +23,8 @@ struct FlowIndicators {
   real u_rms = 0, v_rms = 0, w_rms = 0;  // plane rms at the reference row [m/s]
 };
 
+/// u*' = sqrt(|f_drive| h_b) of the flow's last step [m/s].
+real bed_shear_velocity(const fluid::FlowSolver& flow, real h_b);
 /// The cell row whose centre lies nearest y_bed + 0.15 h_b, y_bed = ly - h_b.
 int reference_row(const grid::Grid& g, real h_b);
 /// The indicators of the present flow (v' from the y faces on top of the row). Collective.

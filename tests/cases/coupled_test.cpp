@@ -363,7 +363,7 @@ TEST(CoupledStep, MixtureMomentumChangesByTheExternalForcesEveryStep) {
   const Vec3 gravity = b.dem.gravity();
   for (int s = 0; s < 6; ++s) {
     const field::Field u0 = b.flow.u, v0 = b.flow.v, w0 = b.flow.w;
-    const Vec3 p0 = b.dem.particles().size() ? b.grain_momentum() : Vec3{};
+    const Vec3 p0 = b.grain_momentum();
     step.step(true);
     const real dt = b.flow.dt();
     ASSERT_EQ(dt, StirredSuspension::dt_f);

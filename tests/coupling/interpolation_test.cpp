@@ -22,17 +22,12 @@ namespace {
 
 grid::Grid stretched() { return grid::Grid(8, 10, 6, 1.0, 0.5, 0.7, grid::Stretch::tanh_bottom, 2.0); }
 
-// Where sample (i, j, k) of a field at `loc` sits, ghosts included (ghost rows in y mirrored).
-Vec3 sample_point(const grid::Grid& g, Loc loc, int i, int j, int k) {
-  return field::position(g, loc, i, j, k);
-}
-
-// Fills every sample, ghosts included, with f(position).
+// Fills every sample, ghosts included (ghost rows in y mirrored), with f at its point.
 template <class F>
 void fill_with(const grid::Grid& g, Field& fld, F f) {
   for (int k = -1; k <= g.nz; ++k)
     for (int j = -1; j <= g.ny; ++j)
-      for (int i = -1; i <= g.nx; ++i) fld(i, j, k) = f(sample_point(g, fld.loc(), i, j, k));
+      for (int i = -1; i <= g.nx; ++i) fld(i, j, k) = f(field::position(g, fld.loc(), i, j, k));
 }
 
 // Fills the interior only (ghosts stay zero): the x and z wrap must not read ghosts.
@@ -40,7 +35,7 @@ template <class F>
 void fill_interior(const grid::Grid& g, Field& fld, F f) {
   for (int k = 0; k < g.nz; ++k)
     for (int j = -1; j <= g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) fld(i, j, k) = f(sample_point(g, fld.loc(), i, j, k));
+      for (int i = 0; i < g.nx; ++i) fld(i, j, k) = f(field::position(g, fld.loc(), i, j, k));
 }
 
 real linear(Vec3 r) { return 0.3 + 1.7 * r.x - 2.9 * r.y + 0.8 * r.z; }
