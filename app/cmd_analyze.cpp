@@ -241,6 +241,10 @@ void add_bedforms(CLI::App& root, int& exit_code) {
   real_opt("--width", o.width, "lateral extent L_z [m] (default: [domain] hi[2] - lo[2])");
   real_opt("--ws", o.w_s, "settling velocity [m/s] (default: Dallavalle drag balance)");
   real_opt("--u-star-skin", o.u_star_skin, "skin-friction shear velocity u*' [m/s]");
+  c->add_option("--ks", o.roughness,
+                "bed roughness k_s [d_p], the floor of van Rijn's reference level of eps_s,cr "
+                "(0: eq. 11 as printed, a = H_d / 2)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   c->add_option("--dy", o.dy_bin, "y bin of the moving-frame averages [d_p]")
       ->capture_default_str()->check(CLI::PositiveNumber);
   c->add_option("--jump-bin", o.jump_bin, "jump-length histogram bin [d_p]")

@@ -156,7 +156,7 @@ def main(folder):
     for n, style in (("van_rijn_1984", "-"), ("smith_mclean_1977", "--"),
                      ("garcia_parker_1991", ":")):
         ax.loglog(th, column(enames, ef, n), style, label=n.replace("_", " "))
-    E = np.array(s["E_star"])
+    E = np.array(s["entrainment_star"])
     levels = np.array(s["levels"])
     main_e = E[np.argmin(abs(levels - 0.1))]
     if main_e > 0:
@@ -169,8 +169,8 @@ def main(folder):
 
     fig, (ax, axb) = plt.subplots(2, 1, figsize=(6, 4.5), sharex=True,
                                   gridspec_kw={"height_ratios": [2, 1]})
-    ax.plot(LX, column(lnames, lp, "E_star_0.1"), "r-", label="entrainment")
-    ax.plot(LX, column(lnames, lp, "D_star_0.1"), "b-", label="deposition")
+    ax.plot(LX, column(lnames, lp, "entrainment_star_0.1"), "r-", label="entrainment")
+    ax.plot(LX, column(lnames, lp, "deposition_star_0.1"), "b-", label="deposition")
     ax.set_ylabel("rate / sqrt(g R_s d_p)")
     ax.set_title("vertical exchange through eps_s = 0.1")
     ax.legend(fontsize=7)

@@ -207,7 +207,8 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
   s.w_s = o.w_s ? *o.w_s : settling_velocity(prm.sed);
   s.ws_over_u = s.w_s / s.shear.skin;
   s.stage = transport_stage(prm.sed, s.shear.skin);
-  s.eps_cr = critical_concentration(prm.sed, s.shear.skin, s.height);
+  s.reference_level = reference_level(s.height, o.roughness * prm.sed.d, s.h_b);
+  s.eps_cr = critical_concentration(prm.sed, s.shear.skin, s.reference_level);
   s.e_van_rijn = entrainment_van_rijn(prm.sed, s.shear.skin);
   s.e_smith_mclean = entrainment_smith_mclean(prm.sed, s.shear.skin, s.w_s);
   s.e_garcia_parker = entrainment_garcia_parker(prm.sed, s.shear.skin, s.w_s);

@@ -27,6 +27,10 @@ struct BedformOptions {
   std::optional<real> d_p, rho_s, rho_f, nu, u_bulk, h_b, width, top;
   std::optional<real> w_s;          // default: Dallavalle settling velocity
   std::optional<real> u_star_skin;  // default: from the skin window of diagnostics.csv
+  // Bed roughness k_s [d_p], the floor of van Rijn's reference level: Nikuradse's grain
+  // roughness 2.5 d, with which the depth-averaged log law gives Table 2's u*' over the frozen
+  // bed to 1-8 % (docs/coupling.md). 0 restores eq. 11 as printed (a = H_d / 2).
+  real roughness = 2.5;
   real dy_bin = 0.5;                // y bin of the moving-frame averages [d_p]
   real jump_bin = 10;               // jump-length histogram bin [d_p]
   int jump_bins = 60;
@@ -42,6 +46,7 @@ struct BedformSummary {
   real t_star_lo = 0, t_star_hi = 0, skin_t_star_lo = 0, skin_t_star_hi = 0;
   ShearDecomposition shear;
   real re_p = 0, d_star = 0, theta = 0, theta_cr = 0, ws_over_u = 0, stage = 0, eps_cr = 0;
+  real reference_level = 0;  // van Rijn's a of eps_cr [m]
   real wavelength = 0, height = 0, migration = 0;
   int waves = 0;
   real q_t = 0, q_b = 0, q_s = 0, alpha_s = 0, q_bf = 0, delta_b = 0, delta_s = 0;

@@ -53,8 +53,8 @@ void write_figure_tables(const std::filesystem::path& out, const BedformSummary&
     std::vector<std::string> names{
         "X_over_d", "eta_over_d", "y_cr_over_d",    "y_half_over_d",  "y_dilute_over_d", "q_t_star",
         "q_b_star", "q_s_star",   "delta_b_over_d", "delta_s_over_d", "u_layer_over_U_b"};
-    for (real l : s.levels) names.push_back(fmt::format("E_star_{}", l));
-    for (real l : s.levels) names.push_back(fmt::format("D_star_{}", l));
+    for (real l : s.levels) names.push_back(fmt::format("entrainment_star_{}", l));
+    for (real l : s.levels) names.push_back(fmt::format("deposition_star_{}", l));
     std::vector<std::vector<double>> r;
     for (std::size_t i = 0; i < lp.X.size(); ++i) {
       std::vector<double> row{lp.X[i] / d,

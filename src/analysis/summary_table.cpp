@@ -42,7 +42,9 @@ void write_summary_tables(const fs::path& out, const BedformSummary& s) {
       {"theta", "Shields parameter theta", s.theta},
       {"theta_over_theta_cr", "mobility theta / theta_cr", s.theta / s.theta_cr},
       {"transport_stage", "transport stage T (eq. 13)", s.stage},
-      {"eps_cr", "critical concentration eps_s,cr (eq. 11)", s.eps_cr},
+      {"reference_level_over_d", "van Rijn's reference level a / d_p (max(H_d / 2, k_s, 0.01 H_b))",
+       s.reference_level / d},
+      {"eps_cr", "critical concentration eps_s,cr (eq. 11 with a)", s.eps_cr},
       {"q_t_star", "total load q_t*", s.q_t / qs},
       {"q_b_star", "bed load q_b*", s.q_b / qs},
       {"q_s_star", "suspended load q_s*", s.q_s / qs},
@@ -77,13 +79,15 @@ void write_summary_tables(const fs::path& out, const BedformSummary& s) {
     qe.push_back(s.q_e[l] / es);
     qd.push_back(s.q_d[l] / es);
     csv +=
-        fmt::format("E_star_{},{}\nD_star_{},{}\n", s.levels[l], qe.back(), s.levels[l], qd.back());
+        fmt::format("entrainment_star_{},{}\ndeposition_star_{},{}\n", s.levels[l], qe.back(),
+                    s.levels[l], qd.back());
     md += fmt::format(
         "| entrainment E* at eps_s = {} | {:.3g} |\n| deposition D* at eps_s = {} "
         "| {:.3g} |\n",
         s.levels[l], qe.back(), s.levels[l], qd.back());
   }
-  js += fmt::format("  \"levels\": {},\n  \"E_star\": {},\n  \"D_star\": {},\n",
+  // The rates by level are named in words: "D_star" is the dimensionless grain size (eq. 12).
+  js += fmt::format("  \"levels\": {},\n  \"entrainment_star\": {},\n  \"deposition_star\": {},\n",
                     json_list(s.levels), json_list(qe), json_list(qd));
   js += fmt::format(
       "  \"jumps\": {},\n  \"waves\": {},\n  \"grain_source\": \"{}\",\n"

@@ -1,5 +1,6 @@
 #include "analysis/transport.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sandflow::analysis {
@@ -34,9 +35,13 @@ real transport_stage(const Sediment& s, real u_star_skin) {
   return (u_star_skin * u_star_skin - ucr2) / ucr2;
 }
 
-real critical_concentration(const Sediment& s, real u_star_skin, real bedform_height) {
+real reference_level(real bedform_height, real k_s, real depth) {
+  return std::max({0.5 * bedform_height, k_s, 0.01 * depth});
+}
+
+real critical_concentration(const Sediment& s, real u_star_skin, real reference_level) {
   const real T = std::max<real>(transport_stage(s, u_star_skin), 0);
-  return 0.03 * (s.d / bedform_height) * std::pow(T, 1.5) / std::pow(s.D_star(), 0.3);
+  return 0.015 * (s.d / reference_level) * std::pow(T, 1.5) / std::pow(s.D_star(), 0.3);
 }
 
 real shear_velocity(real tau, real rho_f) { return std::sqrt(std::max<real>(tau, 0) / rho_f); }

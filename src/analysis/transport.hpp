@@ -32,8 +32,14 @@ real shields(const Sediment& s, real u_star);
 real settling_velocity(const Sediment& s);
 /// Transport stage T, eq. 13: (u*'^2 - u*cr^2) / u*cr^2, u*cr from shields_critical.
 real transport_stage(const Sediment& s, real u_star_skin);
-/// van Rijn's critical concentration eps_s,cr, eq. 11: 0.03 (d / H_d) T^1.5 / D*^0.3.
-real critical_concentration(const Sediment& s, real u_star_skin, real bedform_height);
+/// van Rijn's (1984) reference level a [m]: half the bedform height (eq. 11's d / H_d is
+/// 0.5 d / a with a = H_d / 2), bounded below as he bounds it, by the bed roughness k_s and by
+/// 0.01 of the flow depth. Without the bound eps_s,cr grows without limit as H_d -> 0 (12.8 on
+/// the demo's flat bed), and no iso-surface separates the bed load from the suspended load.
+real reference_level(real bedform_height, real k_s, real depth);
+/// van Rijn's critical concentration eps_s,cr, eq. 11 written with the reference level a:
+/// 0.015 (d / a) T^1.5 / D*^0.3, which is 0.03 (d / H_d) T^1.5 / D*^0.3 for a = H_d / 2.
+real critical_concentration(const Sediment& s, real u_star_skin, real reference_level);
 
 /// Shear velocity from a mean wall shear stress tau [Pa]: sqrt(tau / rho_f).
 real shear_velocity(real tau, real rho_f);

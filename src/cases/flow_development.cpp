@@ -86,11 +86,11 @@ void DevelopmentMonitor::save(ArchiveWriter& w, const std::string& prefix) const
 }
 
 void DevelopmentMonitor::load(const ArchiveReader& r, const std::string& prefix) {
-  const auto a = r.get_vector<double>(prefix + "acc");
-  acc_t_ = a.at(0), acc_u_ = a.at(1), acc_v_ = a.at(2);
-  prev_u_ = a.at(3), last_u_ = a.at(4), prev_v_ = a.at(5), last_v_ = a.at(6);
-  const auto n = r.get_vector<int>(prefix + "windows");
-  windows_ = n.at(0), met_ = n.at(1);
+  const auto a = r.get_vector<double>(prefix + "acc", 7);
+  acc_t_ = a[0], acc_u_ = a[1], acc_v_ = a[2];
+  prev_u_ = a[3], last_u_ = a[4], prev_v_ = a[5], last_v_ = a[6];
+  const auto n = r.get_vector<int>(prefix + "windows", 2);
+  windows_ = n[0], met_ = n[1];
 }
 
 }  // namespace sandflow::cases

@@ -55,6 +55,17 @@ class ArchiveReader {
     if (!v.empty()) std::memcpy(v.data(), e.bytes.data(), e.bytes.size());
     return v;
   }
+  /// A record of fixed length: a different length means another layout of the record (a
+  /// checkpoint written by another sandflow version), named in the error.
+  template <class T>
+  std::vector<T> get_vector(const std::string& name, std::size_t length) const {
+    auto v = get_vector<T>(name);
+    if (v.size() != length)
+      throw RunError(bad(name, "has " + std::to_string(v.size()) + " values where this sandflow "
+                               "expects " + std::to_string(length) +
+                               ": it was written by another version of sandflow"));
+    return v;
+  }
   template <class T>
   void get(const std::string& name, std::vector<T>& v) const { v = get_vector<T>(name); }
   template <class T>

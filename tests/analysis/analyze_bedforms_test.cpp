@@ -65,6 +65,16 @@ TEST(AnalyzeBedforms, SyntheticRunGivesTheKnownBedformsTransportAndJumps) {
   const fs::path out = run / "analysis";
   const std::string js = io::test::slurp(out / "summary.json");
   const real d = SyntheticRun::d;
+  // Each key once: a JSON reader keeps only one of two equal keys (D* and the deposition rates
+  // were both "D_star").
+  {
+    std::map<std::string, int> seen;
+    const std::regex key("\n  \"([A-Za-z0-9_]+)\": ");
+    for (auto it = std::sregex_iterator(js.begin(), js.end(), key); it != std::sregex_iterator();
+         ++it)
+      EXPECT_EQ(++seen[(*it)[1].str()], 1) << (*it)[1].str();
+    EXPECT_GT(seen.size(), 40u);
+  }
   // Bedforms: the bed surface is exact (the solid fraction is linear across the level) and the
   // sinusoid band-limited, so the lag, the spectrum and the moving-frame profile are exact up
   // to round-off and the lag's Newton tolerance: 1e-9 relative.
@@ -154,8 +164,8 @@ TEST(AnalyzeBedforms, BatchAndInPlaceAccumulatorsAgree) {
   for (const char* key : {"q_t_star", "q_b_star", "alpha_s", "mean_jump_over_d", "jumps",
                           "E_star_van_rijn", "delta_b_over_d"}) {
     const real qa = json_number(ja, key), qb = json_number(jb, key);
-    EXPECT_GT(qa, 0) << key;
-    EXPECT_NEAR(qa, qb, 1e-9 * qa) << key;
+    EXPECT_NE(qa, 0) << key;  // alpha_s is -0.03 here: the synthetic grains above y(eps_s,cr) drift upstream
+    EXPECT_NEAR(qa, qb, 1e-9 * std::abs(qa)) << key;
   }
 }
 

@@ -70,6 +70,29 @@ TEST(Loads, SyntheticGrainFieldGivesTheAnalyticLoadsFluxesAndThicknesses) {
   EXPECT_NEAR(sum.alpha_s, (qt - qb) / qt, 1e-12);
 }
 
+TEST(Loads, FlatBedSplitsIntoBedAndSuspendedLoad) {
+  // The synthetic field is a flat bed. With eps_s,cr of a flat bed at theta = 0.7 (0.2649, from
+  // the roughness floor of the reference level, Transport.CriticalConcentrationOnAFlatBed...)
+  // the iso-surface lies in the ramp and both loads are positive; with eq. 11's unbounded
+  // 13.2 there is no iso-surface and everything was counted as suspended (q_b = 0,
+  // alpha_s = 1), the defect the floor removes. Same 1e-12 as above.
+  const GrainProfile prof;
+  const auto f = averaged(prof, 3).fields();
+  for (const real eps_cr : {0.264913, 13.2456}) {
+    const auto sum = summarise(load_profiles(f, eps_cr, {0.1}));
+    const real y_cr = eps_cr < prof.eps_bed ? prof.iso(eps_cr) : 0;
+    real qt = 0, qb = 0;
+    for (real X : f.x_centres()) {
+      qt += prof.f0(X) * prof.y3 / 2 / 4;
+      qb += prof.f0(X) * y_cr * y_cr / (2 * prof.y3) / 4;
+    }
+    EXPECT_NEAR(sum.q_b, qb, 1e-12 * qt) << eps_cr;
+    EXPECT_NEAR(sum.alpha_s, (qt - qb) / qt, 1e-12) << eps_cr;
+  }
+  const auto floored = summarise(load_profiles(f, 0.264913, {0.1}));
+  EXPECT_GT(floored.q_b, 0.1 * floored.q_t);  // a bed load worth the name: 36 % of q_t here
+}
+
 TEST(Loads, CheckpointRoundTripContinuesTheSums) {
   // Two times, saved and loaded into a fresh accumulator, then the third: the same bits as
   // three uninterrupted times (the sums are added in the same order).

@@ -83,7 +83,31 @@ TEST(Transport, VanRijnCriticalConcentrationByHand) {
   EXPECT_NEAR(s.D_star(), 12.2525, 1e-5 * 12.2525);
   EXPECT_NEAR(shields_critical(s.Re_p()), 0.0323781, 1e-5 * 0.0323781);
   EXPECT_NEAR(transport_stage(s, 0.032), 3.29852, 1e-5 * 3.29852);
-  EXPECT_NEAR(critical_concentration(s, 0.032, 3.1 * s.d), 0.0273383, 1e-5 * 0.0273383);
+  // Eq. 11 as printed: the reference level a = H_d / 2, with no roughness floor.
+  EXPECT_NEAR(critical_concentration(s, 0.032, reference_level(3.1 * s.d, 0, 0.0115)), 0.0273383,
+              1e-5 * 0.0273383);
+}
+
+TEST(Transport, CriticalConcentrationOnAFlatBedIsBoundedByTheBedRoughness) {
+  // A flat bed (H_d = 0.1 d) at theta = 0.7: eq. 11 with a = H_d / 2 gives
+  //   T = 0.7 / 0.0323781 - 1 = 20.6196, T^1.5 = 93.6308
+  //   eps_cr = 0.03 (1 / 0.1) 93.6308 / 2.12064 = 13.2456,
+  // no concentration of a granular bed. Van Rijn's floor a >= k_s = 2.5 d gives
+  //   eps_cr = 0.015 (1 / 2.5) 93.6308 / 2.12064 = 0.264913,
+  // inside the bed-load layer's range (0.01, 0.5). Tolerance 1e-5 relative (six hand digits).
+  const auto s = paper();
+  const real u = std::sqrt(0.7 * gravity * s.R() * s.d), h = 0.0115;
+  EXPECT_NEAR(critical_concentration(s, u, reference_level(0.1 * s.d, 0, 0)), 13.2456,
+              1e-5 * 13.2456);
+  // The depth's bound alone (0.01 H_b = 0.23 d) leaves it above 1: 13.2456 * 0.05 / 0.23.
+  EXPECT_NEAR(critical_concentration(s, u, reference_level(0.1 * s.d, 0, h)), 2.87948,
+              1e-5 * 2.87948);
+  const real a = reference_level(0.1 * s.d, 2.5 * s.d, h);
+  EXPECT_DOUBLE_EQ(a, 2.5 * s.d);
+  EXPECT_NEAR(critical_concentration(s, u, a), 0.264913, 1e-5 * 0.264913);
+  // The other two bounds: half the bedform height once it is above k_s, and 0.01 of the depth.
+  EXPECT_DOUBLE_EQ(reference_level(11.6 * s.d, 2.5 * s.d, h), 5.8 * s.d);
+  EXPECT_DOUBLE_EQ(reference_level(0, 2.5 * s.d, 1.0), 0.01);
 }
 
 TEST(Transport, SettlingVelocityOfALoneGrain) {

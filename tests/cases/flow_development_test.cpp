@@ -154,3 +154,28 @@ TEST(FlowDevelopment, RestartKeepsTheOpenWindow) {
   EXPECT_EQ(a.v_change(), b.v_change());
   EXPECT_EQ(a.met(), b.met());
 }
+
+// A checkpoint of an older layout (its "windows" record had one value before `met` was kept)
+// is refused with the entry and the reason named, not with a bounds error from inside.
+TEST(FlowDevelopment, CheckpointOfAnotherLayoutIsRefusedByName) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("sandflow_development_old_" + std::to_string(::getpid()) + ".chk");
+  {
+    io::CheckpointWriter w;
+    w.put("d/acc", std::vector<double>(7, 0.0));
+    w.put("d/windows", std::vector<int>{3});
+    w.write(path);
+  }
+  DevelopmentMonitor m({0.1, 0.05, 0.3});
+  try {
+    m.load(io::CheckpointReader(path), "d/");
+    ADD_FAILURE() << "an old layout was loaded";
+  } catch (const RunError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'d/windows' has 1 values where this sandflow expects 2"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find(path.string()), std::string::npos) << what;
+  }
+  std::filesystem::remove(path);
+}

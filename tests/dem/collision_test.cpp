@@ -3,6 +3,7 @@
 // grain-wall; oblique sliding impacts against the Coulomb limit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "dem_fixtures.hpp"
@@ -19,9 +20,10 @@ struct Outcome {
 };
 
 // Two grains approach head-on along x at +-v0/2 (or one grain hits a fixed grain / the bottom
-// wall at v0). dt = t_c / 2000: contact onset and end fall inside a step, so the measured
+// wall at v0). dt = t_c / 2000 unless given: contact onset and end fall inside a step, so the measured
 // duration is uncertain by one step (5e-4 t_c) and e by O(dt/t_c); both far inside 1 %.
-Outcome collide(real e, int target /*0 grain, 1 fixed grain, 2 wall*/) {
+Outcome collide(real e, int target /*0 grain, 1 fixed grain, 2 wall*/, real step = 0,
+                real gap = 1e-6) {
   System s;
   setup(s, paper_material(e), {0, 0, 0}, {10 * d_p, 10 * d_p, 10 * d_p}, true, true, target == 2,
         false);
@@ -29,18 +31,19 @@ Outcome collide(real e, int target /*0 grain, 1 fixed grain, 2 wall*/) {
   const real m = 2500 * 4.0 / 3.0 * pi * r_p * r_p * r_p;
   const real meff = target == 0 ? 0.5 * m : m;
   const real tc = contact_time(s.materials()[0], meff);
-  const real dt = tc / 2000;
+  const real dt = step > 0 ? step : tc / 2000;
   s.set_dt(dt);
+  s.set_allow_large_dt(step > 0);
   s.set_sort_interval(0);
   Particles& p = s.particles();
   if (target == 2) {
-    p.add(1, Kind::mobile, 0, r_p, 2500, {5 * d_p, r_p + 1e-6, 5 * d_p}, {0, -v0, 0});
+    p.add(1, Kind::mobile, 0, r_p, 2500, {5 * d_p, r_p + gap, 5 * d_p}, {0, -v0, 0});
   } else {
     const Kind k = target == 1 ? Kind::fixed : Kind::mobile;
     const real vb = target == 1 ? 0 : -0.5 * v0;
     const real va = target == 1 ? v0 : 0.5 * v0;
-    p.add(1, Kind::mobile, 0, r_p, 2500, {5 * d_p - r_p - 1e-6, 5 * d_p, 5 * d_p}, {va, 0, 0});
-    p.add(2, k, 0, r_p, 2500, {5 * d_p + r_p + 1e-6, 5 * d_p, 5 * d_p}, {vb, 0, 0});
+    p.add(1, Kind::mobile, 0, r_p, 2500, {5 * d_p - r_p - gap, 5 * d_p, 5 * d_p}, {va, 0, 0});
+    p.add(2, k, 0, r_p, 2500, {5 * d_p + r_p + gap, 5 * d_p, 5 * d_p}, {vb, 0, 0});
   }
   s.init();
   long in_contact = 0;
@@ -93,6 +96,31 @@ TEST(DemCollision, PaperGrainContactTime) {
   // The damping ratio inverts the clamped restitution to round-off.
   for (real e : {0.2, 0.3, 0.6, 0.9, 1.0})
     EXPECT_NEAR(clamped_restitution(damping_ratio(e)), e, 1e-12);
+}
+
+TEST(DemCollision, RestitutionAtTheRippleCasesStep) {
+  // cases/ripples.toml steps the paper's grains at dt_p = 2e-6 s = t_c / 35 (Table 1: 1e-6 s,
+  // t_c / 69). At such steps e of one impact depends on where in a step the contact begins:
+  // over 16 onsets spread across a step (the gap), e ranges over 0.289-0.302 at 1e-6 s and
+  // 0.282-0.309 at 2e-6 s grain-grain (measured). What a bed feels is the mean over onsets: it
+  // is within 2.5 % of e = 0.3 at both steps (measured 1.5 % below at worst at 1e-6 s, 2.1 %
+  // at 2e-6 s, both for the fixed grain; 0.2956 and 0.2951 grain-grain), and the larger
+  // step moves it by less than half the spread of single impacts at Table 1's step (measured
+  // 0.0005, 0.0044 and 0.0021 for grain, fixed grain and wall, against 0.0065, 0.0046, 0.0049).
+  for (int target : {0, 1, 2}) {
+    real mean[2], spread[2];
+    for (int s = 0; s < 2; ++s) {
+      const real dt = s == 0 ? 1e-6 : 2e-6;
+      real sum = 0, lo = 1, hi = 0;
+      for (int k = 0; k < 16; ++k) {
+        const real e = collide(0.3, target, dt, 1e-6 + 0.1 * dt * k / 16).e;
+        sum += e, lo = std::min(lo, e), hi = std::max(hi, e);
+      }
+      mean[s] = sum / 16, spread[s] = 0.5 * (hi - lo);
+      EXPECT_NEAR(mean[s], 0.3, 0.0075) << "target " << target << ", dt " << dt;
+    }
+    EXPECT_LT(std::abs(mean[1] - mean[0]), spread[0]) << "target " << target;
+  }
 }
 
 TEST(DemCollision, ObliqueSlidingImpactObeysCoulomb) {
