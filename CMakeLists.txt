@@ -170,6 +170,11 @@ add_test(NAME install
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(install PROPERTIES LABELS unit)
 
+add_test(NAME shipped_cases_check
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cases/check_shipped_cases.sh $<TARGET_FILE:sandflow>
+    ${PROJECT_SOURCE_DIR}/cases)
+set_tests_properties(shipped_cases_check PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=1")
+
 # The folders of src/ as layers: no folder cycles, the engines include nothing from io.
 add_test(NAME layering
   COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/layering/check_layering.py ${PROJECT_SOURCE_DIR}/src)
