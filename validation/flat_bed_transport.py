@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Flat-bed transport q*(theta) of coupled runs, beside the classical bedload laws.
 
-    validation/flat_bed_transport.py OUT.csv FIGURE.png LABEL=RUN_DIR [LABEL=RUN_DIR ...]
+    validation/flat_bed_transport.py OUT.csv FIGURE.png LABEL=RUN_DIR [LABEL=RUN_DIR ...]   (the last = splits)
     validation/flat_bed_transport.py OUT.csv FIGURE.png          # redraw from OUT.csv
 
 With four points or more it fits and draws; with fewer (a comparison of two runs) it only tabulates.
@@ -16,7 +16,7 @@ with standard errors from 6 blocks, and the bed's rms height about its mean at t
 Mueller (1948), 8 (theta - 0.047)^1.5; Wong & Parker (2006), 3.97 (theta - 0.0495)^1.5; Nielsen
 (1992), 12 theta^0.5 (theta - 0.05); and the paper's four cases (Table 2: theta, q_t*, over
 their bedforms). Fits q* = A (theta - theta_c)^n to the points (least squares in log q*, a
-scan of theta_c) and prints it.
+scan of theta_c in [0, the smallest theta)), with n free and with n = 1.5, and prints both.
 """
 import csv
 import math
@@ -69,18 +69,18 @@ def point(label, run):
                    zip(("mpm", "wong_parker", "nielsen"), LAWS)})
 
 
-def fit(points):
-    """q* = A (theta - theta_c)^n: for each theta_c below the smallest theta, n and A from a line
-    in log-log; the theta_c with the least squared log error."""
+def fit(points, n_fixed=None):
+    """q* = A (theta - theta_c)^n: for each theta_c in [0, smallest theta), n and A from a line
+    in log-log (or A alone for a given n); the theta_c with the least squared log error."""
     best = None
     t_min = min(t for t, _ in points)
-    for i in range(1, 1000):
+    for i in range(0, 1000):
         tc = t_min * i / 1000
         xs = [math.log(t - tc) for t, _ in points]
         ys = [math.log(q) for _, q in points]
         mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
         sxx = sum((x - mx) ** 2 for x in xs)
-        n = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx
+        n = n_fixed if n_fixed else sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx
         a = math.exp(my - n * mx)
         err = sum((y - (math.log(a) + n * x)) ** 2 for x, y in zip(xs, ys))
         if best is None or err < best[0]:
@@ -88,7 +88,7 @@ def fit(points):
     return best[1:]
 
 
-def plot(table, a, tc, n, figure):
+def plot(table, fits, figure):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -102,9 +102,10 @@ def plot(table, a, tc, n, figure):
     ax.errorbar(ts, qs, xerr=[float(r["theta_se"]) for r in table],
                 yerr=[float(r["q_star_se"]) for r in table], fmt="ro", capsize=2,
                 label="sandflow, flat bed (reduced box)")
-    tt = [tc + (max(ts) * 1.3 - tc) * (i / 100) ** 2 for i in range(1, 101)]
-    ax.loglog(tt, [a * (t - tc) ** n for t in tt], "r-", lw=0.8,
-              label=f"fit {a:.2f} (theta - {tc:.3f})^{n:.2f}")
+    for (a, tc, n), style in zip(fits, ("-", "--")):
+        tt = [tc + (max(ts) * 1.3 - tc) * (i / 100) ** 2 for i in range(1, 101)]
+        ax.loglog(tt, [a * (t - tc) ** n for t in tt], "r" + style, lw=0.8,
+                  label=f"fit {a:.3g} (theta - {tc:.3f})^{n:.2f}")
     ax.set_xlim(0.03, 1.0)
     ax.set_ylim(1e-3, 20)
     ax.set_xlabel("Shields number theta = u*'^2 / (R_s g d)")
@@ -117,7 +118,7 @@ def plot(table, a, tc, n, figure):
 def main():
     out, figure, specs = sys.argv[1], sys.argv[2], sys.argv[3:]
     if specs:
-        table = [point(*s.split("=", 1)) for s in specs]
+        table = [point(*s.rsplit("=", 1)) for s in specs]
         table.sort(key=lambda r: float(r["theta"]))
         with open(out, "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=FIELDS)
@@ -131,9 +132,11 @@ def main():
     if len(table) < 4:
         print("fewer than four points: no fit, no figure")
         return
-    a, tc, n = fit([(float(r["theta"]), float(r["q_star"])) for r in table])
-    print(f"\nfit: q* = {a:.3g} (theta - {tc:.3g})^{n:.3g}")
-    plot(table, a, tc, n, figure)
+    pts = [(float(r["theta"]), float(r["q_star"])) for r in table]
+    fits = [fit(pts), fit(pts, 1.5)]
+    for (a, tc, n), what in zip(fits, ("free exponent", "exponent 1.5, the laws' own")):
+        print(f"\nfit ({what}): q* = {a:.3g} (theta - {tc:.3g})^{n:.3g}")
+    plot(table, fits, figure)
 
 
 if __name__ == "__main__":
