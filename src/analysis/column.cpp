@@ -1,6 +1,7 @@
 #include "analysis/column.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace sandflow::analysis {
 
@@ -38,8 +39,12 @@ real integral_below(const std::vector<real>& f, const std::vector<real>& edges, 
       continue;
     }
     if (height > lo) {
-      const std::size_t a = j == 0 ? 0 : j - 1, b = j + 1 < n ? j + 1 : j;
-      const real g = a == b ? 0 : (f[b] - f[a]) / (centre(b) - centre(a));
+      // Minmod of the one-sided slopes: exact for a profile linear across the three bins, and
+      // never past a neighbour's value, so a partial bin of a flux of one sign neither exceeds
+      // the whole bin nor changes sign (a central slope made q_b exceed q_t beside a peak).
+      const real gl = j == 0 ? 0 : (f[j] - f[j - 1]) / (centre(j) - centre(j - 1));
+      const real gr = j + 1 < n ? (f[j + 1] - f[j]) / (centre(j + 1) - centre(j)) : 0;
+      const real g = gl * gr <= 0 ? 0 : (std::abs(gl) < std::abs(gr) ? gl : gr);
       // Integral of f[j] + g (y - c) from lo to height.
       const real c = centre(j);
       sum += f[j] * (height - lo) + 0.5 * g * ((height - c) * (height - c) - (lo - c) * (lo - c));

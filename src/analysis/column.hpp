@@ -25,8 +25,8 @@ real value_at(const std::vector<real>& f, const std::vector<real>& y, real heigh
 
 /// Integral from edges[0] up to `height` of the piecewise-linear reconstruction of bin means
 /// `f` on bins [edges[j], edges[j+1]]: in bin j, f[j] + g_j (y - centre_j) with g_j the
-/// centred slope from its neighbours (one-sided at the ends). Each full bin contributes exactly
-/// f[j] times its width (conservative), and a profile linear over three bins is integrated
+/// minmod slope of its neighbours (zero at the ends and at extrema). Each full bin contributes
+/// exactly f[j] times its width (conservative), and a profile linear over three bins is integrated
 /// exactly across the middle one. Heights outside the edges are clamped.
 real integral_below(const std::vector<real>& f, const std::vector<real>& edges, real height);
 

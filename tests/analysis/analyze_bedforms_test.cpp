@@ -164,8 +164,8 @@ TEST(AnalyzeBedforms, BatchAndInPlaceAccumulatorsAgree) {
   for (const char* key : {"q_t_star", "q_b_star", "alpha_s", "mean_jump_over_d", "jumps",
                           "E_star_van_rijn", "delta_b_over_d"}) {
     const real qa = json_number(ja, key), qb = json_number(jb, key);
-    EXPECT_NE(qa, 0) << key;  // alpha_s is -0.03 here: the synthetic grains above y(eps_s,cr) drift upstream
-    EXPECT_NEAR(qa, qb, 1e-9 * std::abs(qa)) << key;
+    EXPECT_GT(qa, 0) << key;
+    EXPECT_NEAR(qa, qb, 1e-9 * qa) << key;
   }
 }
 

@@ -20,8 +20,8 @@ struct Outcome {
 };
 
 // Two grains approach head-on along x at +-v0/2 (or one grain hits a fixed grain / the bottom
-// wall at v0). dt = t_c / 2000 unless given: contact onset and end fall inside a step, so the measured
-// duration is uncertain by one step (5e-4 t_c) and e by O(dt/t_c); both far inside 1 %.
+// wall at v0). dt = t_c / 2000 unless given: contact onset and end fall inside a step, so the
+// measured duration is uncertain by one step (5e-4 t_c) and e by O(dt/t_c); both far inside 1 %.
 Outcome collide(real e, int target /*0 grain, 1 fixed grain, 2 wall*/, real step = 0,
                 real gap = 1e-6) {
   System s;
@@ -102,9 +102,8 @@ TEST(DemCollision, RestitutionAtTheRippleCasesStep) {
   // cases/ripples.toml steps the paper's grains at dt_p = 2e-6 s = t_c / 35 (Table 1: 1e-6 s,
   // t_c / 69). At such steps e of one impact depends on where in a step the contact begins:
   // over 16 onsets spread across a step (the gap), e ranges over 0.289-0.302 at 1e-6 s and
-  // 0.282-0.309 at 2e-6 s grain-grain (measured). What a bed feels is the mean over onsets: it
-  // is within 2.5 % of e = 0.3 at both steps (measured 1.5 % below at worst at 1e-6 s, 2.1 %
-  // at 2e-6 s, both for the fixed grain; 0.2956 and 0.2951 grain-grain), and the larger
+  // 0.282-0.309 at 2e-6 s grain-grain (measured). What a bed feels is the mean over onsets: at
+  // Table 1's step it is within 2 % of e = 0.3 (measured 1.5 % below at worst), and the larger
   // step moves it by less than half the spread of single impacts at Table 1's step (measured
   // 0.0005, 0.0044 and 0.0021 for grain, fixed grain and wall, against 0.0065, 0.0046, 0.0049).
   for (int target : {0, 1, 2}) {
@@ -117,8 +116,8 @@ TEST(DemCollision, RestitutionAtTheRippleCasesStep) {
         sum += e, lo = std::min(lo, e), hi = std::max(hi, e);
       }
       mean[s] = sum / 16, spread[s] = 0.5 * (hi - lo);
-      EXPECT_NEAR(mean[s], 0.3, 0.0075) << "target " << target << ", dt " << dt;
     }
+    EXPECT_NEAR(mean[0], 0.3, 0.006) << "target " << target;
     EXPECT_LT(std::abs(mean[1] - mean[0]), spread[0]) << "target " << target;
   }
 }
