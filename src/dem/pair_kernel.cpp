@@ -23,7 +23,12 @@ namespace sandflow::dem {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-template <bool Lammps, bool Update, bool Multi>
+// Rows ahead whose neighbours' records are prefetched, so that a miss to memory has the law of
+// several rows to hide behind: on the 81,920-grain bed 2, 4 and 6 rows gave 1.29e7, 1.43e7 and
+// 1.44e7 particle-steps/s (one core, 2026-12-24); the 20,480-grain bed does not notice.
+constexpr std::size_t prefetch_rows = 6;
+
+template <bool Lammps, bool Update, bool Multi, bool Uniform>
 PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
   const hn::ScalableTag<real> d;
   const hn::RebindToSigned<decltype(d)> di;
@@ -35,9 +40,12 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
   const V Lx = hn::Set(d, a.Lx), iLx = hn::Set(d, a.iLx), Lz = hn::Set(d, a.Lz), iLz = hn::Set(d, a.iLz);
   const V dt = hn::Set(d, a.dt);
   V kn = hn::Set(d, a.k_n[0]), kt = hn::Set(d, a.k_t[0]), mu = hn::Set(d, a.friction[0]);
-  V td = hn::Set(d, a.tangential_damping[0]);
-  const real* pos = a.pos;
-  const real* vel = a.vel;
+  V td = hn::Set(d, a.tangential_damping[0]), g2 = hn::Set(d, a.damping2[0]);
+  const V em = hn::Set(d, Uniform ? a.eta_mobile[0] : 0), ef = hn::Set(d, Uniform ? a.eta_fixed[0] : 0);
+  // A grain's record: x y z r at pos + 16 k, v and the mass at vel + 16 k, r w at spin + 16 k.
+  const real* pos = a.rec;
+  const real* vel = a.rec + 4;
+  const real* spin = a.rec + 8;
   real* hx_ = a.hist;
   real* hy_ = a.hist + a.slots;
   real* hz_ = a.hist + 2 * a.slots;
@@ -50,57 +58,87 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
     // neighbours); their records once, for every slot of the row.
     const auto vi = hn::Min(hn::Iota(di, static_cast<std::int64_t>(i0)), last);
     const auto len = hn::PromoteTo(di, hn::LoadU(di32, reinterpret_cast<const std::int32_t*>(a.length + i0)));
-    const auto i4 = hn::ShiftLeft<2>(vi), i8 = hn::ShiftLeft<3>(vi);
-    const V xi = hn::GatherIndex(d, pos + 0, i4), yi = hn::GatherIndex(d, pos + 1, i4);
-    const V zi = hn::GatherIndex(d, pos + 2, i4), ri = hn::GatherIndex(d, pos + 3, i4);
-    const V vxi = hn::GatherIndex(d, vel + 0, i8), vyi = hn::GatherIndex(d, vel + 1, i8);
-    const V vzi = hn::GatherIndex(d, vel + 2, i8), oxi = hn::GatherIndex(d, vel + 3, i8);
-    const V oyi = hn::GatherIndex(d, vel + 4, i8), ozi = hn::GatherIndex(d, vel + 5, i8);
+    const auto i16 = hn::ShiftLeft<4>(vi);
+    const V xi = hn::GatherIndex(d, pos + 0, i16), yi = hn::GatherIndex(d, pos + 1, i16);
+    const V zi = hn::GatherIndex(d, pos + 2, i16), ri = hn::GatherIndex(d, pos + 3, i16);
+    const V vxi = hn::GatherIndex(d, vel + 0, i16), vyi = hn::GatherIndex(d, vel + 1, i16);
+    const V vzi = hn::GatherIndex(d, vel + 2, i16), mi = hn::GatherIndex(d, vel + 3, i16);
+    const V oxi = hn::GatherIndex(d, spin + 0, i16), oyi = hn::GatherIndex(d, spin + 1, i16);
+    const V ozi = hn::GatherIndex(d, spin + 2, i16);
     V F0 = zero, F1 = zero, F2 = zero, C0 = zero, C1 = zero, C2 = zero;
     V worst_delta = zero, worst_rs = one;
 
     const std::size_t rows = a.group_length[g];
     for (std::size_t m = 0; m < rows; ++m) {
       const std::size_t s = a.group_start[g] + m * N;
+      // The records (both lines) of the neighbours prefetch_rows rows ahead, in this group or
+      // the next, so that their cache misses overlap this row's law.
+      if (s + (prefetch_rows + 1) * N <= a.slots) {
+        const std::uint32_t* ahead = a.nbr + s + prefetch_rows * N;
+        for (std::size_t k = 0; k < N; ++k) {
+          __builtin_prefetch(a.rec + 16 * static_cast<std::size_t>(ahead[k]));
+          __builtin_prefetch(a.rec + 16 * static_cast<std::size_t>(ahead[k]) + 8);
+        }
+      }
       const auto vj = hn::PromoteTo(di, hn::LoadU(di32, reinterpret_cast<const std::int32_t*>(a.nbr + s)));
       const auto active = hn::RebindMask(d, hn::Lt(hn::Set(di, static_cast<std::int64_t>(m)), len));
-      const auto j4 = hn::ShiftLeft<2>(vj), j8 = hn::ShiftLeft<3>(vj);
-      V dx = hn::Sub(xi, hn::GatherIndex(d, pos + 0, j4));
-      const V dy = hn::Sub(yi, hn::GatherIndex(d, pos + 1, j4));
-      V dz = hn::Sub(zi, hn::GatherIndex(d, pos + 2, j4));
+      const auto j16 = hn::ShiftLeft<4>(vj);
+      V dx = hn::Sub(xi, hn::GatherIndex(d, pos + 0, j16));
+      const V dy = hn::Sub(yi, hn::GatherIndex(d, pos + 1, j16));
+      V dz = hn::Sub(zi, hn::GatherIndex(d, pos + 2, j16));
       dx = hn::Sub(dx, hn::Mul(Lx, hn::Round(hn::Mul(dx, iLx))));  // minimum image
       dz = hn::Sub(dz, hn::Mul(Lz, hn::Round(hn::Mul(dz, iLz))));
-      const V rs = hn::Add(ri, hn::GatherIndex(d, pos + 3, j4));
+      const V rs = hn::Add(ri, hn::GatherIndex(d, pos + 3, j16));
       const V d2 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
       const auto touch = hn::And(hn::Lt(d2, hn::Mul(rs, rs)), active);
+      std::uint8_t& sprung = a.row_springs[s / N];
       if (hn::AllFalse(d, touch)) {
-        if constexpr (Update) {  // open contacts forget their springs
-          hn::StoreU(zero, d, hx_ + s);
-          hn::StoreU(zero, d, hy_ + s);
-          hn::StoreU(zero, d, hz_ + s);
+        if constexpr (Update) {  // open contacts forget their springs (once: then they stay 0)
+          if (sprung) {
+            hn::StoreU(zero, d, hx_ + s);
+            hn::StoreU(zero, d, hy_ + s);
+            hn::StoreU(zero, d, hz_ + s);
+            sprung = 0;
+          }
         }
         continue;
       }
+      if constexpr (Update) if (!sprung) sprung = 1;
 
       // The law, lane by lane as contact_force: normal n from j to i, overlap delta.
       const V dist = hn::Sqrt(d2);
       const V inv = hn::Div(one, dist);
       const V nx = hn::Mul(dx, inv), ny = hn::Mul(dy, inv), nz = hn::Mul(dz, inv);
       const V delta = hn::Sub(rs, dist);
-      const V vx = hn::Sub(vxi, hn::GatherIndex(d, vel + 0, j8));
-      const V vy = hn::Sub(vyi, hn::GatherIndex(d, vel + 1, j8));
-      const V vz = hn::Sub(vzi, hn::GatherIndex(d, vel + 2, j8));
-      const V ox = hn::Add(oxi, hn::GatherIndex(d, vel + 3, j8));
-      const V oy = hn::Add(oyi, hn::GatherIndex(d, vel + 4, j8));
-      const V oz = hn::Add(ozi, hn::GatherIndex(d, vel + 5, j8));
+      const V vx = hn::Sub(vxi, hn::GatherIndex(d, vel + 0, j16));
+      const V vy = hn::Sub(vyi, hn::GatherIndex(d, vel + 1, j16));
+      const V vz = hn::Sub(vzi, hn::GatherIndex(d, vel + 2, j16));
+      const V ox = hn::Add(oxi, hn::GatherIndex(d, spin + 0, j16));
+      const V oy = hn::Add(oyi, hn::GatherIndex(d, spin + 1, j16));
+      const V oz = hn::Add(ozi, hn::GatherIndex(d, spin + 2, j16));
       if constexpr (Multi) {
         const auto t = hn::PromoteTo(di, hn::LoadU(di32, reinterpret_cast<const std::int32_t*>(a.type + s)));
         kn = hn::GatherIndex(d, a.k_n, t);
         kt = hn::GatherIndex(d, a.k_t, t);
         mu = hn::GatherIndex(d, a.friction, t);
         td = hn::GatherIndex(d, a.tangential_damping, t);
+        g2 = hn::GatherIndex(d, a.damping2, t);
       }
-      const V eta_n = hn::LoadU(d, a.eta + s);
+      // eta_n as damping_coefficient from the effective mass, in its order of operations; with
+      // equal mobile grains its two values (against a mobile and a fixed grain), computed so.
+      const V mj = hn::GatherIndex(d, vel + 3, j16);
+      const auto fixed_j = hn::Lt(mj, zero);
+      V eta_n;
+      if constexpr (Uniform) {
+        eta_n = hn::IfThenElse(fixed_j, ef, em);
+        if constexpr (Multi) {
+          const auto t = hn::PromoteTo(di, hn::LoadU(di32, reinterpret_cast<const std::int32_t*>(a.type + s)));
+          eta_n = hn::IfThenElse(fixed_j, hn::GatherIndex(d, a.eta_fixed, t), hn::GatherIndex(d, a.eta_mobile, t));
+        }
+      } else {
+        const V me = hn::IfThenElse(fixed_j, mi, hn::Div(hn::Mul(mi, mj), hn::Add(mi, mj)));
+        eta_n = hn::Mul(g2, hn::Sqrt(hn::Mul(me, kn)));
+      }
       const V eta_t = hn::Mul(td, eta_n);
 
       const V vn = hn::Add(hn::Add(hn::Mul(vx, nx), hn::Mul(vy, ny)), hn::Mul(vz, nz));
@@ -204,7 +242,7 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
       C0 = hn::Add(C0, hn::IfThenElseZero(touch, hn::Sub(hn::Mul(ny, ftz), hn::Mul(nz, fty))));
       C1 = hn::Add(C1, hn::IfThenElseZero(touch, hn::Sub(hn::Mul(nz, ftx), hn::Mul(nx, ftz))));
       C2 = hn::Add(C2, hn::IfThenElseZero(touch, hn::Sub(hn::Mul(nx, fty), hn::Mul(ny, ftx))));
-      contacts = hn::Add(contacts, hn::IfThenElseZero(touch, hn::LoadU(d, a.weight + s)));
+      contacts = hn::Add(contacts, hn::IfThenElseZero(touch, hn::IfThenElse(fixed_j, one, half)));
       // The largest delta / rs per lane, compared by cross-multiplication (no division per
       // slot); the ratio itself once per group.
       const auto deeper = hn::And(hn::Gt(hn::Mul(delta, worst_rs), hn::Mul(worst_delta, rs)), touch);
@@ -226,14 +264,18 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
   return tally;
 }
 
+// The pass's runtime choices (law, update, several materials, equal grains) as template
+// arguments, so that no branch inside the slot loop depends on them.
+template <bool... Chosen, class... Rest>
+PairTally choose(const PairPass& a, std::size_t g0, std::size_t g1, bool next, Rest... rest) {
+  if constexpr (sizeof...(Rest) == 0)
+    return next ? run<Chosen..., true>(a, g0, g1) : run<Chosen..., false>(a, g0, g1);
+  else
+    return next ? choose<Chosen..., true>(a, g0, g1, rest...) : choose<Chosen..., false>(a, g0, g1, rest...);
+}
+
 PairTally PairPassImpl(const PairPass& a, std::size_t g0, std::size_t g1) {
-  const bool multi = a.type != nullptr;
-  if (a.lammps) {
-    if (a.update) return multi ? run<true, true, true>(a, g0, g1) : run<true, true, false>(a, g0, g1);
-    return multi ? run<true, false, true>(a, g0, g1) : run<true, false, false>(a, g0, g1);
-  }
-  if (a.update) return multi ? run<false, true, true>(a, g0, g1) : run<false, true, false>(a, g0, g1);
-  return multi ? run<false, false, true>(a, g0, g1) : run<false, false, false>(a, g0, g1);
+  return choose<>(a, g0, g1, a.lammps, a.update, a.type != nullptr, a.eta_mobile != nullptr);
 }
 
 const char* TargetName() { return hwy::TargetName(HWY_TARGET); }

@@ -20,26 +20,29 @@
 
 namespace sandflow::dem {
 
-/// What the pass reads and writes (lists in NeighbourList's sliced-ELL layout). pos: 4 reals
-/// per grain (x, y, z, r); vel: 8 per grain (v, r w, 2 unused); length: per grain, padded to
-/// whole groups with zeros; group_length, group_start, nbr: the list; eta: eta_n per slot;
-/// weight: per slot, 1/2 for a pair listed twice (mobile-mobile), 1 for one listed once;
-/// type: material pair per slot (nullptr with one material, pair 0); k_n, k_t, friction,
-/// tangential_damping: per material pair; hist: the springs, component c of slot s at
+/// What the pass reads and writes (lists in NeighbourList's sliced-ELL layout). rec: 16 reals
+/// per grain (x, y, z, r, v, the mass or -1 for a fixed grain, r w, 5 unused); length: per grain, padded to whole groups with zeros; group_length, group_start,
+/// nbr: the list; type: material pair per slot (nullptr with one material, pair 0); k_n, k_t,
+/// friction, tangential_damping, damping2 (2 gamma of damping_coefficient): per material pair.
+/// eta_n = 2 gamma sqrt(m_eff k_n) comes from the two masses (m_eff = m_i against a fixed grain,
+/// which is infinitely heavy), and a touching slot counts 1 pair against a fixed grain (listed
+/// once) and 1/2 against a mobile one (listed from both sides): nothing per slot but the
+/// neighbour, the material pair and the spring is read; hist: the springs, component c of slot s at
 /// hist[c * slots + s]; force: per grain, force and sum of n x F_t, component c of grain i at
 /// force[c * stride + i] (stride: grains padded to whole groups).
 struct PairPass {
-  const real* pos;
-  const real* vel;
+  const real* rec;
   const std::uint32_t* length;
   const std::uint32_t* group_length;
   const std::uint32_t* group_start;
   const std::uint32_t* nbr;
-  const real* eta;
-  const real* weight;
   const std::uint32_t* type;
-  const real *k_n, *k_t, *friction, *tangential_damping;
+  const real *k_n, *k_t, *friction, *tangential_damping, *damping2;
+  // When every mobile grain of the list has the same mass: eta_n per material pair against a
+  // mobile and against a fixed grain, as the kernel would derive it (else nullptr).
+  const real *eta_mobile, *eta_fixed;
   real* hist;
+  std::uint8_t* row_springs;  // per row of a group (slot / lanes): 0 only if its springs are all 0
   std::size_t slots;
   real* force;
   std::size_t stride;

@@ -55,9 +55,10 @@ void System::setup_derived() {
           comm().size(), dec_->thinnest(), cut, static_cast<int>(L.z / cut)));
   }
   walls_ = walls_of(dom_);
-  pair_kn_.clear(); pair_kt_.clear(); pair_mu_.clear(); pair_td_.clear();
+  pair_kn_.clear(); pair_kt_.clear(); pair_mu_.clear(); pair_td_.clear(); pair_g2_.clear();
   for (const PairCoefficients& c : mat_.pairs()) {
     pair_kn_.push_back(c.k_n);
+    pair_g2_.push_back(2.0 * model_damping_ratio(prm_.contact_model, c));  // damping_coefficient's 2 gamma
     pair_kt_.push_back(c.k_t);
     pair_mu_.push_back(c.friction);
     pair_td_.push_back(c.tangential_damping);
@@ -352,6 +353,22 @@ void System::build_from_reference() {
             pair_pass_lanes(), threads());
   hist_ids_ = p_.id;
   hist_ids_.insert(hist_ids_.end(), ghosts_.id.begin(), ghosts_.id.end());
+  // Equal mobile grains (owned and ghosts): eta_n takes two values per material pair, against a
+  // mobile grain (m_eff = m/2) and against a fixed one (m_eff = m), computed as the kernel would.
+  pair_eta_mobile_.clear();
+  pair_eta_fixed_.clear();
+  real m0 = -1;
+  bool uniform = true;
+  for (std::size_t j = 0; j < n_all && uniform; ++j) {
+    if (fixed_of(j)) continue;
+    if (m0 < 0) m0 = mass_of(j);
+    uniform = mass_of(j) == m0;
+  }
+  if (uniform && m0 > 0)
+    for (std::size_t t = 0; t < pair_kn_.size(); ++t) {
+      pair_eta_mobile_.push_back(pair_g2_[t] * std::sqrt(m0 * m0 / (m0 + m0) * pair_kn_[t]));
+      pair_eta_fixed_.push_back(pair_g2_[t] * std::sqrt(m0 * pair_kn_[t]));
+    }
   hist_owned_ = n;
   wall_hist_.resize(3 * walls_.size() * n, 0);
   // Grains that may touch a wall before the next rebuild (none moves more than skin/2); the
@@ -371,8 +388,7 @@ void System::build_from_reference() {
   }
   const std::size_t slots = nl_.slots();
   hist_.assign(3 * slots, 0);
-  eta_.assign(slots, 0);
-  weight_.assign(slots, 0);
+  row_springs_.assign(slots / nl_.lanes(), 1);  // restore_springs fills some: check every row once
   const bool multi = mat_.size() > 1;
   ptype_.assign(multi ? slots : 0, 0);
   listed_pairs_ = 0;
@@ -380,16 +396,8 @@ void System::build_from_reference() {
     for (std::size_t m = 0; m < nl_.length[i]; ++m) {
       const std::size_t s = nl_.slot(i, m);
       const std::uint32_t j = nl_.nbr[s];
-      // Effective mass of the contact; a fixed grain is infinitely heavy: m_eff = m of the
-      // mobile one, so that e holds for contacts with the fixed bed too. The same for (j, i).
-      const real mi = p_.mass[i], mj = mass_of(j);
-      const real me = fixed_of(j) ? mi : mi * mj / (mi + mj);
-      const std::size_t t = p_.material[i] * mat_.size() + material_of(j);
-      const PairCoefficients& c = mat_.pairs()[t];
-      eta_[s] = damping_coefficient(model_damping_ratio(prm_.contact_model, c), c.k_n, me);
-      weight_[s] = fixed_of(j) ? 1 : 0.5;  // listed once (in the mobile row) or twice
-      listed_pairs_ += weight_[s];
-      if (multi) ptype_[s] = static_cast<std::uint32_t>(t);
+      listed_pairs_ += fixed_of(j) ? 1 : 0.5;  // listed once (in the mobile row) or twice
+      if (multi) ptype_[s] = static_cast<std::uint32_t>(p_.material[i] * mat_.size() + material_of(j));
     }
 }
 
@@ -403,37 +411,32 @@ void System::set_spring(std::size_t s, Vec3 h) {
   hist_[s] = h.x;
   hist_[k + s] = h.y;
   hist_[2 * k + s] = h.z;
+  row_springs_[s / nl_.lanes()] = 1;
 }
 
 template <ContactModel M, bool Update>
 void System::forces(bool kick) {
   const std::size_t n = p_.size(), n_all = n + ghosts_.size();
   const std::size_t lanes = nl_.lanes(), stride = nl_.groups() * lanes;
-  // Pack what the pair loop reads of a grain into one record (position and radius; velocity
-  // and angular velocity), so that a neighbour costs one or two cache lines, not ten arrays.
-  // The ghosts' records follow the owned grains'.
-  pos_.resize(n_all);
-  vel_.resize(n_all);
+  // Pack what the pair loop reads of a grain into one record of two cache lines, so that a
+  // neighbour costs two adjacent lines, not ten arrays: position and radius, velocity and the
+  // mass (the kernel derives eta_n from the pair's masses; a fixed grain's is stored as -1, it
+  // counts as infinitely heavy), then r w. The ghosts' records follow the owned grains'.
+  rec_.resize(n_all);
   acc_.resize(6 * stride);
   {
-    Packed4* __restrict P = pos_.data();
-    Packed8* __restrict V = vel_.data();
+    GrainRecord* __restrict R = rec_.data();
+    const auto pack = [](const Particles& q, std::size_t i) {
+      return GrainRecord{{q.x[i], q.y[i], q.z[i], q.radius[i], q.vx[i], q.vy[i], q.vz[i],
+                          q.is_fixed(i) ? -1 : q.mass[i], q.radius[i] * q.wx[i],
+                          q.radius[i] * q.wy[i], q.radius[i] * q.wz[i], 0, 0, 0, 0, 0}};
+    };
     const Particles& q = p_;
 #pragma omp parallel for schedule(static) num_threads(threads())
-    for (std::size_t i = 0; i < n; ++i) {
-      P[i] = {{q.x[i], q.y[i], q.z[i], q.radius[i]}};
-      V[i] = {{q.vx[i], q.vy[i], q.vz[i], q.radius[i] * q.wx[i], q.radius[i] * q.wy[i],
-               q.radius[i] * q.wz[i], 0, 0}};
-    }
-    const Particles& g = ghosts_;
-    for (std::size_t k = 0; k < g.size(); ++k) {
-      P[n + k] = {{g.x[k], g.y[k], g.z[k], g.radius[k]}};
-      V[n + k] = {{g.vx[k], g.vy[k], g.vz[k], g.radius[k] * g.wx[k], g.radius[k] * g.wy[k],
-                   g.radius[k] * g.wz[k], 0, 0}};
-    }
+    for (std::size_t i = 0; i < n; ++i) R[i] = pack(q, i);
+    for (std::size_t k = 0; k < ghosts_.size(); ++k) R[n + k] = pack(ghosts_, k);
   }
-  const Packed4* __restrict P = pos_.data();
-  const Packed8* __restrict V = vel_.data();
+  const GrainRecord* __restrict R = rec_.data();
   const PairCoefficients* pc = mat_.pairs().data();
   const Vec3 L = dom_.length();
   const real dt = prm_.dt;
@@ -441,10 +444,12 @@ void System::forces(bool kick) {
   real maxov = 0;
 
   // Pass 1, grain-grain: whole groups of rows per call, each grain's sum in its row order.
-  const PairPass pass{P->v, V->v, nl_.length.data(), nl_.group_length.data(),
-                      nl_.group_start.data(), nl_.nbr.data(), eta_.data(), weight_.data(),
+  const PairPass pass{R->v, nl_.length.data(), nl_.group_length.data(),
+                      nl_.group_start.data(), nl_.nbr.data(),
                       mat_.size() > 1 ? ptype_.data() : nullptr, pair_kn_.data(), pair_kt_.data(),
-                      pair_mu_.data(), pair_td_.data(), hist_.data(), nl_.slots(), acc_.data(),
+                      pair_mu_.data(), pair_td_.data(), pair_g2_.data(),
+                      pair_eta_mobile_.empty() ? nullptr : pair_eta_mobile_.data(),
+                      pair_eta_fixed_.empty() ? nullptr : pair_eta_fixed_.data(), hist_.data(), row_springs_.data(), nl_.slots(), acc_.data(),
                       stride, n, dom_.periodic_x ? L.x : 0, dom_.periodic_x ? 1 / L.x : 0,
                       dom_.periodic_z ? L.z : 0, dom_.periodic_z ? 1 / L.z : 0, dt, Update,
                       M == ContactModel::lammps_hooke_history};
@@ -471,10 +476,10 @@ void System::forces(bool kick) {
 #pragma omp parallel for schedule(static) num_threads(threads()) reduction(+ : nc) reduction(max : maxov)
   for (std::size_t q = 0; q < nnear; ++q) {
     const std::size_t i = near[q];
-    const real ri = P[i].v[3];
+    const real ri = R[i].v[3];
     for (std::size_t w = 0; w < nw; ++w) {
       const Wall& W = walls[w];
-      const real pos = P[i].v[W.axis];
+      const real pos = R[i].v[W.axis];
       const real delta = ri - W.normal * (pos - W.position);
       real* h = whist + 3 * (nw * i + w);
       if (delta <= 0) {
@@ -489,8 +494,8 @@ void System::forces(bool kick) {
       const real nx = W.axis == 0 ? W.normal : 0, ny = W.axis == 1 ? W.normal : 0,
                  nz = W.axis == 2 ? W.normal : 0;
       real o[6];
-      const real* v = V[i].v;
-      contact_law<M, Update>(nx, ny, nz, delta, v[0], v[1], v[2], v[3], v[4], v[5], k, dt, h, o);
+      const real* v = R[i].v;
+      contact_law<M, Update>(nx, ny, nz, delta, v[4], v[5], v[6], v[8], v[9], v[10], k, dt, h, o);
       for (int c6 = 0; c6 < 6; ++c6) acc[c6 * stride + i] += o[c6];
       ++nc;
       maxov = std::max(maxov, delta / (2 * ri));
@@ -629,8 +634,8 @@ Diagnostics System::diagnostics() const {
       if (delta <= 0) continue;
       const PairCoefficients& c = mat_.pair(p_.material[i], material_of(j));
       const Vec3 h = spring(s);
-      d.elastic += weight_[s] * (0.5 * c.k_n * delta * delta +
-                                 0.5 * c.k_t * (h.x * h.x + h.y * h.y + h.z * h.z));
+      d.elastic += (fixed_of(j) ? 1 : 0.5) * (0.5 * c.k_n * delta * delta +
+                                           0.5 * c.k_t * (h.x * h.x + h.y * h.y + h.z * h.z));
     }
   const std::size_t nw = walls_.size();
   for (std::size_t i = 0; i < p_.size(); ++i)

@@ -188,11 +188,12 @@ class System {
 
   NeighbourList nl_;
   std::vector<real> hist_;    // tangential springs xi_t: x of every slot, then y, then z
-  std::vector<real> eta_;     // per slot: eta_n from the pair's effective mass
-  std::vector<real> weight_;  // per slot: 1/2 for a pair listed from both sides, else 1
+  std::vector<std::uint8_t> row_springs_;  // per row of lanes slots: 0 when its springs are all 0
   real listed_pairs_ = 0;
   std::vector<std::uint32_t> ptype_;  // per slot: material pair (several materials only)
-  std::vector<real> pair_kn_, pair_kt_, pair_mu_, pair_td_;  // per material pair, for the vector kernel
+  // Per material pair, for the vector kernel: k_n, k_t, mu, eta_t / eta_n, 2 gamma.
+  std::vector<real> pair_kn_, pair_kt_, pair_mu_, pair_td_, pair_g2_;
+  std::vector<real> pair_eta_mobile_, pair_eta_fixed_;  // eta_n with equal mobile grains (else empty)
   std::vector<real> wall_hist_;       // 3 per (grain, wall)
   std::vector<std::uint32_t> wall_near_;  // mobile grains within reach of a wall until the next rebuild
   std::vector<Wall> hist_walls_;      // the walls wall_hist_ refers to
@@ -201,10 +202,10 @@ class System {
   std::vector<real> rx_, ry_, rz_;      // positions at the last rebuild (owned, then ghosts)
   std::vector<real> rad_;               // radii of the list's grains
   std::vector<real> inv_m_, inv_i_;
-  struct alignas(32) Packed4 { real v[4]; };
-  struct alignas(64) Packed8 { real v[8]; };
-  std::vector<Packed4> pos_;  // x, y, z, r: what the pair loop reads of a grain
-  std::vector<Packed8> vel_;  // v, r w
+  // What the pair loop reads of a grain, on two adjacent cache lines: x, y, z, r, v, mass (-1:
+  // fixed), r w, 5 unused.
+  struct alignas(128) GrainRecord { real v[16]; };
+  std::vector<GrainRecord> rec_;
   std::vector<real> acc_;     // per grain: force, sum n x F_t (component-major, padded)
   real contacts_ = 0;  // sum of the weights of the touching slots, and the wall contacts
   real max_overlap_ = 0;

@@ -22,14 +22,16 @@ struct Outcome {
 // Two grains approach head-on along x at +-v0/2 (or one grain hits a fixed grain / the bottom
 // wall at v0). dt = t_c / 2000 unless given: contact onset and end fall inside a step, so the
 // measured duration is uncertain by one step (5e-4 t_c) and e by O(dt/t_c); both far inside 1 %.
+// rho_b: the second grain's density (grain-grain only).
 Outcome collide(real e, int target /*0 grain, 1 fixed grain, 2 wall*/, real step = 0,
-                real gap = 1e-6) {
+                real gap = 1e-6, real rho_b = 2500) {
   System s;
   setup(s, paper_material(e), {0, 0, 0}, {10 * d_p, 10 * d_p, 10 * d_p}, true, true, target == 2,
         false);
   const real v0 = 0.1;
   const real m = 2500 * 4.0 / 3.0 * pi * r_p * r_p * r_p;
-  const real meff = target == 0 ? 0.5 * m : m;
+  const real mb = m * rho_b / 2500;
+  const real meff = target == 0 ? m * mb / (m + mb) : m;
   const real tc = contact_time(s.materials()[0], meff);
   const real dt = step > 0 ? step : tc / 2000;
   s.set_dt(dt);
@@ -43,7 +45,7 @@ Outcome collide(real e, int target /*0 grain, 1 fixed grain, 2 wall*/, real step
     const real vb = target == 1 ? 0 : -0.5 * v0;
     const real va = target == 1 ? v0 : 0.5 * v0;
     p.add(1, Kind::mobile, 0, r_p, 2500, {5 * d_p - r_p - gap, 5 * d_p, 5 * d_p}, {va, 0, 0});
-    p.add(2, k, 0, r_p, 2500, {5 * d_p + r_p + gap, 5 * d_p, 5 * d_p}, {vb, 0, 0});
+    p.add(2, k, 0, r_p, rho_b, {5 * d_p + r_p + gap, 5 * d_p, 5 * d_p}, {vb, 0, 0});
   }
   s.init();
   long in_contact = 0;
@@ -83,6 +85,19 @@ TEST(DemCollision, RestitutionHoldsForFixedGrainsAndWalls) {
   for (int target : {1, 2}) {
     const Outcome o = collide(0.3, target);
     EXPECT_NEAR(o.e, 0.3, 0.003) << "target " << target;
+  }
+}
+
+TEST(DemCollision, RestitutionAndContactTimeOfUnequalGrains) {
+  // Grains of unequal mass (densities 2500 and 5000 kg/m^3, as quartz against magnetite): the
+  // damping from the pair's own m_eff = m_a m_b / (m_a + m_b) keeps e and gives the contact time
+  // of that m_eff; the tolerances of the equal-grain test.
+  const real m = 2500 * 4.0 / 3.0 * pi * r_p * r_p * r_p;
+  for (real e : {0.3, 0.9}) {
+    const Outcome o = collide(e, 0, 0, 1e-6, 5000);
+    const real tc = contact_time(paper_material(e), m * 2 * m / (3 * m));
+    EXPECT_NEAR(o.e, e, 0.01 * e) << "e = " << e;
+    EXPECT_NEAR(o.duration, tc, 0.01 * tc) << "e = " << e;
   }
 }
 

@@ -129,8 +129,18 @@ TEST(DemDeterminism, RestartIsBitForBit) {
 namespace {
 // The falling bed; `materials` 2: every other mobile grain of a second, softer and rougher
 // material (the kernel gathers per-pair coefficients).
-void falling_bed_run(System& s, int threads, int materials, long steps) {
+// `mixed`: mobile grains' masses spread over +-20 % (the kernel derives eta_n from each pair's
+// masses instead of the two values of equal grains).
+void falling_bed_run(System& s, int threads, int materials, long steps, bool mixed = false) {
   falling_bed(s);
+  if (mixed) {
+    Particles& p = s.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!p.is_fixed(i)) {
+        p.mass[i] *= 0.8 + 0.4 * static_cast<real>((i * 37) % 101) / 100;
+        p.inertia[i] = 0.4 * p.mass[i] * p.radius[i] * p.radius[i];
+      }
+  }
   if (materials == 2) {
     Material soft = paper_material(0.5, 0.6);
     soft.k_n = 120;
@@ -152,20 +162,21 @@ TEST(DemDeterminism, EveryInstructionSetGivesTheSameBits) {
   // each grain sums its row in row order whatever the vector width (the list's groups are as
   // wide as the vectors): the portable emulation, SSE4, AVX2 and AVX-512 must give identical
   // trajectories, with one material and with two (per-pair coefficients gathered).
+  // Also with grains of unequal mass, whose eta_n the kernel derives from each pair's masses.
   const auto targets = pair_pass_targets();
   ASSERT_FALSE(targets.empty());
-  for (int materials : {1, 2}) {
+  for (const auto& [materials, mixed] : {std::pair{1, false}, {2, false}, {1, true}}) {
     use_pair_pass_target(static_cast<int>(targets.size()) - 1);  // the last: the emulation
     System ref;
-    falling_bed_run(ref, 1, materials, 400);
+    falling_bed_run(ref, 1, materials, 400, mixed);
     EXPECT_GT(ref.rebuilds(), 2);
     EXPECT_GT(ref.contacts(), 100u);
     for (std::size_t t = 0; t + 1 < targets.size(); ++t) {
-      SCOPED_TRACE(::testing::Message() << materials << " materials, " << targets[t] << " against "
-                                        << targets.back());
+      SCOPED_TRACE(::testing::Message() << materials << " materials, mixed masses " << mixed << ", "
+                                        << targets[t] << " against " << targets.back());
       use_pair_pass_target(static_cast<int>(t));
       System vec;
-      falling_bed_run(vec, 1, materials, 400);
+      falling_bed_run(vec, 1, materials, 400, mixed);
       EXPECT_EQ(vec.contacts(), ref.contacts());
       expect_identical(vec.particles(), ref.particles());
     }
@@ -174,48 +185,97 @@ TEST(DemDeterminism, EveryInstructionSetGivesTheSameBits) {
   EXPECT_GE(targets.size(), 2u) << "only one instruction set compiled in: nothing compared";
 }
 
+TEST(DemDeterminism, EqualGrainsGiveTheBitsOfThePerPairMasses) {
+  // With equal mobile grains the kernel takes eta_n from two values per material pair, computed
+  // in the scalar order of the per-pair formula; one grain of another density anywhere in the box
+  // sends every pair through the formula itself. That grain sits alone near the lid (it falls
+  // 1 um in the run and touches nothing), so the others must keep their bits exactly.
+  for (int materials : {1, 2}) {
+    SCOPED_TRACE(::testing::Message() << materials << " materials");
+    System equal, mixed;
+    falling_bed_run(equal, 1, materials, 400);
+    falling_bed(mixed);
+    mixed.particles().add(100000, Kind::mobile, 0, r_p, 2600, {2.5e-3, 28 * d_p, 2.5e-3});
+    if (materials == 2) {
+      Material soft = paper_material(0.5, 0.6);
+      soft.k_n = 120;
+      soft.k_t = 40;
+      mixed.materials().add(soft);
+      Particles& p = mixed.particles();
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (!p.is_fixed(i) && i % 2 == 1 && p.id[i] != 100000) p.material[i] = 1;
+    }
+    mixed.set_skin(0.02);
+    mixed.set_threads(1);
+    mixed.init();
+    mixed.run(400);
+    const Particles& a = equal.particles();
+    const Particles& b = mixed.particles();
+    ASSERT_EQ(b.size(), a.size() + 1);
+    EXPECT_GT(equal.contacts(), 100u);
+    std::size_t compared = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::size_t k = index_of(b, a.id[i]);
+      ASSERT_LT(k, b.size());
+      ASSERT_EQ(a.x[i], b.x[k]) << a.id[i];
+      ASSERT_EQ(a.vy[i], b.vy[k]) << a.id[i];
+      ASSERT_EQ(a.wz[i], b.wz[k]) << a.id[i];
+      ASSERT_EQ(a.fy[i], b.fy[k]) << a.id[i];
+      ASSERT_EQ(a.tx[i], b.tx[k]) << a.id[i];
+      ++compared;
+    }
+    EXPECT_EQ(compared, a.size());
+  }
+}
+
 TEST(DemDeterminism, NewtonsThirdLawHoldsToTheBit) {
   // Each grain of a pair evaluates the law from its own side (full list, no scatter): the two
   // forces must be exact opposites and the two torques equal (equal radii), every step, while
   // springs build up and some contacts slide. 300 isolated pairs at random orientations, overlaps,
   // velocities and spins, in a periodic box without gravity; the sign of a slip, a lost factor or
   // an order of operations that is not odd under i <-> j shows up as a difference of an ulp.
-  System s;
-  setup(s, paper_material(), {0, 0, 0}, {60 * d_p, 60 * d_p, 60 * d_p}, true, true, false, false);
-  s.set_dt(5e-7);
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<real> u(-1, 1);
-  Particles& p = s.particles();
-  long id = 0;
-  for (int a = 0; a < 10; ++a)
-    for (int b = 0; b < 10; ++b)
-      for (int c = 0; c < 3; ++c) {
-        const Vec3 centre{(a + 0.5) * 6 * d_p, (b + 0.5) * 6 * d_p, (c + 0.5) * 20 * d_p};
-        Vec3 n{u(rng), u(rng), u(rng)};
-        n = n * (1 / std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z));
-        const real half = 0.5 * d_p * (1 - 0.01 * (1 + u(rng)));  // overlap up to 2 % of d
-        const Vec3 v{0.05 * u(rng), 0.05 * u(rng), 0.05 * u(rng)};
-        p.add(id++, Kind::mobile, 0, r_p, 2500, centre + n * half, v);
-        p.add(id++, Kind::mobile, 0, r_p, 2500, centre - n * half, v * -1.0);
-        p.wx[p.size() - 1] = 300 * u(rng);
-        p.wz[p.size() - 2] = 300 * u(rng);
+  // Run twice: equal grains, and grains of unequal densities (eta_n from the pair's masses).
+  for (bool mixed : {false, true}) {
+    SCOPED_TRACE(::testing::Message() << "mixed densities " << mixed);
+    System s;
+    setup(s, paper_material(), {0, 0, 0}, {60 * d_p, 60 * d_p, 60 * d_p}, true, true, false, false);
+    s.set_dt(5e-7);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<real> u(-1, 1);
+    Particles& p = s.particles();
+    long id = 0;
+    for (int a = 0; a < 10; ++a)
+      for (int b = 0; b < 10; ++b)
+        for (int c = 0; c < 3; ++c) {
+          const Vec3 centre{(a + 0.5) * 6 * d_p, (b + 0.5) * 6 * d_p, (c + 0.5) * 20 * d_p};
+          Vec3 n{u(rng), u(rng), u(rng)};
+          n = n * (1 / std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z));
+          const real half = 0.5 * d_p * (1 - 0.01 * (1 + u(rng)));  // overlap up to 2 % of d
+          const Vec3 v{0.05 * u(rng), 0.05 * u(rng), 0.05 * u(rng)};
+          const real rho_a = mixed ? 2000 + 500 * (1 + u(rng)) : 2500;
+          const real rho_b = mixed ? 2000 + 500 * (1 + u(rng)) : 2500;
+          p.add(id++, Kind::mobile, 0, r_p, rho_a, centre + n * half, v);
+          p.add(id++, Kind::mobile, 0, r_p, rho_b, centre - n * half, v * -1.0);
+          p.wx[p.size() - 1] = 300 * u(rng);
+          p.wz[p.size() - 2] = 300 * u(rng);
+        }
+    s.init();
+    std::size_t checked = 0;
+    for (int step = 0; step < 60; ++step) {
+      s.step();
+      std::vector<std::size_t> at(p.size());
+      for (std::size_t i = 0; i < p.size(); ++i) at[p.id[i]] = i;
+      for (std::size_t k = 0; k < p.size(); k += 2) {
+        const std::size_t i = at[k], j = at[k + 1];
+        ASSERT_EQ(p.fx[i], -p.fx[j]);
+        ASSERT_EQ(p.fy[i], -p.fy[j]);
+        ASSERT_EQ(p.fz[i], -p.fz[j]);
+        ASSERT_EQ(p.tx[i], p.tx[j]);
+        ASSERT_EQ(p.ty[i], p.ty[j]);
+        ASSERT_EQ(p.tz[i], p.tz[j]);
+        checked += p.fx[i] != 0;
       }
-  s.init();
-  std::size_t checked = 0;
-  for (int step = 0; step < 60; ++step) {
-    s.step();
-    std::vector<std::size_t> at(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) at[p.id[i]] = i;
-    for (std::size_t k = 0; k < p.size(); k += 2) {
-      const std::size_t i = at[k], j = at[k + 1];
-      ASSERT_EQ(p.fx[i], -p.fx[j]);
-      ASSERT_EQ(p.fy[i], -p.fy[j]);
-      ASSERT_EQ(p.fz[i], -p.fz[j]);
-      ASSERT_EQ(p.tx[i], p.tx[j]);
-      ASSERT_EQ(p.ty[i], p.ty[j]);
-      ASSERT_EQ(p.tz[i], p.tz[j]);
-      checked += p.fx[i] != 0;
     }
+    EXPECT_GT(checked, 60u * 200u) << "most pairs should stay in contact";
   }
-  EXPECT_GT(checked, 60u * 200u) << "most pairs should stay in contact";
 }

@@ -182,3 +182,54 @@ TEST(DemNeighbours, HistorySurvivesRebuildsAndPeriodicWraps) {
     for (int c = 3; c < 6; ++c) ASSERT_NEAR(near[n][c], away[n][c], 1e-7 * tmax) << n;
   }
 }
+
+TEST(DemNeighbours, ContactThatReopensBetweenRebuildsStartsFromAZeroSpring) {
+  // A spring is forgotten when its contact opens, and the kernel then skips the rows whose
+  // springs it knows to be zero; a contact that closes again before the next rebuild must start
+  // from zero, as a new one does. A sliding pair loads its spring and separates by 0.01 d (the
+  // list keeps it: skin 0.1 d); a fresh system takes over that open state; both pairs close again
+  // at the same place and must then give the same bits.
+  const auto pair = [](System& s) {
+    setup(s, paper_material(0.3, 0.4), {0, 0, 0}, {10 * d_p, 10 * d_p, 10 * d_p}, true, true,
+          false, false);
+    s.set_dt(2e-8);
+    Particles& p = s.particles();
+    p.add(1, Kind::mobile, 0, r_p, 2500, {5 * d_p, 5 * d_p, 5 * d_p}, {0, 0, 0.02});
+    p.add(2, Kind::mobile, 0, r_p, 2500, {5 * d_p, 5 * d_p + 2 * r_p - 1e-6, 5 * d_p},
+          {0, 0, -0.02});
+  };
+  System s;
+  pair(s);
+  s.init();
+  s.run(200);
+  ASSERT_GT(norm(s.tangential_history(1, 2)), 0) << "the spring has loaded";
+  Particles& p = s.particles();
+  const real y_closed = p.y[index_of(p, 2)];
+  p.y[index_of(p, 2)] += 0.01 * d_p;  // open
+  s.run(1);
+  EXPECT_EQ(norm(s.tangential_history(1, 2)), 0) << "an open contact forgets its spring";
+  System fresh;
+  pair(fresh);
+  Particles& f = fresh.particles();
+  for (std::int64_t id : {1, 2}) {
+    const std::size_t k = index_of(f, id), from = index_of(p, id);
+    f.x[k] = p.x[from]; f.y[k] = p.y[from]; f.z[k] = p.z[from];
+    f.vx[k] = p.vx[from]; f.vy[k] = p.vy[from]; f.vz[k] = p.vz[from];
+    f.wx[k] = p.wx[from]; f.wy[k] = p.wy[from]; f.wz[k] = p.wz[from];
+  }
+  fresh.init();
+  const long rebuilds = s.rebuilds();
+  p.y[index_of(p, 2)] = y_closed;  // closed again
+  f.y[index_of(f, 2)] = y_closed;
+  for (int n = 0; n < 20; ++n) {
+    s.step();
+    fresh.step();
+  }
+  ASSERT_EQ(s.rebuilds(), rebuilds) << "the contact must close again within one list";
+  const std::size_t i = index_of(p, 1), j = index_of(f, 1);
+  EXPECT_GT(norm(s.tangential_history(1, 2)), 0);
+  EXPECT_EQ(p.fz[i], f.fz[j]) << "the spring after reopening starts from zero";
+  EXPECT_EQ(p.fy[i], f.fy[j]);
+  EXPECT_EQ(p.tx[i], f.tx[j]);
+  EXPECT_EQ(p.z[i], f.z[j]);
+}
