@@ -1,6 +1,9 @@
-// Reading the DEM sections of the config, and the checkpoint of the complete DEM state.
+// Reading the DEM sections of the config, the quantities derived from them (masses, time-step
+// check), and the checkpoint of the complete DEM state.
 #include <fmt/format.h>
 
+#include <cmath>
+#include <limits>
 #include <map>
 #include <unordered_set>
 
@@ -177,6 +180,95 @@ void System::load(const ArchiveReader& r) {
   r.get("dem/wall_history", wh);
   wall_hist_ = select(wh, mine, 3 * walls_.size());
   hist_walls_ = walls_;
+}
+
+void System::setup_derived() {
+  const std::size_t n = p_.size();
+  if (mat_.size() == 0) throw InputError("DEM: no material defined ([material])");
+  const Vec3 L = dom_.length();
+  for (int a = 0; a < 3; ++a)
+    if (!(L[a] > 0)) throw InputError(fmt::format("[domain] hi must exceed lo on axis {}", a));
+  real rmax = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(p_.radius[i] > 0)) throw InputError(fmt::format("DEM: grain {} has radius <= 0", p_.id[i]));
+    if (p_.material[i] >= mat_.size())
+      throw InputError(fmt::format("DEM: grain {} has material {} of {}", p_.id[i], p_.material[i],
+                                   mat_.size()));
+    rmax = std::max(rmax, p_.radius[i]);
+  }
+  rmax = comm().max(rmax);  // the same skin and cut-off on every rank
+  skin_ = prm_.skin * 2 * rmax;
+  // Minimum image needs each periodic length to be at least twice the list cut-off.
+  const real cut = cutoff_ = 2 * rmax + skin_;
+  if ((dom_.periodic_x && L.x < 2 * cut) || (dom_.periodic_z && L.z < 2 * cut))
+    throw InputError(fmt::format("[domain] a periodic length is below 2 (d_max + skin) = {} m", 2 * cut));
+  if (decomposed()) {
+    // Ghosts come from the next slab only: each slab must span the list's cut-off.
+    const std::vector<real>& c = dec_->cuts();
+    if (!dom_.periodic_z || c.front() != dom_.lo.z || c.back() != dom_.hi.z)
+      throw InputError("[domain] the grains are decomposed in z slabs of a periodic z: set "
+                       "periodic_z = true (or run on one rank)");
+    if (dec_->thinnest() < cut)
+      throw InputError(fmt::format(
+          "{} ranks cut the grains' domain into z slabs of {:.4g} m, thinner than the neighbour "
+          "cut-off d_max + skin = {:.4g} m: run on at most {} ranks",
+          comm().size(), dec_->thinnest(), cut, static_cast<int>(L.z / cut)));
+  }
+  walls_ = walls_of(dom_);
+  pair_kn_.clear(); pair_kt_.clear(); pair_mu_.clear(); pair_td_.clear(); pair_g2_.clear();
+  for (const PairCoefficients& c : mat_.pairs()) {
+    pair_kn_.push_back(c.k_n);
+    pair_g2_.push_back(2.0 * model_damping_ratio(prm_.contact_model, c));  // damping_coefficient's 2 gamma
+    pair_kt_.push_back(c.k_t);
+    pair_mu_.push_back(c.friction);
+    pair_td_.push_back(c.tangential_damping);
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (p_.is_fixed(i)) {
+      p_.vx[i] = p_.vy[i] = p_.vz[i] = 0;
+      p_.wx[i] = p_.wy[i] = p_.wz[i] = 0;
+    }
+  inverse_masses();
+}
+
+void System::inverse_masses() {
+  const std::size_t n = p_.size();
+  inv_m_.resize(n);
+  inv_i_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    inv_m_[i] = 1 / p_.mass[i];
+    inv_i_[i] = 1 / p_.inertia[i];
+  }
+}
+
+real System::min_contact_time() const {
+  std::vector<real> mmin(mat_.size(), 0);
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (p_.is_fixed(i)) continue;
+    real& m = mmin[p_.material[i]];
+    m = m == 0 ? p_.mass[i] : std::min(m, p_.mass[i]);
+  }
+  real tc = 0;
+  for (std::size_t k = 0; k < mat_.size(); ++k) {
+    if (mmin[k] == 0) continue;
+    const PairCoefficients& c = mat_.pair(k, k);
+    const real t = prm_.contact_model == ContactModel::clamped
+                       ? contact_time(c.gamma, c.k_n, 0.5 * mmin[k])
+                       : unclamped_contact_time(c.gamma_unclamped, c.k_n, 0.5 * mmin[k]);
+    tc = tc == 0 ? t : std::min(tc, t);
+  }
+  // The lightest grains of all ranks (0: no mobile grains anywhere).
+  const real all = comm().min(tc > 0 ? tc : std::numeric_limits<real>::infinity());
+  return std::isinf(all) ? 0 : all;
+}
+
+void System::check_time_step() const {
+  const real tc = min_contact_time();
+  if (tc > 0 && prm_.dt > tc / 50 && !prm_.allow_large_dt)
+    throw InputError(fmt::format(
+        "[dem] dt = {:g} s exceeds t_c/50 = {:g} s (t_c = {:g} s, the grain-grain contact time of "
+        "the lightest grains); reduce it or set [dem] allow_large_dt = true",
+        prm_.dt, tc / 50, tc));
 }
 
 }  // namespace sandflow::dem

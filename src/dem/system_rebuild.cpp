@@ -1,0 +1,160 @@
+// The neighbour rebuild: wrap, (re-)sort, list and springs carried over by grain-id pair.
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "dem/pair_kernel.hpp"
+#include "dem/system.hpp"
+
+namespace sandflow::dem {
+
+void System::wrap_positions() {
+  const Vec3 L = dom_.length();
+  auto wrap = [](std::vector<real>& x, real lo, real len) {
+    for (auto& v : x) {
+      v -= len * std::floor((v - lo) / len);
+      if (v >= lo + len) v -= len;  // round-off at the upper end
+      if (v < lo) v = lo;
+    }
+  };
+  if (dom_.periodic_x) wrap(p_.x, dom_.lo.x, L.x);
+  if (dom_.periodic_z) wrap(p_.z, dom_.lo.z, L.z);
+}
+
+void System::collect_history() {
+  saved_.clear();
+  each_row_spring([this](const PairKey& k, const Vec3& h) { saved_[k] = h; });
+}
+
+void System::rebuild(bool allow_sort, bool dedupe) {
+  const std::size_t nw = walls_.size();
+  collect_history();
+  ghosts_.clear();
+  // Wall springs: reset when the walls changed (set_domain between inits), else they follow
+  // the grains by id when grains were changed from outside.
+  auto same = [](const Wall& a, const Wall& b) {
+    return a.axis == b.axis && a.position == b.position && a.normal == b.normal;
+  };
+  if (!std::equal(walls_.begin(), walls_.end(), hist_walls_.begin(), hist_walls_.end(), same)) {
+    wall_hist_.assign(3 * nw * p_.size(), 0);
+    hist_walls_ = walls_;
+  } else if (hist_owned_ != p_.size() ||
+             !std::equal(p_.id.begin(), p_.id.end(), hist_ids_.begin())) {
+    std::unordered_map<std::int64_t, std::size_t> old;
+    for (std::size_t i = 0; i < hist_owned_; ++i) old[hist_ids_[i]] = i;
+    std::vector<real> w(3 * nw * p_.size(), 0);
+    if (wall_hist_.size() == 3 * nw * hist_owned_)
+      for (std::size_t i = 0; i < p_.size(); ++i) {
+        auto it = old.find(p_.id[i]);
+        if (it == old.end()) continue;
+        std::copy_n(&wall_hist_[3 * nw * it->second], 3 * nw, &w[3 * nw * i]);
+      }
+    wall_hist_.swap(w);
+  }
+  wrap_positions();
+  if (decomposed()) migrate(dedupe);
+  const std::size_t n = p_.size();
+  if (allow_sort) {
+    CellGrid g;
+    real rmax = 0;
+    for (auto r : p_.radius) rmax = std::max(rmax, r);
+    g.setup(dom_, 2 * rmax + skin_);
+    const auto order = cell_order(p_, g);
+    p_.permute(order);
+    std::vector<real> w(wall_hist_.size());
+    for (std::size_t i = 0; i < n; ++i)
+      std::copy_n(&wall_hist_[3 * nw * order[i]], 3 * nw, &w[3 * nw * i]);
+    wall_hist_.swap(w);
+    last_sort_ = step_;
+  }
+  inverse_masses();
+  rx_ = p_.x;
+  ry_ = p_.y;
+  rz_ = p_.z;
+  if (decomposed()) exchange_ghosts();
+  build_from_reference();
+  restore_springs();
+  ++rebuilds_;
+}
+
+void System::restore_springs() {
+  // Carry the springs over by id pair.
+  if (saved_.empty()) return;
+  for (std::size_t i = 0; i < nl_.rows(); ++i)
+    for (std::size_t m = 0; m < nl_.length[i]; ++m) {
+      const std::size_t s = nl_.slot(i, m);
+      const std::int64_t a = hist_ids_[i], b = hist_ids_[nl_.nbr[s]];
+      const real sign = a < b ? 1 : -1;
+      auto it = saved_.find(a < b ? PairKey{a, b} : PairKey{b, a});
+      if (it == saved_.end()) continue;
+      set_spring(s, {sign * it->second.x, sign * it->second.y, sign * it->second.z});
+    }
+}
+
+real System::mass_of(std::size_t j) const {
+  return j < p_.size() ? p_.mass[j] : ghosts_.mass[j - p_.size()];
+}
+bool System::fixed_of(std::size_t j) const {
+  return j < p_.size() ? p_.is_fixed(j) : ghosts_.is_fixed(j - p_.size());
+}
+std::size_t System::material_of(std::size_t j) const {
+  return j < p_.size() ? p_.material[j] : ghosts_.material[j - p_.size()];
+}
+
+void System::build_from_reference() {
+  const std::size_t n = p_.size(), n_all = n + ghosts_.size();
+  rad_ = p_.radius;
+  rad_.insert(rad_.end(), ghosts_.radius.begin(), ghosts_.radius.end());
+  nl_.build(n, n_all, p_.kind.data(), rad_.data(), rx_.data(), ry_.data(), rz_.data(), dom_, skin_,
+            pair_pass_lanes(), threads());
+  hist_ids_ = p_.id;
+  hist_ids_.insert(hist_ids_.end(), ghosts_.id.begin(), ghosts_.id.end());
+  // Equal mobile grains (owned and ghosts): eta_n takes two values per material pair, against a
+  // mobile grain (m_eff = m/2) and against a fixed one (m_eff = m), computed as the kernel would.
+  pair_eta_mobile_.clear();
+  pair_eta_fixed_.clear();
+  real m0 = -1;
+  bool uniform = true;
+  for (std::size_t j = 0; j < n_all && uniform; ++j) {
+    if (fixed_of(j)) continue;
+    if (m0 < 0) m0 = mass_of(j);
+    uniform = mass_of(j) == m0;
+  }
+  if (uniform && m0 > 0)
+    for (std::size_t t = 0; t < pair_kn_.size(); ++t) {
+      pair_eta_mobile_.push_back(pair_g2_[t] * std::sqrt(m0 * m0 / (m0 + m0) * pair_kn_[t]));
+      pair_eta_fixed_.push_back(pair_g2_[t] * std::sqrt(m0 * pair_kn_[t]));
+    }
+  hist_owned_ = n;
+  wall_hist_.resize(3 * walls_.size() * n, 0);
+  // Grains that may touch a wall before the next rebuild (none moves more than skin/2); the
+  // others' wall springs are zero, as they are not in contact now.
+  const std::size_t nw = walls_.size();
+  wall_near_.clear();
+  for (std::size_t i = 0; i < n && nw > 0; ++i) {
+    const real ref[3] = {rx_[i], ry_[i], rz_[i]};
+    bool near = false;
+    for (std::size_t w = 0; w < nw; ++w) {
+      const Wall& W = walls_[w];
+      const bool reach = p_.radius[i] - W.normal * (ref[W.axis] - W.position) > -skin_;
+      near = near || reach;
+      if (!reach) std::fill_n(&wall_hist_[3 * (nw * i + w)], 3, real(0));
+    }
+    if (near && !p_.is_fixed(i)) wall_near_.push_back(static_cast<std::uint32_t>(i));
+  }
+  const std::size_t slots = nl_.slots();
+  hist_.assign(3 * slots, 0);
+  row_springs_.assign(slots / nl_.lanes(), 1);  // restore_springs fills some: check every row once
+  const bool multi = mat_.size() > 1;
+  ptype_.assign(multi ? slots : 0, 0);
+  listed_pairs_ = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t m = 0; m < nl_.length[i]; ++m) {
+      const std::size_t s = nl_.slot(i, m);
+      const std::uint32_t j = nl_.nbr[s];
+      listed_pairs_ += fixed_of(j) ? 1 : 0.5;  // listed once (in the mobile row) or twice
+      if (multi) ptype_[s] = static_cast<std::uint32_t>(p_.material[i] * mat_.size() + material_of(j));
+    }
+}
+
+}  // namespace sandflow::dem
