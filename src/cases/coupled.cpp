@@ -87,7 +87,8 @@ std::vector<StageSpec> CoupledSimulation::stages() const {
   std::vector<StageSpec> s;
   for (Phase p : phases_) {
     if (p == Phase::settle) s.push_back({"settle", bed_.settle.t_max});
-    if (p == Phase::frozen) s.push_back({"frozen_flow", spec_.coupling.frozen_duration});
+    if (p == Phase::frozen)
+      s.push_back({"frozen_flow", spec_.coupling.frozen_duration, spec_.coupling.frozen_until_developed});
     if (p == Phase::release) s.push_back({"release", 0});
   }
   return s;

@@ -182,7 +182,9 @@ bool Driver::run_stage(RunOutcome& outcome) {
   if (!last)
     log::info("stage {} ({}) ended at t = {:.6g} s after {} steps{}", stage_ + 1, spec.name,
               sim_.time(), sim_.step_count() - step0,
-              sim_.stage_done(stage_) ? "" : ": time limit reached before its criterion");
+              sim_.stage_done(stage_) ? ": its criterion met"
+              : spec.has_criterion    ? ": time limit reached before its criterion"
+                                      : ": its set duration");
   return last;
 }
 

@@ -18,6 +18,7 @@ namespace sandflow {
 struct StageSpec {
   std::string name;
   double max_duration = 0;  // simulated time limit of a stage before the last [s]; 0: none
+  bool has_criterion = true;  // it may end before max_duration on a criterion (stage_done)
 };
 
 class Simulation {

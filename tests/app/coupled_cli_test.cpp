@@ -109,10 +109,19 @@ TEST(CoupledCli, FrozenStageEndsOnItsCriterionOrWarnsAtItsLimit) {
                               " --set coupling.frozen_window=0.001 --set "
                               "coupling.frozen_tolerance=1e9 --set coupling.frozen_v_floor=0");
   ASSERT_EQ(met.code, 0) << met.output;
-  EXPECT_NE(met.output.find("stage 2 (frozen_flow) ended at t = 0.007 s after 10 steps\n"),
+  EXPECT_NE(met.output.find("stage 2 (frozen_flow) ended at t = 0.007 s after 10 steps: its "
+                            "criterion met\n"),
             std::string::npos)
       << met.output;
   EXPECT_EQ(met.output.find(warning), std::string::npos) << met.output;
+  // frozen_end = "duration": the stage has no criterion to miss; its end says so.
+  const Result fixed = sandflow("run " + c + " --threads 1 --out " + (dir / "fixed").string() +
+                                " --set coupling.frozen_end=\\\"duration\\\"");
+  ASSERT_EQ(fixed.code, 0) << fixed.output;
+  EXPECT_NE(fixed.output.find("stage 2 (frozen_flow) ended at t = 0.009 s after 20 steps: its "
+                              "set duration\n"),
+            std::string::npos)
+      << fixed.output;
 }
 
 TEST(CoupledCli, BadConfigsNameTheirKey) {
