@@ -146,6 +146,8 @@ class System {
   }
   /// After build_from_reference: the springs of saved_ into the slots of their pairs.
   void restore_springs();
+  /// After build_from_reference on one rank: the springs of prev_ into the slots of their pairs.
+  void restore_from_previous();
   void inverse_masses();
   /// Decomposed runs: grains to their owners (with wall springs and saved_ springs), ghost
   /// copies from the neighbours (chosen by reference position) and their refresh every step.
@@ -221,6 +223,14 @@ class System {
     }
   };
   std::unordered_map<PairKey, Vec3, PairHash> saved_;  // history by id pair during a rebuild
+  // The rows, springs and ids before a rebuild (one rank), and the previous row of each id.
+  struct PreviousRows {
+    std::vector<std::uint32_t> length, group_start, nbr;
+    std::vector<real> hist;
+    std::vector<std::int64_t> ids;
+    std::size_t rows = 0, lanes = 1;
+  } prev_;
+  std::vector<std::int32_t> row_of_;
 };
 
 }  // namespace sandflow::dem

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
+#include <utility>
 
 #include "dem/pair_kernel.hpp"
 #include "dem/system.hpp"
@@ -28,7 +29,10 @@ void System::collect_history() {
 
 void System::rebuild(bool allow_sort, bool dedupe) {
   const std::size_t nw = walls_.size();
-  collect_history();
+  // On one rank the new rows take their springs from the previous rows directly (in parallel);
+  // decomposed, grains change owner and carry their springs by id pair (saved_).
+  const bool from_rows = !decomposed();
+  if (!from_rows) collect_history();
   ghosts_.clear();
   // Wall springs: reset when the walls changed (set_domain between inits), else they follow
   // the grains by id when grains were changed from outside.
@@ -72,9 +76,81 @@ void System::rebuild(bool allow_sort, bool dedupe) {
   ry_ = p_.y;
   rz_ = p_.z;
   if (decomposed()) exchange_ghosts();
+  if (from_rows) {
+    prev_.rows = nl_.rows();
+    prev_.lanes = nl_.lanes();
+    prev_.length.swap(nl_.length);
+    prev_.group_start.swap(nl_.group_start);
+    prev_.nbr.swap(nl_.nbr);
+    prev_.hist.swap(hist_);
+    prev_.ids.swap(hist_ids_);
+  }
   build_from_reference();
-  restore_springs();
+  if (from_rows) restore_from_previous();
+  else restore_springs();
   ++rebuilds_;
+}
+
+void System::restore_from_previous() {
+  // The spring of pair (a, b) is in a's previous row, or (a without one: a new or a fixed grain
+  // until now) the opposite of the one in b's: the values the map by id pair would give.
+  const PreviousRows& o = prev_;
+  if (o.rows == 0 || o.nbr.empty()) return;
+  std::int64_t top = -1;
+  bool negative = false;
+  for (const std::vector<std::int64_t>* ids : {&o.ids, &std::as_const(hist_ids_)})
+    for (auto id : *ids) {
+      top = std::max(top, id);
+      negative = negative || id < 0;
+    }
+  // Previous row by grain id (ids are dense in every case sandflow sets up; sparse ones go
+  // through the map).
+  const std::size_t span = static_cast<std::size_t>(top + 1);
+  if (negative || span > 8 * (o.ids.size() + hist_ids_.size()) + 1024) {
+    saved_.clear();
+    for (std::size_t r = 0; r < o.rows; ++r)
+      for (std::size_t m = 0; m < o.length[r]; ++m) {
+        const std::size_t s = o.group_start[r / o.lanes] + m * o.lanes + r % o.lanes;
+        const std::size_t ks = o.nbr.size();
+        const Vec3 h{o.hist[s], o.hist[ks + s], o.hist[2 * ks + s]};
+        if (h.x == 0 && h.y == 0 && h.z == 0) continue;
+        const std::int64_t a = o.ids[r], b = o.ids[o.nbr[s]];
+        saved_[a < b ? PairKey{a, b} : PairKey{b, a}] = a < b ? h : Vec3{-h.x, -h.y, -h.z};
+      }
+    restore_springs();
+    saved_.clear();
+    return;
+  }
+  row_of_.assign(span, -1);
+  for (std::size_t r = 0; r < o.rows; ++r) row_of_[o.ids[r]] = static_cast<std::int32_t>(r);
+  const std::size_t ks = o.nbr.size(), k = nl_.slots();
+  const auto find = [&o, ks](std::int32_t r, std::int64_t id, real* h) {
+    const std::size_t row = static_cast<std::size_t>(r);
+    const std::size_t s0 = o.group_start[row / o.lanes] + row % o.lanes;
+    for (std::size_t m = 0; m < o.length[row]; ++m) {
+      const std::size_t s = s0 + m * o.lanes;
+      if (o.ids[o.nbr[s]] != id) continue;
+      h[0] = o.hist[s], h[1] = o.hist[ks + s], h[2] = o.hist[2 * ks + s];
+      return true;
+    }
+    return false;
+  };
+#pragma omp parallel for schedule(static) num_threads(threads())
+  for (std::size_t i = 0; i < nl_.rows(); ++i) {
+    const std::int64_t a = hist_ids_[i];
+    const std::int32_t ra = row_of_[a];
+    for (std::size_t m = 0; m < nl_.length[i]; ++m) {
+      const std::size_t s = nl_.slot(i, m);
+      const std::int64_t b = hist_ids_[nl_.nbr[s]];
+      real h[3];
+      if (!(ra >= 0 && find(ra, b, h))) {
+        const std::int32_t rb = row_of_[b];
+        if (!(rb >= 0 && find(rb, a, h))) continue;
+        h[0] = -h[0], h[1] = -h[1], h[2] = -h[2];
+      }
+      hist_[s] = h[0], hist_[k + s] = h[1], hist_[2 * k + s] = h[2];
+    }
+  }
 }
 
 void System::restore_springs() {

@@ -233,3 +233,33 @@ TEST(DemNeighbours, ContactThatReopensBetweenRebuildsStartsFromAZeroSpring) {
   EXPECT_EQ(p.tx[i], f.tx[j]);
   EXPECT_EQ(p.z[i], f.z[j]);
 }
+
+TEST(DemNeighbours, ReleasedFixedGrainTakesItsSpringsFromItsPartners) {
+  // A fixed grain has no row: its contacts' springs live in its mobile partners' rows. Made
+  // mobile (as a release does) and re-initialised, its new row must take each spring, opposite,
+  // from the partner's previous row; Newton's third law to the bit then holds for the pair's
+  // forces, which a missing or unreversed spring breaks.
+  System s;
+  setup(s, paper_material(0.3, 0.4), {0, 0, 0}, {10 * d_p, 10 * d_p, 10 * d_p}, true, true, false,
+        false);
+  s.set_dt(2e-8);
+  Particles& p = s.particles();
+  p.add(1, Kind::mobile, 0, r_p, 2500, {5 * d_p, 5 * d_p, 5 * d_p}, {0, 0, 0.02});
+  p.add(2, Kind::fixed, 0, r_p, 2500, {5 * d_p, 5 * d_p + 2 * r_p - 1e-6, 5 * d_p});
+  s.init();
+  s.run(200);
+  const Vec3 h = s.tangential_history(1, 2);
+  ASSERT_GT(norm(h), 0) << "the spring has loaded";
+  p.kind[index_of(p, 2)] = static_cast<std::uint8_t>(Kind::mobile);
+  s.init();
+  const Vec3 kept = s.tangential_history(1, 2);
+  EXPECT_EQ(kept.x, h.x);
+  EXPECT_EQ(kept.z, h.z);
+  for (int n = 0; n < 20; ++n) {
+    s.step();
+    const std::size_t a = index_of(p, 1), b = index_of(p, 2);
+    ASSERT_EQ(p.fx[a], -p.fx[b]) << n;
+    ASSERT_EQ(p.fz[a], -p.fz[b]) << n;
+    ASSERT_NE(p.fz[a], 0) << n;
+  }
+}
