@@ -21,8 +21,8 @@
 namespace sandflow::dem {
 
 /// What the pass reads and writes (lists in NeighbourList's sliced-ELL layout). rec: 16 reals
-/// per grain (x, y, z, r, v, the mass or -1 for a fixed grain, r w, 5 unused); length: per grain, padded to whole groups with zeros; group_length, group_start,
-/// nbr: the list; type: material pair per slot (nullptr with one material, pair 0); k_n, k_t,
+/// per grain (x, y, z, r, v, the mass or -1 for a fixed grain, r w, 5 unused); length: per
+/// grain, padded to whole groups with zeros; group_length, group_start, nbr: the list; type: material pair per slot (nullptr with one material, pair 0); k_n, k_t,
 /// friction, tangential_damping, damping2 (2 gamma of damping_coefficient): per material pair.
 /// eta_n = 2 gamma sqrt(m_eff k_n) comes from the two masses (m_eff = m_i against a fixed grain,
 /// which is infinitely heavy), and a touching slot counts 1 pair against a fixed grain (listed
