@@ -22,12 +22,13 @@ namespace sandflow::dem {
 
 /// What the pass reads and writes (lists in NeighbourList's sliced-ELL layout). rec: 16 reals
 /// per grain (x, y, z, r, v, the mass or -1 for a fixed grain, r w, 5 unused); length: per
-/// grain, padded to whole groups with zeros; group_length, group_start, nbr: the list; type: material pair per slot (nullptr with one material, pair 0); k_n, k_t,
-/// friction, tangential_damping, damping2 (2 gamma of damping_coefficient): per material pair.
-/// eta_n = 2 gamma sqrt(m_eff k_n) comes from the two masses (m_eff = m_i against a fixed grain,
-/// which is infinitely heavy), and a touching slot counts 1 pair against a fixed grain (listed
-/// once) and 1/2 against a mobile one (listed from both sides): nothing per slot but the
-/// neighbour, the material pair and the spring is read; hist: the springs, component c of slot s at
+/// grain, padded to whole groups with zeros; group_length, group_start, nbr: the list; type:
+/// material pair per slot (nullptr with one material, pair 0); k_n, k_t, friction,
+/// tangential_damping, damping2 (2 gamma of damping_coefficient): per material pair. eta_n =
+/// 2 gamma sqrt(m_eff k_n) comes from the two masses (m_eff = m_i against a fixed grain, which
+/// is infinitely heavy), and a touching slot counts 1 pair against a fixed grain (listed once)
+/// and 1/2 against a mobile one (listed from both sides): per slot only the neighbour, the
+/// material pair and the spring are read. hist: the springs, component c of slot s at
 /// hist[c * slots + s]; force: per grain, force and sum of n x F_t, component c of grain i at
 /// force[c * stride + i] (stride: grains padded to whole groups).
 struct PairPass {
