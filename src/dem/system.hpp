@@ -146,8 +146,12 @@ class System {
   }
   /// After build_from_reference: the springs of saved_ into the slots of their pairs.
   void restore_springs();
-  /// After build_from_reference on one rank: the springs of prev_ into the slots of their pairs.
-  void restore_from_previous();
+  /// One plus the largest grain id of the previous list and of the grains now, or 0 when the ids
+  /// are negative or too sparse to index a table of that length.
+  std::size_t id_span() const;
+  /// After build_from_reference on one rank: the springs of prev_ into the slots of their pairs
+  /// (span: id_span() before the rebuild).
+  void restore_from_previous(std::size_t span);
   void inverse_masses();
   /// Decomposed runs: grains to their owners (with wall springs and saved_ springs), ghost
   /// copies from the neighbours (chosen by reference position) and their refresh every step.

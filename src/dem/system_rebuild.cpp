@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
-#include <utility>
 
 #include "dem/pair_kernel.hpp"
 #include "dem/system.hpp"
@@ -30,8 +29,10 @@ void System::collect_history() {
 void System::rebuild(bool allow_sort, bool dedupe) {
   const std::size_t nw = walls_.size();
   // On one rank the new rows take their springs from the previous rows directly (in parallel);
-  // decomposed, grains change owner and carry their springs by id pair (saved_).
-  const bool from_rows = !decomposed();
+  // decomposed, grains change owner and carry their springs by id pair (saved_), as do ids too
+  // sparse to index a table by.
+  const std::size_t span = decomposed() ? 0 : id_span();
+  const bool from_rows = span > 0;
   if (!from_rows) collect_history();
   ghosts_.clear();
   // Wall springs: reset when the walls changed (set_domain between inits), else they follow
@@ -86,41 +87,29 @@ void System::rebuild(bool allow_sort, bool dedupe) {
     prev_.ids.swap(hist_ids_);
   }
   build_from_reference();
-  if (from_rows) restore_from_previous();
+  if (from_rows) restore_from_previous(span);
   else restore_springs();
   ++rebuilds_;
 }
 
-void System::restore_from_previous() {
-  // The spring of pair (a, b) is in a's previous row, or (a without one: a new or a fixed grain
-  // until now) the opposite of the one in b's: the values the map by id pair would give.
-  const PreviousRows& o = prev_;
-  if (o.rows == 0 || o.nbr.empty()) return;
+std::size_t System::id_span() const {
   std::int64_t top = -1;
   bool negative = false;
-  for (const std::vector<std::int64_t>* ids : {&o.ids, &std::as_const(hist_ids_)})
+  for (const std::vector<std::int64_t>* ids : {&hist_ids_, &p_.id})
     for (auto id : *ids) {
       top = std::max(top, id);
       negative = negative || id < 0;
     }
-  // Previous row by grain id (ids are dense in every case sandflow sets up; sparse ones go
-  // through the map).
+  // Ids are dense in every case sandflow sets up.
   const std::size_t span = static_cast<std::size_t>(top + 1);
-  if (negative || span > 8 * (o.ids.size() + hist_ids_.size()) + 1024) {
-    saved_.clear();
-    for (std::size_t r = 0; r < o.rows; ++r)
-      for (std::size_t m = 0; m < o.length[r]; ++m) {
-        const std::size_t s = o.group_start[r / o.lanes] + m * o.lanes + r % o.lanes;
-        const std::size_t ks = o.nbr.size();
-        const Vec3 h{o.hist[s], o.hist[ks + s], o.hist[2 * ks + s]};
-        if (h.x == 0 && h.y == 0 && h.z == 0) continue;
-        const std::int64_t a = o.ids[r], b = o.ids[o.nbr[s]];
-        saved_[a < b ? PairKey{a, b} : PairKey{b, a}] = a < b ? h : Vec3{-h.x, -h.y, -h.z};
-      }
-    restore_springs();
-    saved_.clear();
-    return;
-  }
+  return negative || span > 8 * (hist_ids_.size() + p_.size()) + 1024 ? 0 : span;
+}
+
+void System::restore_from_previous(std::size_t span) {
+  // The spring of pair (a, b) is in a's previous row, or (a without one: a new or a fixed grain
+  // until now) the opposite of the one in b's: the values the map by id pair would give.
+  const PreviousRows& o = prev_;
+  if (o.rows == 0 || o.nbr.empty()) return;
   row_of_.assign(span, -1);
   for (std::size_t r = 0; r < o.rows; ++r) row_of_[o.ids[r]] = static_cast<std::int32_t>(r);
   const std::size_t ks = o.nbr.size(), k = nl_.slots();

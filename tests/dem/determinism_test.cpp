@@ -128,12 +128,15 @@ TEST(DemDeterminism, RestartIsBitForBit) {
 
 namespace {
 // The falling bed; `materials` 2: every other mobile grain of a second, softer and rougher
-// material (the kernel gathers per-pair coefficients).
-// `mixed`: mobile grains' masses spread over +-20 % (the kernel derives eta_n from each pair's
-// masses instead of the two values of equal grains).
-void falling_bed_run(System& s, int threads, int materials, long steps, bool mixed = false) {
+// material (the kernel gathers per-pair coefficients). Masses: `spread`, the mobile grains'
+// spread over +-20 %; `lone_heavier`, one more grain of density 2600 alone near the lid (it falls
+// 1 um in 400 steps and touches nothing). Either makes the kernel derive eta_n from each pair's
+// masses instead of the two values of equal grains.
+enum class Masses { equal, spread, lone_heavier };
+void falling_bed_run(System& s, int threads, int materials, long steps,
+                     Masses masses = Masses::equal) {
   falling_bed(s);
-  if (mixed) {
+  if (masses == Masses::spread) {
     Particles& p = s.particles();
     for (std::size_t i = 0; i < p.size(); ++i)
       if (!p.is_fixed(i)) {
@@ -141,6 +144,8 @@ void falling_bed_run(System& s, int threads, int materials, long steps, bool mix
         p.inertia[i] = 0.4 * p.mass[i] * p.radius[i] * p.radius[i];
       }
   }
+  if (masses == Masses::lone_heavier)
+    s.particles().add(100000, Kind::mobile, 0, r_p, 2600, {2.5e-3, 28 * d_p, 2.5e-3});
   if (materials == 2) {
     Material soft = paper_material(0.5, 0.6);
     soft.k_n = 120;
@@ -165,18 +170,19 @@ TEST(DemDeterminism, EveryInstructionSetGivesTheSameBits) {
   // Also with grains of unequal mass, whose eta_n the kernel derives from each pair's masses.
   const auto targets = pair_pass_targets();
   ASSERT_FALSE(targets.empty());
-  for (const auto& [materials, mixed] : {std::pair{1, false}, {2, false}, {1, true}}) {
+  for (const auto& [materials, masses] :
+       {std::pair{1, Masses::equal}, {2, Masses::equal}, {1, Masses::spread}}) {
     use_pair_pass_target(static_cast<int>(targets.size()) - 1);  // the last: the emulation
     System ref;
-    falling_bed_run(ref, 1, materials, 400, mixed);
+    falling_bed_run(ref, 1, materials, 400, masses);
     EXPECT_GT(ref.rebuilds(), 2);
     EXPECT_GT(ref.contacts(), 100u);
     for (std::size_t t = 0; t + 1 < targets.size(); ++t) {
-      SCOPED_TRACE(::testing::Message() << materials << " materials, mixed masses " << mixed << ", "
+      SCOPED_TRACE(::testing::Message() << materials << " materials, masses " << static_cast<int>(masses) << ", "
                                         << targets[t] << " against " << targets.back());
       use_pair_pass_target(static_cast<int>(t));
       System vec;
-      falling_bed_run(vec, 1, materials, 400, mixed);
+      falling_bed_run(vec, 1, materials, 400, masses);
       EXPECT_EQ(vec.contacts(), ref.contacts());
       expect_identical(vec.particles(), ref.particles());
     }
@@ -188,32 +194,21 @@ TEST(DemDeterminism, EveryInstructionSetGivesTheSameBits) {
 TEST(DemDeterminism, EqualGrainsGiveTheBitsOfThePerPairMasses) {
   // With equal mobile grains the kernel takes eta_n from two values per material pair, computed
   // in the scalar order of the per-pair formula; one grain of another density anywhere in the box
-  // sends every pair through the formula itself. That grain sits alone near the lid (it falls
-  // 1 um in the run and touches nothing), so the others must keep their bits exactly.
+  // sends every pair through the formula itself. That grain touches nothing, so the others must
+  // keep their bits exactly.
   for (int materials : {1, 2}) {
     SCOPED_TRACE(::testing::Message() << materials << " materials");
     System equal, mixed;
     falling_bed_run(equal, 1, materials, 400);
-    falling_bed(mixed);
-    mixed.particles().add(100000, Kind::mobile, 0, r_p, 2600, {2.5e-3, 28 * d_p, 2.5e-3});
-    if (materials == 2) {
-      Material soft = paper_material(0.5, 0.6);
-      soft.k_n = 120;
-      soft.k_t = 40;
-      mixed.materials().add(soft);
-      Particles& p = mixed.particles();
-      for (std::size_t i = 0; i < p.size(); ++i)
-        if (!p.is_fixed(i) && i % 2 == 1 && p.id[i] != 100000) p.material[i] = 1;
-    }
-    mixed.set_skin(0.02);
-    mixed.set_threads(1);
-    mixed.init();
-    mixed.run(400);
+    falling_bed_run(mixed, 1, materials, 400, Masses::lone_heavier);
     const Particles& a = equal.particles();
     const Particles& b = mixed.particles();
     ASSERT_EQ(b.size(), a.size() + 1);
     EXPECT_GT(equal.contacts(), 100u);
-    std::size_t compared = 0;
+    const std::size_t lone = index_of(b, 100000);
+    ASSERT_LT(lone, b.size());
+    EXPECT_EQ(b.fx[lone], 0) << "the lone grain must touch nothing";
+    EXPECT_EQ(b.fz[lone], 0) << "the lone grain must touch nothing";
     for (std::size_t i = 0; i < a.size(); ++i) {
       const std::size_t k = index_of(b, a.id[i]);
       ASSERT_LT(k, b.size());
@@ -222,9 +217,7 @@ TEST(DemDeterminism, EqualGrainsGiveTheBitsOfThePerPairMasses) {
       ASSERT_EQ(a.wz[i], b.wz[k]) << a.id[i];
       ASSERT_EQ(a.fy[i], b.fy[k]) << a.id[i];
       ASSERT_EQ(a.tx[i], b.tx[k]) << a.id[i];
-      ++compared;
     }
-    EXPECT_EQ(compared, a.size());
   }
 }
 
