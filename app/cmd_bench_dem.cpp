@@ -60,9 +60,18 @@ dem::Material paper_material() {
   return m;
 }
 
-void configure(dem::System& s, Vec3 lo, Vec3 hi) {
+// The contact model of the timed runs: Hertz-Mindlin with softened sand (Y 5 MPa, nu 0.3,
+// whose contact time at 0.1 m/s, 1.07e-4 s, is near the linear springs' 6.9e-5 s), on the bed
+// the linear springs settled.
+void configure(dem::System& s, Vec3 lo, Vec3 hi,
+               dem::ContactModel model = dem::ContactModel::clamped) {
+  dem::Material m = paper_material();
+  if (model == dem::ContactModel::hertz_mindlin) m.youngs_modulus = 5e6, m.poisson_ratio = 0.3;
+  dem::DemParams prm = s.params();
+  prm.contact_model = model;
+  s.set_params(prm);
   s.materials().clear();
-  s.materials().add(paper_material());
+  s.materials().add(m);
   dem::Domain d;
   d.lo = lo;
   d.hi = hi;
@@ -112,9 +121,19 @@ int target_index(const std::string& name) {
                                fmt::join(all, ", ")));
 }
 
+const std::vector<std::string> model_names{"clamped", "lammps_hooke_history", "hertz_mindlin"};
+
+dem::ContactModel model_of(const std::string& name) {
+  for (std::size_t k = 0; k < model_names.size(); ++k)
+    if (model_names[k] == name) return static_cast<dem::ContactModel>(k);
+  throw InputError(fmt::format("bench dem: --model {} is not a contact model (allowed: {})", name,
+                               fmt::join(model_names, ", ")));
+}
+
 void run_bench(long grains, long steps, const std::vector<int>& threads,
-               std::vector<std::string> isas, real skin, const std::string& bed,
-               std::string cache, long settle, long relax, int repeat) {
+               std::vector<std::string> isas, const std::vector<std::string>& models, real skin,
+               const std::string& bed, std::string cache, long settle, long relax, int repeat) {
+  for (const auto& name : models) model_of(name);
   if (isas.empty()) isas.push_back(dem::pair_pass_targets().front());
   for (const auto& name : isas) target_index(name);  // unknown names stop before any work
   dem::System base;
@@ -161,11 +180,12 @@ void run_bench(long grains, long steps, const std::vector<int>& threads,
     long rebuilds = 0;
   };
   for (int rep = 0; rep < repeat; ++rep)
+    for (const std::string& model : models)
     for (const std::string& isa : isas)
     for (int t : threads) {
       dem::use_pair_pass_target(target_index(isa));
       auto measure = [&](const Comm& comm, dem::System& s) {
-        configure(s, base.domain().lo, base.domain().hi);
+        configure(s, base.domain().lo, base.domain().hi, model_of(model));
         s.set_threads(t);
         if (comm.size() > 1)
           s.set_decomposition(std::make_shared<dem::Decomposition>(
@@ -209,10 +229,10 @@ void run_bench(long grains, long steps, const std::vector<int>& threads,
             "\"particle_steps_per_s\":%.4g,\"seconds\":%.4g,\"particle_steps_per_cpu_s\":%.4g,"
             "\"cpu_seconds\":%.4g,\"contacts_per_grain\":%.3f,"
             "\"neighbours_per_grain\":%.3f,\"rebuilds\":%ld,\"isa\":\"%s\",\"list_padding\":%.3f,\"skin\":%g,"
-            "\"bed\":\"%s\"%s}\n",
+            "\"model\":\"%s\",\"bed\":\"%s\"%s}\n",
             n, t, steps, work / tm.seconds, tm.seconds, work / tm.cpu, tm.cpu, contacts / n,
-            pairs / n, tm.rebuilds, dem::pair_pass_target(), padding, skin, source.c_str(),
-            scaling.c_str());
+            pairs / n, tm.rebuilds, dem::pair_pass_target(), padding, skin, model.c_str(),
+            source.c_str(), scaling.c_str());
       std::fflush(stdout);
     }
 }
@@ -229,6 +249,7 @@ void add(CLI::App& root, int& /*exit_code*/) {
   auto relax = std::make_shared<long>(10000);
   auto repeat = std::make_shared<int>(1);
   auto isa = std::make_shared<std::vector<std::string>>();
+  auto models = std::make_shared<std::vector<std::string>>(std::vector<std::string>{"clamped"});
   auto skin = std::make_shared<real>(dem::DemParams{}.skin);
   cmd->add_option("--grains", *grains, "Grains of the lattice bed (NX x 20 x NX/4 sites)")
       ->check(CLI::PositiveNumber);
@@ -247,11 +268,15 @@ void add(CLI::App& root, int& /*exit_code*/) {
                   "Instruction sets of the grain-grain kernel, one run each (default: the best; "
                   "e.g. AVX3_DL,AVX2,SSE4,SCALAR)")
       ->delimiter(',');
+  cmd->add_option("--model", *models,
+                  "Contact models of the timed runs, one run each (default clamped; "
+                  "lammps_hooke_history, hertz_mindlin)")
+      ->delimiter(',');
   cmd->add_option("--skin", *skin, "Neighbour-list skin of the timed runs, relative to the diameter")
       ->check(CLI::PositiveNumber);
   cmd->callback([=] {
     if (!bed->empty()) require_one_rank("sandflow bench dem --bed");
-    run_bench(*grains, *steps, *threads, *isa, *skin, *bed, *cache, *settle, *relax, *repeat);
+    run_bench(*grains, *steps, *threads, *isa, *models, *skin, *bed, *cache, *settle, *relax, *repeat);
   });
 }
 

@@ -19,7 +19,8 @@
 #   ENGINES ("lammps liggghts sandflow"), SANDFLOW (build/sandflow), FORCE (0),
 #   QUIET_WAIT_S (0; > 0: before each run wait up to that long for the machine to be quiet,
 #   QUIET_CORES (0.3) cores busy at most), MPI_BIND (core: mpirun --bind-to; none on a
-#   machine shared with other work)
+#   machine shared with other work), MODEL (hooke; hertz: LAMMPS gran/hertz/history,
+#   dem/contact_hertz.lmp, beside sandflow's --model hertz_mindlin; LIGGGHTS not run)
 # Output: bench/results/dem_<date>.csv and dem_<date>/ (every engine's log)
 set -u -o pipefail
 source "$(dirname "$0")/lib.sh"
@@ -30,6 +31,13 @@ CORES=${CORES:-"1 2"}
 ENGINES=${ENGINES:-"lammps liggghts sandflow"}
 SANDFLOW=$(realpath -m "${SANDFLOW:-$REPO_DIR/build/sandflow}")
 FORCE=${FORCE:-0}
+MODEL=${MODEL:-hooke}
+case $MODEL in
+  hooke) CONTACT_LMP=$BENCH_DIR/dem/contact.lmp SANDFLOW_MODEL=clamped ;;
+  hertz) CONTACT_LMP=$BENCH_DIR/dem/contact_hertz.lmp SANDFLOW_MODEL=hertz_mindlin
+         ENGINES=${ENGINES//liggghts/} ;;
+  *) echo "MODEL=$MODEL: hooke or hertz" >&2; exit 2 ;;
+esac
 GRAINS=$BENCH_DIR/dem/grains.in
 BEDS=$BENCH_DIR/work/dem
 STAMP=$(date -u +%Y%m%dT%H%M%SZ)
@@ -81,10 +89,10 @@ run_one() {  # engine grains cores rep
   local pre=$RUNS/${engine}_${n}_c${np}_r${rep} loop steps atoms rate
   case $engine in
     lammps|liggghts)
-      local exe=lmp ext=lmp
-      [ "$engine" = liggghts ] && exe=liggghts ext=liggghts
+      local exe=lmp ext=lmp contact=$CONTACT_LMP
+      [ "$engine" = liggghts ] && exe=liggghts ext=liggghts contact=$BENCH_DIR/dem/contact.liggghts
       OMP_NUM_THREADS=1 timed "$pre" $(mpi_prefix "$np") $exe -nocite -in "$BENCH_DIR/dem/run.$ext" \
-        -var GRAINS "$GRAINS" -var CONTACT "$BENCH_DIR/dem/contact.$ext" -var BED "$bed" \
+        -var GRAINS "$GRAINS" -var CONTACT "$contact" -var BED "$bed" \
         -var NSTEP "$NSTEP" -log none || return 1
       read -r loop steps atoms <<< "$(loop_time_of "$pre.log")"
       if [ "$atoms" != "$n" ] || [ "$steps" != "$NSTEP" ]; then
@@ -95,12 +103,12 @@ run_one() {  # engine grains cores rep
       [ $SANDFLOW_OK = 1 ] || return 0
       # --relax-steps 0: start from the data file with empty contact history, as the peers do.
       OMP_NUM_THREADS=$np timed "$pre" "$SANDFLOW" bench dem --bed "$bed" --steps "$NSTEP" \
-        --threads "$np" --relax-steps 0 || return 1
+        --threads "$np" --relax-steps 0 --model "$SANDFLOW_MODEL" || return 1
       rate=$(grep -o '"particle_steps_per_s": *[0-9.eE+-]*' "$pre.log" | tail -1 | sed 's/.*: *//')
       [ -n "$rate" ] || { echo "  no particle_steps_per_s in $pre.log" >&2; return 1; }
       loop=$(ratio $((n * NSTEP)) "$rate") ;;
   esac
-  record "$CSV" dem "$engine" "bed$n" "$n" "$np" "$rep" "$NSTEP" "$loop" "$WALL_S" "$OTHER_CPU_S"
+  record "$CSV" dem "$engine" "bed$n$([ "$MODEL" = hertz ] && echo -hertz)" "$n" "$np" "$rep" "$NSTEP" "$loop" "$WALL_S" "$OTHER_CPU_S"
   printf '  %-8s bed%-6s cores=%d rep=%d  loop %8.3f s  %10.4g particle-steps/s  (other load %s cpu-s)\n' \
     "$engine" "$n" "$np" "$rep" "$loop" "$(ratio $((n * NSTEP)) "$loop")" "$OTHER_CPU_S"
 }

@@ -217,7 +217,9 @@ void check_bed_time_step(const dem::System& sys, const BedReport& plan, Config& 
   if (sys.params().allow_large_dt || plan.min_diameter <= 0) return;
   const dem::Material& m = sys.materials()[0];
   const real d = plan.min_diameter;
-  const real tc = dem::contact_time(m, m.density * pi / 12 * d * d * d);
+  const real tc = dem::model_contact_time(sys.params().contact_model, sys.materials().pair(0, 0),
+                                          m.density * pi / 12 * d * d * d, d / 4,
+                                          sys.params().impact_speed);
   if (sys.dt() > tc / 50)
     dem.fail("dt", fmt::format("exceeds t_c / 50 = {:.4g} s (contact time t_c = {:.4g} s of two "
                                "grains of {:.4g} m); lower dt or set [dem] allow_large_dt = true",

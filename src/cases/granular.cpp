@@ -124,8 +124,13 @@ std::vector<std::pair<std::string, std::string>> GranularSimulation::derived() c
   const real d = plan_.mobile_diameter;
   const real mass = m.density * pi / 6 * d * d * d;
   // Grain-grain contacts have m_eff = m/2, contacts with fixed grains and walls m_eff = m.
-  const real tc = dem::contact_time(m, mass / 2);
-  const real tc_fixed = dem::contact_time(m, mass);
+  const auto& prm = sys_.params();
+  const auto time = [&](real m_eff) {
+    return dem::model_contact_time(prm.contact_model, sys_.materials().pair(0, 0), m_eff, d / 4,
+                                   prm.impact_speed);
+  };
+  const real tc = time(mass / 2);
+  const real tc_fixed = time(mass);
   const long grains = plan_.fixed + plan_.mobile;
   return {{"grains (fixed + mobile)", fmt::format("{} + {} = {}", plan_.fixed, plan_.mobile, grains)},
           {"mobile grain diameter", fmt::format("{:.4g} m", d)},
@@ -158,7 +163,9 @@ std::vector<std::string> GranularSimulation::warnings() const {
   std::vector<std::string> w;
   const dem::Material& m = sys_.materials()[0];
   const real d = plan_.min_diameter;
-  const real tc = dem::contact_time(m, m.density * pi / 12 * d * d * d);
+  const real tc = dem::model_contact_time(sys_.params().contact_model, sys_.materials().pair(0, 0),
+                                          m.density * pi / 12 * d * d * d, d / 4,
+                                          sys_.params().impact_speed);
   if (sys_.dt() > tc / 50)
     w.push_back(fmt::format("dt_p = {:.3g} s exceeds t_c / 50 = {:.3g} s ([dem] allow_large_dt "
                             "is set): contacts are under-resolved",

@@ -3,6 +3,7 @@
 // calls): linear spring-dashpot normal force, tangential spring with history and Coulomb limit
 // (Cundall & Strack 1979; paper sec. 2, eq. 1). contact_force is the default (clamped) law,
 // lammps_hooke_history_force the LAMMPS one; contact_law picks one at compile time.
+// Hertz-Mindlin is contact_force with coefficients that depend on the overlap (hertz_coef).
 #include <algorithm>
 #include <cmath>
 
@@ -134,11 +135,37 @@ inline void lammps_hooke_history_force(real nx, real ny, real nz, real delta, re
   contact_output(nx, ny, nz, fn, ftx, fty, ftz, F);
 }
 
+/// The coefficients of one contact under model M (material.hpp): g and k_n, k_t as
+/// model_damping_factor and model_normal_stiffness, m_eff and r_eff the contact's. The linear
+/// models take them as they are; Hertz-Mindlin scales both stiffnesses by the contact radius
+/// a = sqrt(r_eff delta) and forms eta_n from the scaled k_n (Tsuji et al. 1992).
+template <ContactModel M>
+inline ContactCoef contact_coef(real k_n, real k_t, real mu, real g, real td, real m_eff,
+                                real r_eff, real delta) {
+  if constexpr (M == ContactModel::hertz_mindlin) {
+    const real a = std::sqrt(r_eff * delta);
+    k_n *= a;
+    k_t *= a;
+  }
+  const real e = g * std::sqrt(m_eff * k_n);
+  return {k_n, k_t, mu, e, td * e};
+}
+
+/// Elastic energy held by one contact (diagnostics): the normal spring's work, 1/2 k_n delta^2
+/// (Hertz-Mindlin: 2/5 k_n(delta) delta^2), and the tangential spring's 1/2 k_t |xi|^2 at the
+/// current stiffness; h2 = |xi|^2.
+inline real contact_energy(ContactModel m, const PairCoefficients& c, real r_eff, real delta,
+                           real h2) {
+  if (m != ContactModel::hertz_mindlin) return 0.5 * c.k_n * delta * delta + 0.5 * c.k_t * h2;
+  const real a = std::sqrt(r_eff * delta);
+  return 0.4 * c.k_hz * a * delta * delta + 0.5 * c.kt_hz * a * h2;
+}
+
 /// The law of model M, chosen at compile time (the force pass is instantiated per model).
 template <ContactModel M, bool Update>
 inline void contact_law(real nx, real ny, real nz, real delta, real vx, real vy, real vz, real ox,
                         real oy, real oz, const ContactCoef& k, real dt, real* h, real* F) {
-  if constexpr (M == ContactModel::clamped)
+  if constexpr (M != ContactModel::lammps_hooke_history)
     contact_force<Update>(nx, ny, nz, delta, vx, vy, vz, ox, oy, oz, k, dt, h, F);
   else
     lammps_hooke_history_force<Update>(nx, ny, nz, delta, vx, vy, vz, ox, oy, oz, k, dt, h, F);

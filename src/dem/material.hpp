@@ -1,8 +1,9 @@
 #pragma once
-// Grain materials and the linear spring-dashpot coefficients derived from them (paper sec. 2,
-// Cundall & Strack 1979, Tsuji et al. 1993). Grain size is not a material property: the radius
-// is per grain, so the damping coefficient is formed per contact from the contact's own
-// effective mass (see damping_coefficient).
+// Grain materials and the contact coefficients derived from them: the linear spring-dashpot
+// (paper sec. 2, Cundall & Strack 1979, Tsuji et al. 1993) and Hertz-Mindlin with the damping
+// of Tsuji et al. (1992). Grain size is not a material property: the radius is per grain, so
+// the damping coefficient is formed per contact from the contact's own effective mass (see
+// damping_coefficient).
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -18,6 +19,8 @@ struct Material {
   real restitution = 0.3;      // normal coefficient of restitution e, in (0, 1]
   real friction = 0.4;         // Coulomb friction coefficient mu, >= 0
   real tangential_damping = 0.5;  // eta_t / eta_n (LAMMPS gamma_t = gamma_n / 2)
+  real youngs_modulus = 0;     // Y [Pa] of the Hertz-Mindlin model (0: not given)
+  real poisson_ratio = 0.25;   // nu of the Hertz-Mindlin model, in [0, 0.5)
 };
 
 /// Restitution of the linear spring-dashpot whose normal force is clamped at zero (no
@@ -77,23 +80,72 @@ inline real unclamped_contact_time(real zeta, real k_n, real m_eff) {
   return pi / (std::sqrt(k_n / m_eff) * std::sqrt(1 - zeta * zeta));
 }
 
-/// The contact law ([dem] contact_model; docs/dem.md): today's clamped spring-dashpot, or
-/// LAMMPS pair gran/hooke/history reproduced (contact.hpp).
-enum class ContactModel : std::uint8_t { clamped, lammps_hooke_history };
+/// Hertz-Mindlin with Tsuji et al.'s (1992) damping, clamped as contact_force: with the
+/// contact radius a = sqrt(R* delta) (R* = r_i r_j / (r_i + r_j), r_i against a wall),
+///   F_n = max(0, k_n(delta) delta - eta_n v_n),  k_n(delta) = 4/3 Y* a,
+///   k_t(delta) = 8 G* a (Mindlin's no-slip stiffness),  eta_n = alpha sqrt(m_eff k_n(delta)),
+/// i.e. eta_n = alpha sqrt(m_eff K) delta^(1/4) for F = K delta^(3/2). In x = delta / x0,
+/// t = t' v0 / x0 with x0 = (m_eff v0^2 / K)^(2/5), an impact at v0 obeys
+///   x'' = -max(0, x^(3/2) + alpha x^(1/4) x'),  x(0) = 0, x'(0) = 1,
+/// free of v0: e depends on alpha alone, and t_c = tau(alpha) (m_eff / K)^(2/5) v0^(-1/5).
+/// hertz_impact integrates it (RK4, step 2.5e-4: e and tau to ~1e-6; the x^(1/4) at touch
+/// lowers the order to ~1.25); tau(0) = 3.2181, Hertz's elastic 2.868 (m_eff^2/(R* Y*^2
+/// v0))^(1/5) (Johnson 1985, eq. 11.24).
+struct HertzImpact {
+  real restitution, duration;  // e and tau of the dimensionless impact
+};
+HertzImpact hertz_impact(real alpha);
+
+/// The alpha that gives restitution e (hertz_impact inverted by bisection; e decreases with
+/// alpha): 0 for e = 1.
+real hertz_damping(real e);
+
+/// Contact time of a Hertz-Mindlin impact at speed v0 between grains of effective radius and
+/// mass r_eff, m_eff, with k_hz = 4/3 Y* (and the alpha of the contact).
+real hertz_contact_time(real alpha, real k_hz, real r_eff, real m_eff, real v0);
+
+/// Y* and G* of a pair of materials (Johnson 1985): 1/Y* = (1 - nu_a^2)/Y_a + (1 - nu_b^2)/Y_b,
+/// 1/G* = 2 (2 - nu_a)(1 + nu_a)/Y_a + 2 (2 - nu_b)(1 + nu_b)/Y_b (a wall: the grain's own
+/// material on both sides).
+real effective_youngs(const Material& a, const Material& b);
+real effective_shear(const Material& a, const Material& b);
+
+/// The contact law ([dem] contact_model; docs/dem.md): today's clamped spring-dashpot, LAMMPS
+/// pair gran/hooke/history reproduced, or Hertz-Mindlin (contact.hpp).
+enum class ContactModel : std::uint8_t { clamped, lammps_hooke_history, hertz_mindlin };
 
 /// Contact coefficients of a pair of materials (index a*count+b). Identical materials give the
 /// material's own values; different ones combine as: k harmonic mean 2ab/(a+b) (springs in
 /// series of the two halves), gamma, mu and the tangential damping ratio arithmetic means.
+/// Hertz-Mindlin: k_hz = 4/3 Y*, kt_hz = 8 G* (effective_youngs, effective_shear), alpha the
+/// mean of the two materials' hertz_damping (0 when a material has no Young's modulus).
 struct PairCoefficients {
   real k_n, k_t, gamma, friction, tangential_damping;
   real gamma_unclamped;  // the damping ratio of the unclamped model (unclamped_damping_ratio)
+  real k_hz, kt_hz, alpha;
 };
 
-/// The damping ratio that a contact model forms eta_n = 2 gamma sqrt(m_eff k_n) with: each
-/// model's own inverse of the restitution, so that e holds in both.
-inline real model_damping_ratio(ContactModel m, const PairCoefficients& c) {
-  return m == ContactModel::clamped ? c.gamma : c.gamma_unclamped;
+/// What a contact model forms eta_n = g sqrt(m_eff k) with: g = 2 gamma and k = k_n for the
+/// linear models (each model's own inverse of the restitution, so that e holds in both), g =
+/// alpha and k = k_n(delta) for Hertz-Mindlin.
+inline real model_damping_factor(ContactModel m, const PairCoefficients& c) {
+  return m == ContactModel::clamped ? 2.0 * c.gamma
+         : m == ContactModel::lammps_hooke_history ? 2.0 * c.gamma_unclamped
+                                                   : c.alpha;
 }
+/// The stiffness a contact model's pair pass scales (Hertz-Mindlin: by a = sqrt(R* delta)).
+inline real model_normal_stiffness(ContactModel m, const PairCoefficients& c) {
+  return m == ContactModel::hertz_mindlin ? c.k_hz : c.k_n;
+}
+inline real model_tangential_stiffness(ContactModel m, const PairCoefficients& c) {
+  return m == ContactModel::hertz_mindlin ? c.kt_hz : c.k_t;
+}
+
+/// The duration of a binary contact of two grains of a material pair under a model, for the
+/// time-step check: m_eff and r_eff of the pair; Hertz-Mindlin at impact speed v0 (t_c falls
+/// as v0^(-1/5)).
+real model_contact_time(ContactModel m, const PairCoefficients& c, real m_eff, real r_eff,
+                        real v0);
 
 class MaterialTable {
  public:

@@ -28,8 +28,11 @@ namespace hn = hwy::HWY_NAMESPACE;
 // 1.44e7 particle-steps/s (one core, 2026-12-24); the 20,480-grain bed does not notice.
 constexpr std::size_t prefetch_rows = 6;
 
-template <bool Lammps, bool Update, bool Multi, bool Uniform>
+template <ContactModel Law, bool Update, bool Multi, bool Uniform = false>
 PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
+  constexpr bool Lammps = Law == ContactModel::lammps_hooke_history;
+  constexpr bool Hertz = Law == ContactModel::hertz_mindlin;
+  static_assert(!(Hertz && Uniform), "Hertz-Mindlin's eta_n depends on the overlap");
   const hn::ScalableTag<real> d;
   const hn::RebindToSigned<decltype(d)> di;
   const hn::Rebind<std::int32_t, decltype(d)> di32;
@@ -88,7 +91,8 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
       V dz = hn::Sub(zi, hn::GatherIndex(d, pos + 2, j16));
       dx = hn::Sub(dx, hn::Mul(Lx, hn::Round(hn::Mul(dx, iLx))));  // minimum image
       dz = hn::Sub(dz, hn::Mul(Lz, hn::Round(hn::Mul(dz, iLz))));
-      const V rs = hn::Add(ri, hn::GatherIndex(d, pos + 3, j16));
+      const V rj = hn::GatherIndex(d, pos + 3, j16);
+      const V rs = hn::Add(ri, rj);
       const V d2 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
       const auto touch = hn::And(hn::Lt(d2, hn::Mul(rs, rs)), active);
       std::uint8_t& sprung = a.row_springs[s / N];
@@ -124,7 +128,15 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
         td = hn::GatherIndex(d, a.tangential_damping, t);
         g2 = hn::GatherIndex(d, a.damping2, t);
       }
-      // eta_n as damping_coefficient from the effective mass, in its order of operations; with
+      // contact_coef: Hertz-Mindlin scales both stiffnesses by the contact radius
+      // a = sqrt(R* delta), R* = r_i r_j / (r_i + r_j) (NaN in lanes out of contact: masked).
+      V knc = kn, ktc = kt;
+      if constexpr (Hertz) {
+        const V ca = hn::Sqrt(hn::Mul(hn::Div(hn::Mul(ri, rj), rs), delta));
+        knc = hn::Mul(kn, ca);
+        ktc = hn::Mul(kt, ca);
+      }
+      // eta_n as contact_coef from the effective mass, in its order of operations; with
       // equal mobile grains its two values (against a mobile and a fixed grain), computed so.
       const V mj = hn::GatherIndex(d, vel + 3, j16);
       const auto fixed_j = hn::Lt(mj, zero);
@@ -137,7 +149,7 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
         }
       } else {
         const V me = hn::IfThenElse(fixed_j, mi, hn::Div(hn::Mul(mi, mj), hn::Add(mi, mj)));
-        eta_n = hn::Mul(g2, hn::Sqrt(hn::Mul(me, kn)));
+        eta_n = hn::Mul(g2, hn::Sqrt(hn::Mul(me, knc)));
       }
       const V eta_t = hn::Mul(td, eta_n);
 
@@ -157,12 +169,12 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
         hz = hn::Add(hz, hn::Mul(vtz, dt));
       };
       const auto spring_dashpot = [&] {
-        ftx = hn::Neg(hn::Add(hn::Mul(kt, hx), hn::Mul(eta_t, vtx)));
-        fty = hn::Neg(hn::Add(hn::Mul(kt, hy), hn::Mul(eta_t, vty)));
-        ftz = hn::Neg(hn::Add(hn::Mul(kt, hz), hn::Mul(eta_t, vtz)));
+        ftx = hn::Neg(hn::Add(hn::Mul(ktc, hx), hn::Mul(eta_t, vtx)));
+        fty = hn::Neg(hn::Add(hn::Mul(ktc, hy), hn::Mul(eta_t, vty)));
+        ftz = hn::Neg(hn::Add(hn::Mul(ktc, hz), hn::Mul(eta_t, vtz)));
       };
       if constexpr (!Lammps) {  // contact_force
-        fn = hn::Max(hn::Sub(hn::Mul(kn, delta), hn::Mul(eta_n, vn)), zero);
+        fn = hn::Max(hn::Sub(hn::Mul(knc, delta), hn::Mul(eta_n, vn)), zero);
         // Tangential spring, rotated into the current tangent plane at constant length.
         {
           const V hn_ = hn::Add(hn::Add(hn::Mul(hx, nx), hn::Mul(hy, ny)), hn::Mul(hz, nz));
@@ -193,7 +205,7 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
           if (!hn::AllFalse(d, slide)) {
             const V sc = hn::IfThenElseZero(hn::Gt(ft2, zero), hn::Div(fmax, hn::Sqrt(ft2)));
             const V sx = hn::Mul(ftx, sc), sy = hn::Mul(fty, sc), sz = hn::Mul(ftz, sc);
-            const V ik = hn::Div(one, kt);
+            const V ik = hn::Div(one, ktc);
             hx = hn::IfThenElse(slide, hn::Mul(hn::Neg(hn::Add(sx, hn::Mul(eta_t, vtx))), ik), hx);
             hy = hn::IfThenElse(slide, hn::Mul(hn::Neg(hn::Add(sy, hn::Mul(eta_t, vty))), ik), hy);
             hz = hn::IfThenElse(slide, hn::Mul(hn::Neg(hn::Add(sz, hn::Mul(eta_t, vtz))), ik), hz);
@@ -203,7 +215,7 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
           }
         }
       } else {  // lammps_hooke_history_force
-        fn = hn::Sub(hn::Mul(kn, delta), hn::Mul(eta_n, vn));
+        fn = hn::Sub(hn::Mul(knc, delta), hn::Mul(eta_n, vn));
         if constexpr (Update) advance_spring();
         const V h2 = hn::Add(hn::Add(hn::Mul(hx, hx), hn::Mul(hy, hy)), hn::Mul(hz, hz));
         if constexpr (Update) {  // projected onto the tangent plane, length not restored
@@ -220,9 +232,9 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
           const V sc = hn::Div(fmax, hn::Sqrt(ft2));
           const auto spring = hn::Gt(h2, zero);
           const auto reset = hn::And(slide, spring);
-          const V dx_ = hn::Div(hn::Mul(eta_t, vtx), kt);
-          const V dy_ = hn::Div(hn::Mul(eta_t, vty), kt);
-          const V dz_ = hn::Div(hn::Mul(eta_t, vtz), kt);
+          const V dx_ = hn::Div(hn::Mul(eta_t, vtx), ktc);
+          const V dy_ = hn::Div(hn::Mul(eta_t, vty), ktc);
+          const V dz_ = hn::Div(hn::Mul(eta_t, vtz), ktc);
           hx = hn::IfThenElse(reset, hn::Sub(hn::Mul(sc, hn::Add(hx, dx_)), dx_), hx);
           hy = hn::IfThenElse(reset, hn::Sub(hn::Mul(sc, hn::Add(hy, dy_)), dy_), hy);
           hz = hn::IfThenElse(reset, hn::Sub(hn::Mul(sc, hn::Add(hz, dz_)), dz_), hz);
@@ -266,16 +278,24 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
 
 // The pass's runtime choices (law, update, several materials, equal grains) as template
 // arguments, so that no branch inside the slot loop depends on them.
-template <bool... Chosen, class... Rest>
+template <ContactModel Law, bool... Chosen, class... Rest>
 PairTally choose(const PairPass& a, std::size_t g0, std::size_t g1, bool next, Rest... rest) {
   if constexpr (sizeof...(Rest) == 0)
-    return next ? run<Chosen..., true>(a, g0, g1) : run<Chosen..., false>(a, g0, g1);
+    return next ? run<Law, Chosen..., true>(a, g0, g1) : run<Law, Chosen..., false>(a, g0, g1);
   else
-    return next ? choose<Chosen..., true>(a, g0, g1, rest...) : choose<Chosen..., false>(a, g0, g1, rest...);
+    return next ? choose<Law, Chosen..., true>(a, g0, g1, rest...)
+                : choose<Law, Chosen..., false>(a, g0, g1, rest...);
 }
 
 PairTally PairPassImpl(const PairPass& a, std::size_t g0, std::size_t g1) {
-  return choose<>(a, g0, g1, a.lammps, a.update, a.type != nullptr, a.eta_mobile != nullptr);
+  const bool multi = a.type != nullptr, uniform = a.eta_mobile != nullptr;
+  switch (a.law) {
+    case ContactModel::clamped: return choose<ContactModel::clamped>(a, g0, g1, a.update, multi, uniform);
+    case ContactModel::lammps_hooke_history:
+      return choose<ContactModel::lammps_hooke_history>(a, g0, g1, a.update, multi, uniform);
+    case ContactModel::hertz_mindlin: break;
+  }
+  return choose<ContactModel::hertz_mindlin>(a, g0, g1, a.update, multi);
 }
 
 const char* TargetName() { return hwy::TargetName(HWY_TARGET); }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/types.hpp"
+#include "dem/material.hpp"
 
 namespace sandflow::dem {
 
@@ -24,8 +25,10 @@ namespace sandflow::dem {
 /// per grain (x, y, z, r, v, the mass or -1 for a fixed grain, r w, 5 unused); length: per
 /// grain, padded to whole groups with zeros; group_length, group_start, nbr: the list; type:
 /// material pair per slot (nullptr with one material, pair 0); k_n, k_t, friction,
-/// tangential_damping, damping2 (2 gamma of damping_coefficient): per material pair. eta_n =
-/// 2 gamma sqrt(m_eff k_n) comes from the two masses (m_eff = m_i against a fixed grain, which
+/// tangential_damping, damping2 (model_damping_factor, 2 gamma for the linear laws): per
+/// material pair; under Hertz-Mindlin k_n and k_t are 4/3 Y* and 8 G*, scaled in the kernel by
+/// the contact radius a = sqrt(R* delta) (contact_coef). eta_n = damping2 sqrt(m_eff k_n)
+/// comes from the two masses (m_eff = m_i against a fixed grain, which
 /// is infinitely heavy), and a touching slot counts 1 pair against a fixed grain (listed once)
 /// and 1/2 against a mobile one (listed from both sides): per slot only the neighbour, the
 /// material pair and the spring are read. hist: the springs, component c of slot s at
@@ -40,7 +43,8 @@ struct PairPass {
   const std::uint32_t* type;
   const real *k_n, *k_t, *friction, *tangential_damping, *damping2;
   // When every mobile grain of the list has the same mass: eta_n per material pair against a
-  // mobile and against a fixed grain, as the kernel would derive it (else nullptr).
+  // mobile and against a fixed grain, as the kernel would derive it (else nullptr; always
+  // under Hertz-Mindlin, whose eta_n depends on the overlap).
   const real *eta_mobile, *eta_fixed;
   real* hist;
   std::uint8_t* row_springs;  // per row of a group (slot / lanes): 0 only if its springs are all 0
@@ -51,7 +55,7 @@ struct PairPass {
   real Lx, iLx, Lz, iLz;  // periodic lengths and their inverses (0 where not periodic)
   real dt;
   bool update;  // advance the springs by one step (and forget those of open contacts)
-  bool lammps;  // the law: lammps_hooke_history_force, else contact_force (contact.hpp)
+  ContactModel law;  // lammps_hooke_history_force, else contact_force (contact.hpp)
 };
 
 struct PairTally {

@@ -15,6 +15,7 @@ struct DemParams {
   Vec3 gravity{0, -9.81, 0};  // [m/s^2]
   bool allow_large_dt = false;  // let dt exceed t_c / 50
   ContactModel contact_model = ContactModel::clamped;  // the contact law
+  real impact_speed = 1.0;  // [m/s] the impact the time-step check resolves (Hertz-Mindlin)
 };
 
 struct DemSetup {

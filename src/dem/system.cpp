@@ -78,7 +78,7 @@ void System::forces(bool kick) {
                       pair_eta_fixed_.empty() ? nullptr : pair_eta_fixed_.data(), hist_.data(), row_springs_.data(), nl_.slots(), acc_.data(),
                       stride, n, dom_.periodic_x ? L.x : 0, dom_.periodic_x ? 1 / L.x : 0,
                       dom_.periodic_z ? L.z : 0, dom_.periodic_z ? 1 / L.z : 0, dt, Update,
-                      M == ContactModel::lammps_hooke_history};
+                      M};
   constexpr std::size_t chunk = 64;  // groups per call
   const std::size_t ng = nl_.groups();
   const std::size_t nchunks = (ng + chunk - 1) / chunk;
@@ -112,11 +112,13 @@ void System::forces(bool kick) {
         if constexpr (Update) h[0] = h[1] = h[2] = 0;
         continue;
       }
-      // The wall is of the grain's own material and infinitely heavy: m_eff = m_i.
+      // The wall is of the grain's own material, flat and infinitely heavy: m_eff = m_i,
+      // r_eff = r_i.
       const std::size_t mi = p.material[i];
       const PairCoefficients& c = pc[mi * nmat + mi];
-      const real e = damping_coefficient(model_damping_ratio(M, c), c.k_n, p.mass[i]);
-      const ContactCoef k{c.k_n, c.k_t, c.friction, e, c.tangential_damping * e};
+      const ContactCoef k = contact_coef<M>(model_normal_stiffness(M, c), model_tangential_stiffness(M, c),
+                                            c.friction, model_damping_factor(M, c),
+                                            c.tangential_damping, p.mass[i], ri, delta);
       const real nx = W.axis == 0 ? W.normal : 0, ny = W.axis == 1 ? W.normal : 0,
                  nz = W.axis == 2 ? W.normal : 0;
       real o[6];
@@ -169,11 +171,16 @@ void System::forces(bool kick) {
 
 void System::compute_forces(bool update, bool kick) {
   // The law is a template parameter of the force pass: no dispatch per contact.
-  if (prm_.contact_model == ContactModel::lammps_hooke_history)
-    update ? forces<ContactModel::lammps_hooke_history, true>(kick)
-           : forces<ContactModel::lammps_hooke_history, false>(kick);
-  else
-    update ? forces<ContactModel::clamped, true>(kick) : forces<ContactModel::clamped, false>(kick);
+  switch (prm_.contact_model) {
+    case ContactModel::clamped:
+      return update ? forces<ContactModel::clamped, true>(kick) : forces<ContactModel::clamped, false>(kick);
+    case ContactModel::lammps_hooke_history:
+      return update ? forces<ContactModel::lammps_hooke_history, true>(kick)
+                    : forces<ContactModel::lammps_hooke_history, false>(kick);
+    case ContactModel::hertz_mindlin:
+      return update ? forces<ContactModel::hertz_mindlin, true>(kick)
+                    : forces<ContactModel::hertz_mindlin, false>(kick);
+  }
 }
 
 bool System::kick_drift() {
@@ -260,8 +267,9 @@ Diagnostics System::diagnostics() const {
       if (delta <= 0) continue;
       const PairCoefficients& c = mat_.pair(p_.material[i], material_of(j));
       const Vec3 h = spring(s);
-      d.elastic += (fixed_of(j) ? 1 : 0.5) * (0.5 * c.k_n * delta * delta +
-                                           0.5 * c.k_t * (h.x * h.x + h.y * h.y + h.z * h.z));
+      const real ri = p_.radius[i];
+      d.elastic += (fixed_of(j) ? 1 : 0.5) * contact_energy(prm_.contact_model, c, ri * rj / (ri + rj), delta,
+                                                          h.x * h.x + h.y * h.y + h.z * h.z);
     }
   const std::size_t nw = walls_.size();
   for (std::size_t i = 0; i < p_.size(); ++i)
@@ -272,7 +280,8 @@ Diagnostics System::diagnostics() const {
       if (delta <= 0) continue;
       const PairCoefficients& c = mat_.pairs()[p_.material[i] * (nm + 1)];
       const real* h = &wall_hist_[3 * (nw * i + w)];
-      d.elastic += 0.5 * c.k_n * delta * delta + 0.5 * c.k_t * (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+      d.elastic += contact_energy(prm_.contact_model, c, p_.radius[i], delta,
+                                  h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
     }
   d.contacts = contacts();
   d.max_overlap = max_overlap_;

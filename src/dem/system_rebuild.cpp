@@ -175,7 +175,8 @@ void System::build_from_reference() {
   hist_ids_ = p_.id;
   hist_ids_.insert(hist_ids_.end(), ghosts_.id.begin(), ghosts_.id.end());
   // Equal mobile grains (owned and ghosts): eta_n takes two values per material pair, against a
-  // mobile grain (m_eff = m/2) and against a fixed one (m_eff = m), computed as the kernel would.
+  // mobile grain (m_eff = m/2) and against a fixed one (m_eff = m), computed as the kernel would
+  // (not under Hertz-Mindlin: there eta_n also depends on the overlap).
   pair_eta_mobile_.clear();
   pair_eta_fixed_.clear();
   real m0 = -1;
@@ -185,7 +186,7 @@ void System::build_from_reference() {
     if (m0 < 0) m0 = mass_of(j);
     uniform = mass_of(j) == m0;
   }
-  if (uniform && m0 > 0)
+  if (uniform && m0 > 0 && prm_.contact_model != ContactModel::hertz_mindlin)
     for (std::size_t t = 0; t < pair_kn_.size(); ++t) {
       pair_eta_mobile_.push_back(pair_g2_[t] * std::sqrt(m0 * m0 / (m0 + m0) * pair_kn_[t]));
       pair_eta_fixed_.push_back(pair_g2_[t] * std::sqrt(m0 * pair_kn_[t]));

@@ -23,16 +23,34 @@ DemSetup read_dem_setup(Config& cfg) {
   const auto g = d.vec3("gravity", {prm.gravity.x, prm.gravity.y, prm.gravity.z});
   prm.gravity = {g[0], g[1], g[2]};
   prm.allow_large_dt = d.boolean("allow_large_dt", false);
-  prm.contact_model = d.choice("contact_model", "clamped", {"clamped", "lammps_hooke_history"}) ==
-                              "clamped"
-                          ? ContactModel::clamped
-                          : ContactModel::lammps_hooke_history;
+  const std::string model =
+      d.choice("contact_model", "clamped", {"clamped", "lammps_hooke_history", "hertz_mindlin"});
+  prm.contact_model = model == "clamped"                ? ContactModel::clamped
+                      : model == "lammps_hooke_history" ? ContactModel::lammps_hooke_history
+                                                        : ContactModel::hertz_mindlin;
+  const bool hertz = prm.contact_model == ContactModel::hertz_mindlin;
+  if (hertz) prm.impact_speed = d.real("impact_speed", prm.impact_speed, positive());
+  else if (d.has("impact_speed"))
+    d.fail("impact_speed", "is read only with contact_model = \"hertz_mindlin\" (the linear "
+                           "models' contact time does not depend on the impact speed)");
 
   Section m = cfg.section("material");
   Material& mat = out.material;
   mat.density = m.real("density", 2500.0, positive());
-  mat.k_n = m.real("k_n", 200.0, positive());
-  mat.k_t = m.real("k_t", 2.0 / 7.0 * mat.k_n, positive());
+  // Each model's own stiffness keys; the other model's are an error, not silently unused.
+  for (const char* key : hertz ? std::vector<const char*>{"k_n", "k_t"}
+                               : std::vector<const char*>{"youngs_modulus", "poisson_ratio"})
+    if (m.has(key))
+      m.fail(key, hertz ? "is a stiffness of the linear models: contact_model = "
+                          "\"hertz_mindlin\" takes youngs_modulus and poisson_ratio"
+                        : "is read only with [dem] contact_model = \"hertz_mindlin\"");
+  if (hertz) {
+    mat.youngs_modulus = m.require_real("youngs_modulus", positive());
+    mat.poisson_ratio = m.real("poisson_ratio", mat.poisson_ratio, Range{0.0, 0.5, false, true});
+  } else {
+    mat.k_n = m.real("k_n", 200.0, positive());
+    mat.k_t = m.real("k_t", 2.0 / 7.0 * mat.k_n, positive());
+  }
   mat.restitution = m.real("restitution", 0.3, between(min_restitution, 1.0));
   mat.friction = m.real("friction", 0.4, non_negative());
   mat.tangential_damping = m.real("tangential_damping", 0.5, non_negative());
@@ -216,10 +234,14 @@ void System::setup_derived() {
   }
   walls_ = walls_of(dom_);
   pair_kn_.clear(); pair_kt_.clear(); pair_mu_.clear(); pair_td_.clear(); pair_g2_.clear();
+  const ContactModel cm = prm_.contact_model;
   for (const PairCoefficients& c : mat_.pairs()) {
-    pair_kn_.push_back(c.k_n);
-    pair_g2_.push_back(2.0 * model_damping_ratio(prm_.contact_model, c));  // damping_coefficient's 2 gamma
-    pair_kt_.push_back(c.k_t);
+    if (cm == ContactModel::hertz_mindlin && !(c.k_hz > 0))
+      throw InputError("[dem] contact_model = \"hertz_mindlin\" needs every material's "
+                       "youngs_modulus > 0");
+    pair_kn_.push_back(model_normal_stiffness(cm, c));
+    pair_g2_.push_back(model_damping_factor(cm, c));
+    pair_kt_.push_back(model_tangential_stiffness(cm, c));
     pair_mu_.push_back(c.friction);
     pair_td_.push_back(c.tangential_damping);
   }
@@ -242,19 +264,21 @@ void System::inverse_masses() {
 }
 
 real System::min_contact_time() const {
-  std::vector<real> mmin(mat_.size(), 0);
+  // The lightest and the smallest grain of each material against its like: both shorten the
+  // contact (Hertz-Mindlin's t_c grows with m_eff^(2/5) and falls with R*^(1/5)).
+  std::vector<real> mmin(mat_.size(), 0), rmin(mat_.size(), 0);
   for (std::size_t i = 0; i < p_.size(); ++i) {
     if (p_.is_fixed(i)) continue;
     real& m = mmin[p_.material[i]];
+    real& r = rmin[p_.material[i]];
     m = m == 0 ? p_.mass[i] : std::min(m, p_.mass[i]);
+    r = r == 0 ? p_.radius[i] : std::min(r, p_.radius[i]);
   }
   real tc = 0;
   for (std::size_t k = 0; k < mat_.size(); ++k) {
     if (mmin[k] == 0) continue;
-    const PairCoefficients& c = mat_.pair(k, k);
-    const real t = prm_.contact_model == ContactModel::clamped
-                       ? contact_time(c.gamma, c.k_n, 0.5 * mmin[k])
-                       : unclamped_contact_time(c.gamma_unclamped, c.k_n, 0.5 * mmin[k]);
+    const real t = model_contact_time(prm_.contact_model, mat_.pair(k, k), 0.5 * mmin[k],
+                                      0.5 * rmin[k], prm_.impact_speed);
     tc = tc == 0 ? t : std::min(tc, t);
   }
   // The lightest grains of all ranks (0: no mobile grains anywhere).
@@ -267,8 +291,11 @@ void System::check_time_step() const {
   if (tc > 0 && prm_.dt > tc / 50 && !prm_.allow_large_dt)
     throw InputError(fmt::format(
         "[dem] dt = {:g} s exceeds t_c/50 = {:g} s (t_c = {:g} s, the grain-grain contact time of "
-        "the lightest grains); reduce it or set [dem] allow_large_dt = true",
-        prm_.dt, tc / 50, tc));
+        "the lightest grains{}); reduce it or set [dem] allow_large_dt = true",
+        prm_.dt, tc / 50, tc,
+        prm_.contact_model == ContactModel::hertz_mindlin
+            ? fmt::format(" at [dem] impact_speed = {:g} m/s", prm_.impact_speed)
+            : std::string()));
 }
 
 }  // namespace sandflow::dem

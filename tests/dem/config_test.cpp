@@ -83,3 +83,36 @@ TEST(DemConfig, ContactModel) {
   EXPECT_NE(e.find("[dem] contact_model = \"lammps\""), std::string::npos) << e;
   EXPECT_NE(e.find("\"clamped\", \"lammps_hooke_history\""), std::string::npos) << e;
 }
+
+TEST(DemConfig, HertzMindlinKeys) {
+  const std::string hertz = "[dem]\ncontact_model = \"hertz_mindlin\"\n";
+  Config c = Config::from_string(hertz + "impact_speed = 0.5\n[material]\nyoungs_modulus = 5e6\n"
+                                 "poisson_ratio = 0.3\n" + domain);
+  System s;
+  s.set_from_config(c);
+  EXPECT_NO_THROW(c.finish());
+  EXPECT_EQ(s.params().contact_model, ContactModel::hertz_mindlin);
+  EXPECT_EQ(s.params().impact_speed, 0.5);
+  EXPECT_EQ(s.materials()[0].youngs_modulus, 5e6);
+  EXPECT_EQ(s.materials()[0].poisson_ratio, 0.3);
+  // 4/3 Y* with Y* = Y / (2 (1 - nu^2)) for identical grains; 8 G*, G* = Y / (4 (2 - nu)(1 + nu)).
+  EXPECT_NEAR(s.materials().pair(0, 0).k_hz, 4.0 / 3.0 * 5e6 / (2 * 0.91), 1e-6);
+  EXPECT_NEAR(s.materials().pair(0, 0).kt_hz, 8 * 5e6 / (4 * 1.7 * 1.3), 1e-6);
+  // Each error names the key; each model refuses the other's stiffness keys.
+  const auto has = [](const std::string& e, const std::string& what) {
+    return e.find(what) != std::string::npos;
+  };
+  EXPECT_TRUE(has(error_of(hertz + domain), "[material] youngs_modulus")) << error_of(hertz + domain);
+  EXPECT_TRUE(has(error_of(hertz + "[material]\nyoungs_modulus = 5e6\nk_n = 200\n" + domain),
+                  "[material] k_n"));
+  EXPECT_TRUE(has(error_of(hertz + "[material]\nyoungs_modulus = 5e6\npoisson_ratio = 0.5\n" + domain),
+                  "[material] poisson_ratio"));
+  EXPECT_TRUE(has(error_of("[material]\nyoungs_modulus = 5e6\n" + domain), "[material] youngs_modulus"));
+  EXPECT_TRUE(has(error_of("[dem]\nimpact_speed = 1\n" + domain), "[dem] impact_speed"));
+  // The time-step guard at the impact speed: t_c(1 m/s) = 6.7e-5 s for these grains, so 1.2e-6 s
+  // passes (t_c / 50 = 1.34e-6 s) and fails at 100 m/s, where t_c is 100^(1/5) = 2.5x shorter.
+  const std::string grains = "[material]\nyoungs_modulus = 5e6\npoisson_ratio = 0.3\n";
+  EXPECT_EQ(error_of(hertz + "dt = 1.2e-6\n" + grains + domain), "");
+  const std::string e = error_of(hertz + "dt = 1.2e-6\nimpact_speed = 100\n" + grains + domain);
+  EXPECT_TRUE(has(e, "impact_speed = 100")) << e;
+}

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <random>
+#include <tuple>
 
 #include "config/config.hpp"
 #include "dem_fixtures.hpp"
@@ -133,9 +134,22 @@ namespace {
 // 1 um in 400 steps and touches nothing). Either makes the kernel derive eta_n from each pair's
 // masses instead of the two values of equal grains.
 enum class Masses { equal, spread, lone_heavier };
+// model: hertz_mindlin gives the materials Young's moduli (5 and 3 MPa, the contact time of the
+// linear springs') and Poisson's ratios.
 void falling_bed_run(System& s, int threads, int materials, long steps,
-                     Masses masses = Masses::equal) {
+                     Masses masses = Masses::equal, ContactModel model = ContactModel::clamped) {
   falling_bed(s);
+  const bool hertz = model == ContactModel::hertz_mindlin;
+  if (hertz) {
+    Material m = s.materials()[0];
+    m.youngs_modulus = 5e6;
+    m.poisson_ratio = 0.3;
+    s.materials().clear();
+    s.materials().add(m);
+    DemParams prm = s.params();
+    prm.contact_model = model;
+    s.set_params(prm);
+  }
   if (masses == Masses::spread) {
     Particles& p = s.particles();
     for (std::size_t i = 0; i < p.size(); ++i)
@@ -150,6 +164,7 @@ void falling_bed_run(System& s, int threads, int materials, long steps,
     Material soft = paper_material(0.5, 0.6);
     soft.k_n = 120;
     soft.k_t = 40;
+    if (hertz) soft.youngs_modulus = 3e6, soft.poisson_ratio = 0.2;
     s.materials().add(soft);
     Particles& p = s.particles();
     for (std::size_t i = 0; i < p.size(); ++i)
@@ -167,22 +182,26 @@ TEST(DemDeterminism, EveryInstructionSetGivesTheSameBits) {
   // each grain sums its row in row order whatever the vector width (the list's groups are as
   // wide as the vectors): the portable emulation, SSE4, AVX2 and AVX-512 must give identical
   // trajectories, with one material and with two (per-pair coefficients gathered).
-  // Also with grains of unequal mass, whose eta_n the kernel derives from each pair's masses.
+  // Also with grains of unequal mass, whose eta_n the kernel derives from each pair's masses,
+  // and under Hertz-Mindlin (stiffness and damping from each contact's overlap).
   const auto targets = pair_pass_targets();
   ASSERT_FALSE(targets.empty());
-  for (const auto& [materials, masses] :
-       {std::pair{1, Masses::equal}, {2, Masses::equal}, {1, Masses::spread}}) {
+  constexpr auto linear = ContactModel::clamped, hertz = ContactModel::hertz_mindlin;
+  for (const auto& [materials, masses, model] :
+       {std::tuple{1, Masses::equal, linear}, {2, Masses::equal, linear}, {1, Masses::spread, linear},
+        {1, Masses::equal, hertz}, {2, Masses::spread, hertz}}) {
     use_pair_pass_target(static_cast<int>(targets.size()) - 1);  // the last: the emulation
     System ref;
-    falling_bed_run(ref, 1, materials, 400, masses);
+    falling_bed_run(ref, 1, materials, 400, masses, model);
     EXPECT_GT(ref.rebuilds(), 2);
     EXPECT_GT(ref.contacts(), 100u);
     for (std::size_t t = 0; t + 1 < targets.size(); ++t) {
-      SCOPED_TRACE(::testing::Message() << materials << " materials, masses " << static_cast<int>(masses) << ", "
+      SCOPED_TRACE(::testing::Message() << materials << " materials, masses " << static_cast<int>(masses)
+                                        << ", model " << static_cast<int>(model) << ", "
                                         << targets[t] << " against " << targets.back());
       use_pair_pass_target(static_cast<int>(t));
       System vec;
-      falling_bed_run(vec, 1, materials, 400, masses);
+      falling_bed_run(vec, 1, materials, 400, masses, model);
       EXPECT_EQ(vec.contacts(), ref.contacts());
       expect_identical(vec.particles(), ref.particles());
     }
@@ -227,11 +246,19 @@ TEST(DemDeterminism, NewtonsThirdLawHoldsToTheBit) {
   // springs build up and some contacts slide. 300 isolated pairs at random orientations, overlaps,
   // velocities and spins, in a periodic box without gravity; the sign of a slip, a lost factor or
   // an order of operations that is not odd under i <-> j shows up as a difference of an ulp.
-  // Run twice: equal grains, and grains of unequal densities (eta_n from the pair's masses).
-  for (bool mixed : {false, true}) {
-    SCOPED_TRACE(::testing::Message() << "mixed densities " << mixed);
+  // Run for equal grains and grains of unequal densities (eta_n from the pair's masses), under
+  // the linear law and Hertz-Mindlin.
+  for (const auto& [mixed, hertz] : {std::pair{false, false}, {true, false}, {false, true}, {true, true}}) {
+    SCOPED_TRACE(::testing::Message() << "mixed densities " << mixed << ", Hertz-Mindlin " << hertz);
     System s;
-    setup(s, paper_material(), {0, 0, 0}, {60 * d_p, 60 * d_p, 60 * d_p}, true, true, false, false);
+    Material mat = paper_material();
+    if (hertz) mat.youngs_modulus = 5e6, mat.poisson_ratio = 0.3;
+    setup(s, mat, {0, 0, 0}, {60 * d_p, 60 * d_p, 60 * d_p}, true, true, false, false);
+    if (hertz) {
+      DemParams prm = s.params();
+      prm.contact_model = ContactModel::hertz_mindlin;
+      s.set_params(prm);
+    }
     s.set_dt(5e-7);
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<real> u(-1, 1);

@@ -2,7 +2,7 @@
 // collision cases of tests/data/lammps_collisions (head-on; 45 degrees onto a mobile grain, a
 // frozen grain, a wall; two grains that start overlapped), started in sandflow from LAMMPS's
 // own start states, must end where LAMMPS ends, to round-off in every grain's velocity, spin
-// and position. The LAMMPS states come from reference.txt there (written by its regenerate.sh
+// and position. The same cases undamped under "hertz_mindlin" against gran/hertz/history. The LAMMPS states come from reference.txt there (written by its regenerate.sh
 // from Debian's lmp), so this test needs no LAMMPS; the ctest lammps_collisions_live (label
 // peers) regenerates the table from lmp and runs this test on it (SANDFLOW_LAMMPS_REFERENCE
 // names the table to read).
@@ -94,12 +94,17 @@ Outcome run_case(const std::string& name, const Case& c, std::map<std::string, r
   m.restitution = prm.at("e_n");
   m.friction = prm.at("mu_c");
   m.tangential_damping = 0.5;  // gamma_t = gamma_n / 2
+  if (model == ContactModel::hertz_mindlin) {  // the LAMMPS Hertz cases are undamped
+    m.youngs_modulus = prm.at("Y_p");
+    m.poisson_ratio = prm.at("nu_p");
+    m.restitution = 1;
+  }
   s.materials().add(m);
   // The LAMMPS box (common.lmp); the wall case's plane wall is its bottom, y = 0.
   Domain d;
   d.lo = {-0.002, 0, -0.002};
   d.hi = {0.002, 0.004, 0.002};
-  d.wall_bottom = name == "wall";
+  d.wall_bottom = name == "wall" || name == "hertz_wall";
   s.set_domain(d);
   s.set_gravity({0, 0, 0});
   s.set_dt(prm.at("dt_run"));
@@ -187,5 +192,30 @@ TEST(DemLammpsCollision, DefaultLawDiffers) {
     std::cout << "[clamped] " << name << ": max relative difference v " << o.v << ", w " << o.w
               << ", x " << o.x << "\n";
     EXPECT_GT(std::max(o.v, o.w), 1e-3) << name;
+  }
+}
+
+TEST(DemLammpsCollision, HertzMindlinMatchesLammpsHertzHistory) {
+  // Undamped (LAMMPS's gran/hertz/history scales its damping by a, Tsuji's by sqrt(a): only the
+  // elastic laws are the same), so the normal force, Mindlin's tangential stiffness 8 G* a and
+  // the Coulomb limit are compared. sandflow keeps the spring's length when it rotates it into
+  // the tangent plane, LAMMPS projects it: the two differ by the square of the normal's
+  // rotation over a step, as the linear law's do (1e-10 to 2e-9, DemLammpsCollision above).
+  const auto prm = read_parameters();
+  const auto ref = read_reference(reference_path());
+  for (const char* base : cases) {
+    const std::string name = std::string("hertz_") + base;
+    ASSERT_EQ(ref.count(name), 1u) << name << " missing from " << reference_path();
+    const Outcome o = run_case(name, ref.at(name), prm, ContactModel::hertz_mindlin);
+    std::cout << "[hertz] " << name << ": max relative difference v " << o.v << ", w " << o.w
+              << ", x " << o.x << " (in contact " << o.sliding << " steps at the Coulomb limit, "
+              << o.sticking << " below)\n";
+    EXPECT_LT(o.v, 1e-7) << name;
+    EXPECT_LT(o.w, 1e-7) << name;
+    EXPECT_LT(o.x, 1e-7) << name;
+    if (std::string(base) != "head_on") {
+      EXPECT_GT(o.sliding, 5) << name;
+      EXPECT_GT(o.sticking, 5) << name;
+    }
   }
 }

@@ -13,11 +13,16 @@ trap 'rm -rf "$work"' EXIT
   echo "# LAMMPS $("$lmp" -h | sed -n 's/^Large-scale Atomic\/Molecular Massively Parallel Simulator - //p')," \
     "written by tests/data/lammps_collisions/regenerate.sh"
   echo "# case stage id type radius mass x y z vx vy vz wx wy wz"
-  for c in head_on oblique fixed wall touching; do
-    (cd "$here" && "$lmp" -in "$c.lmp" -var OUT "$work/$c" -log none -screen none)
-    for stage in start end; do
-      # The dump's atom lines follow its "ITEM: ATOMS" header.
-      sed -n '/^ITEM: ATOMS/,$p' "$work/$c.$stage" | tail -n +2 | sed "s/^/$c $stage /"
+  # Each case under the linear law (named as the case) and under Hertz (hertz_ before it).
+  for law in hooke hertz; do
+    for c in head_on oblique fixed wall touching; do
+      name=$c
+      [ "$law" = hertz ] && name=hertz_$c
+      (cd "$here" && "$lmp" -in "$c.lmp" -var OUT "$work/$name" -var LAW "$law" -log none -screen none)
+      for stage in start end; do
+        # The dump's atom lines follow its "ITEM: ATOMS" header.
+        sed -n '/^ITEM: ATOMS/,$p' "$work/$name.$stage" | tail -n +2 | sed "s/^/$name $stage /"
+      done
     done
   done
 } > "$work/table"
