@@ -94,9 +94,9 @@ BedPlan read_plan(const dem::System& sys, Config& cfg, BedReport& rep, bool open
   // With an initial-condition file the insertion keys may be left out.
   if (plan.from.empty() || bed.has_sub("mobile"))
     plan.insert = read_insert(bed.sub("mobile"), domain, region);
-  rep.mobile_diameter = plan.insert.d_max;
+  rep.mobile_diameter = plan.insert.size.d_max;
   rep.min_diameter =
-      plan.fixed ? std::min(plan.insert.d_min, plan.fixed->diameter) : plan.insert.d_min;
+      plan.fixed ? std::min(plan.insert.size.d_min, plan.fixed->diameter) : plan.insert.size.d_min;
   rep.from = plan.from;
   if (plan.from.empty()) {
     rep.mobile = plan.insert.count;

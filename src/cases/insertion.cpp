@@ -24,19 +24,7 @@ InsertParams read_insert(Section s, const Box& domain, const Box& default_region
     if (p.lo[a] < domain.lo[a] - 1e-12 || p.hi[a] > domain.hi[a] + 1e-12)
       s.fail("region_lo", "the region must lie inside the domain");
   }
-  p.distribution = s.choice("distribution", "monodisperse", {"monodisperse", "uniform"}) ==
-                           "monodisperse"
-                       ? SizeDistribution::monodisperse
-                       : SizeDistribution::uniform;
-  if (p.distribution == SizeDistribution::monodisperse) {
-    p.d_min = p.d_max = s.require_real("diameter", positive());
-  } else {
-    const auto range = s.reals("diameter_range", {}, positive());
-    if (range.size() != 2 || !(range[1] > range[0]))
-      s.fail("diameter_range", "must be [d_min, d_max] with d_max > d_min > 0 (metres)");
-    p.d_min = range[0];
-    p.d_max = range[1];
-  }
+  p.size = read_size_distribution(s);
   // The count, or the settled bed it makes: thickness x packing over the domain's x-z area, so
   // that a domain stretched with --set keeps its bed and the grain count follows.
   const bool by_count = s.has("count"), by_bed = s.has("thickness");
@@ -48,8 +36,7 @@ InsertParams read_insert(Section s, const Box& domain, const Box& default_region
   } else {
     const real h = s.require_real("thickness", positive());
     const real phi = s.real("packing", 0.6, {0.0, 0.74, true, true});
-    const real dm = 0.5 * (p.d_min + p.d_max);
-    const real n = phi * h * domain.length(0) * domain.length(2) / (pi / 6 * dm * dm * dm);
+    const real n = phi * h * domain.length(0) * domain.length(2) / (pi / 6 * p.size.mean_cube());
     if (!(n >= 1 && n < 1e9))
       s.fail("thickness", fmt::format("gives {:.3g} grains (1 .. 1e9 allowed)", n));
     p.count = std::lround(n);
@@ -130,25 +117,20 @@ real min_image(real dx, real len, bool periodic) {
 
 void insert_random(dem::Particles& p, const InsertParams& prm, const Box& domain, real density,
                    std::int64_t first_id, const std::string& section) {
-  const real gap = prm.min_gap * prm.d_max;
+  const real gap = prm.min_gap * prm.size.d_max;
   Box region{prm.lo, prm.hi, {false, false, false}};
   for (int a = 0; a < 3; ++a) {
-    if (!(region.length(a) > prm.d_max + gap))
+    if (!(region.length(a) > prm.size.d_max + gap))
       throw InputError(fmt::format("[{}] the region is {:.4g} m thick along axis {}, thinner than "
                                    "one grain (d_max + min_gap = {:.4g} m)",
-                                   section, region.length(a), "xyz"[a], prm.d_max + gap));
+                                   section, region.length(a), "xyz"[a], prm.size.d_max + gap));
   }
   // Grains on a periodic axis may straddle the seam only when the region spans the whole domain.
   std::array<bool, 3> spans{};
   for (int a = 0; a < 3; ++a)
     spans[a] = domain.periodic[a] && region.length(a) >= domain.length(a) * (1 - 1e-12);
 
-  // Mean grain volume of the distribution: <d^3> of a uniform diameter is (d1^4-d0^4)/(4(d1-d0)).
-  const real d3 = prm.distribution == SizeDistribution::monodisperse
-                      ? prm.d_max * prm.d_max * prm.d_max
-                      : (std::pow(prm.d_max, 4) - std::pow(prm.d_min, 4)) /
-                            (4 * (prm.d_max - prm.d_min));
-  const real grain_volume = pi / 6 * d3;
+  const real grain_volume = pi / 6 * prm.size.mean_cube();
   const real asked = static_cast<real>(prm.count) * grain_volume / region.volume();
   auto fail = [&](long placed) {
     const real reached = static_cast<real>(placed) * grain_volume / region.volume();
@@ -166,19 +148,16 @@ void insert_random(dem::Particles& p, const InsertParams& prm, const Box& domain
   };
   if (asked > rsa_jamming_fraction) throw fail(-1);
 
-  real r_obstacle = 0.5 * prm.d_max;
+  real r_obstacle = 0.5 * prm.size.d_max;
   for (std::size_t i = 0; i < p.size(); ++i) r_obstacle = std::max(r_obstacle, p.radius[i]);
-  CellGrid grid(domain, r_obstacle + 0.5 * prm.d_max + gap);
+  CellGrid grid(domain, r_obstacle + 0.5 * prm.size.d_max + gap);
   const std::size_t n0 = p.size();
   for (std::size_t i = 0; i < n0; ++i) grid.insert(static_cast<long>(i), {p.x[i], p.y[i], p.z[i]});
 
   std::mt19937_64 rng(prm.seed);
   std::uniform_real_distribution<real> unit(0.0, 1.0);
   for (long k = 0; k < prm.count; ++k) {
-    const real d = prm.distribution == SizeDistribution::monodisperse
-                       ? prm.d_max
-                       : prm.d_min + (prm.d_max - prm.d_min) * unit(rng);
-    const real r = 0.5 * d;
+    const real r = 0.5 * prm.size.sample(rng);
     Vec3 pos;
     long attempt = 0;
     for (;; ++attempt) {

@@ -5,19 +5,17 @@
 // thousands of grains insert in seconds.
 #include <cstdint>
 
+#include "cases/size_distribution.hpp"
 #include "config/config.hpp"
 #include "core/box.hpp"
 #include "dem/particles.hpp"
 
 namespace sandflow::cases {
 
-enum class SizeDistribution { monodisperse, uniform };
-
 struct InsertParams {
   long count = 0;
   Vec3 lo, hi;                 // region the grains lie in (whole grains, not only centres) [m]
-  real d_min = 0.5e-3, d_max = 0.5e-3;  // diameter range [m]
-  SizeDistribution distribution = SizeDistribution::monodisperse;
+  SizeDistribution size;       // the diameters drawn, between size.d_min and size.d_max
   std::uint64_t seed = 2;
   real min_gap = 0.05;         // clearance between grain surfaces, in units of d_max
   long max_attempts = 2000;    // consecutive failed draws before giving up on a grain

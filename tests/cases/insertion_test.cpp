@@ -27,7 +27,7 @@ TEST(Insertion, NoOverlapsAndInsideRegion) {
   ip.count = 1500;  // solid fraction 0.25 of the region below
   ip.lo = {0, 1e-3, 0};
   ip.hi = {10e-3, 1e-3 + 1500 * pi / 6 * d * d * d / (0.25 * 10e-3 * 4e-3), 4e-3};
-  ip.d_min = ip.d_max = d;
+  ip.size.d_min = ip.size.d_max = d;
   ip.min_gap = 0.05;
   insert_random(p, ip, dom, 2500, 1000);
   ASSERT_EQ(p.size(), nfixed + 1500);
@@ -57,9 +57,9 @@ TEST(Insertion, PolydisperseDiametersSpanTheRange) {
   ip.count = 800;
   ip.lo = dom.lo;
   ip.hi = dom.hi;
-  ip.distribution = SizeDistribution::uniform;
-  ip.d_min = 0.4e-3;
-  ip.d_max = 0.6e-3;
+  ip.size.kind = SizeDistribution::Kind::uniform;
+  ip.size.d_min = 0.4e-3;
+  ip.size.d_max = 0.6e-3;
   dem::Particles p;
   insert_random(p, ip, dom, 2500, 0);
   real lo = 1, hi = 0, mean = 0;
@@ -82,7 +82,7 @@ TEST(Insertion, ImpossibleRequestIsAClearInputError) {
   InsertParams ip;
   ip.lo = dom.lo;
   ip.hi = dom.hi;
-  ip.d_min = ip.d_max = d;
+  ip.size.d_min = ip.size.d_max = d;
   ip.count = 1200;  // fraction 0.63 of the box: above what random insertion reaches
   dem::Particles p;
   try {
