@@ -94,34 +94,41 @@ void NeighbourList::build(std::size_t rows, std::size_t n, const std::uint8_t* k
   const std::size_t ng = (rows + lanes - 1) / lanes;
   rows_ = rows;
   length.assign(ng * lanes, 0);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::size_t i = 0; i < rows; ++i) {
-    std::uint32_t k = 0;
-    scan(i, [&k](std::uint32_t, real) { ++k; });
-    length[i] = k;
-  }
   group_length.assign(ng, 0);
   group_start.assign(ng + 1, 0);
-  entries_ = 0;
-  for (std::size_t i = 0; i < rows; ++i) {
-    group_length[i / lanes] = std::max(group_length[i / lanes], length[i]);
-    entries_ += length[i];
-  }
-  for (std::size_t q = 0; q < ng; ++q)
-    group_start[q + 1] = group_start[q] + group_length[q] * static_cast<std::uint32_t>(lanes);
-  nbr.assign(group_start[ng], 0);
-  // Each row nearest first (ties by index): the pairs in contact come first, so that past the
-  // group's last contact whole vectors of slots are open and the kernel skips their law.
+  // One scan per row: each thread keeps its rows' neighbours until the group widths, which
+  // fix every row's slots, are known, then writes them. Its rows are the same in both loops
+  // (schedule static over the same count), so a cursor finds each row's neighbours again.
 #pragma omp parallel num_threads(threads)
   {
     std::vector<std::pair<real, std::uint32_t>> row;  // (gap between the surfaces, j)
+    std::vector<std::uint32_t> mine;                  // this thread's rows, one after another
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < rows; ++i) {
+      // Each row nearest first (ties by index): the pairs in contact come first, so that past
+      // the group's last contact whole vectors of slots are open and the kernel skips their law.
       row.clear();
       scan(i, [&](std::uint32_t j, real d2) { row.emplace_back(std::sqrt(d2) - r[i] - r[j], j); });
       std::sort(row.begin(), row.end());
+      length[i] = static_cast<std::uint32_t>(row.size());
+      for (const auto& e : row) mine.push_back(e.second);
+    }
+#pragma omp single
+    {
+      entries_ = 0;
+      for (std::size_t i = 0; i < rows; ++i) {
+        group_length[i / lanes] = std::max(group_length[i / lanes], length[i]);
+        entries_ += length[i];
+      }
+      for (std::size_t q = 0; q < ng; ++q)
+        group_start[q + 1] = group_start[q] + group_length[q] * static_cast<std::uint32_t>(lanes);
+      nbr.assign(group_start[ng], 0);
+    }
+    std::size_t at = 0;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < rows; ++i) {
       std::size_t m = 0;
-      for (const auto& e : row) nbr[slot(i, m++)] = e.second;
+      for (; m < length[i]; ++m) nbr[slot(i, m)] = mine[at++];
       for (; m < group_length[i / lanes]; ++m) nbr[slot(i, m)] = static_cast<std::uint32_t>(i);
     }
   }
