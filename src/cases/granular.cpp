@@ -121,7 +121,8 @@ std::string GranularSimulation::status() {
 
 std::vector<std::pair<std::string, std::string>> GranularSimulation::derived() const {
   const dem::Material& m = sys_.materials()[0];
-  const real d = plan_.mobile_diameter;
+  // The smallest grains have the shortest contacts (the time-step check's); equal grains: d.
+  const real d = plan_.min_diameter > 0 ? plan_.min_diameter : plan_.mobile_diameter;
   const real mass = m.density * pi / 6 * d * d * d;
   // Grain-grain contacts have m_eff = m/2, contacts with fixed grains and walls m_eff = m.
   const auto& prm = sys_.params();
@@ -133,9 +134,10 @@ std::vector<std::pair<std::string, std::string>> GranularSimulation::derived() c
   const real tc_fixed = time(mass);
   const long grains = plan_.fixed + plan_.mobile;
   return {{"grains (fixed + mobile)", fmt::format("{} + {} = {}", plan_.fixed, plan_.mobile, grains)},
-          {"mobile grain diameter", fmt::format("{:.4g} m", d)},
-          {"mobile grain mass", fmt::format("{:.4g} kg", mass)},
-          {"contact time t_c (grain-grain)", fmt::format("{:.4g} s", tc)},
+          {"grain diameter (min; max mobile)",
+           fmt::format("{:.4g} m; {:.4g} m", d, plan_.mobile_diameter)},
+          {"smallest grain mass", fmt::format("{:.4g} kg", mass)},
+          {"contact time t_c (smallest pair)", fmt::format("{:.4g} s", tc)},
           {"contact time (fixed grain, wall)", fmt::format("{:.4g} s", tc_fixed)},
           {"dt_p", fmt::format("{:.4g} s", sys_.dt())},
           {"dt_p / t_c", fmt::format("{:.4g} (limit 1/50 = 0.02)", sys_.dt() / tc)},

@@ -206,8 +206,8 @@ TEST(RunIntegrity, CheckOpensTheInitialStateFile) {
   ASSERT_EQ(r.code, 0) << r.output;
   // The file's grains and diameter, not the config's 0.5 mm [bed.mobile].
   EXPECT_NE(r.output.find("32 + 200 = 232"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("mobile grain diameter              0.0006 m"), std::string::npos)
-      << r.output;
+  EXPECT_NE(r.output.find("max mobile)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("; 0.0006 m"), std::string::npos) << r.output;
   const Result missing = sandflow("check " + with_initial(dir / "nope.h5"));
   EXPECT_EQ(missing.code, 2) << missing.output;
   EXPECT_NE(missing.output.find((dir / "nope.h5").string()), std::string::npos) << missing.output;
