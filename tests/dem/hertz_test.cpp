@@ -29,7 +29,8 @@ struct Outcome {
 // Two grains meet head-on along x at +-v0/2, or one grain hits a fixed grain or the bottom
 // wall at v0. dt = t_c / 2000 of the exact solution: onset and end fall inside a step, so the
 // duration is uncertain by one step (5e-4 t_c) and e by O(dt / t_c).
-Outcome collide(real e, real v0, int target /*0 grain, 1 fixed grain, 2 wall*/) {
+// size: the second grain's radius over the first's (grain and fixed grain).
+Outcome collide(real e, real v0, int target /*0 grain, 1 fixed grain, 2 wall*/, real size = 1) {
   System s;
   const Material mat = hertz_material(e);
   setup(s, mat, {0, 0, 0}, {10 * d_p, 10 * d_p, 10 * d_p}, true, true, target == 2, false);
@@ -37,8 +38,9 @@ Outcome collide(real e, real v0, int target /*0 grain, 1 fixed grain, 2 wall*/) 
   p.contact_model = ContactModel::hertz_mindlin;
   p.impact_speed = v0;
   s.set_params(p);
-  const real m = 2500 * 4.0 / 3.0 * pi * r_p * r_p * r_p;
-  const real meff = target == 0 ? 0.5 * m : m, reff = target == 2 ? r_p : 0.5 * r_p;
+  const real m = 2500 * 4.0 / 3.0 * pi * r_p * r_p * r_p, mb = m * size * size * size;
+  const real rb = size * r_p;
+  const real meff = target == 0 ? m * mb / (m + mb) : m, reff = target == 2 ? r_p : r_p * rb / (r_p + rb);
   const real tc = hertz_contact_time(hertz_damping(e), 4.0 / 3.0 * effective_youngs(mat, mat),
                                      reff, meff, v0);
   s.set_dt(tc / 2000);
@@ -51,7 +53,7 @@ Outcome collide(real e, real v0, int target /*0 grain, 1 fixed grain, 2 wall*/) 
     const Kind k = target == 1 ? Kind::fixed : Kind::mobile;
     const real vb = target == 1 ? 0 : -0.5 * v0, va = target == 1 ? v0 : 0.5 * v0;
     q.add(1, Kind::mobile, 0, r_p, 2500, {5 * d_p - r_p - gap, 5 * d_p, 5 * d_p}, {va, 0, 0});
-    q.add(2, k, 0, r_p, 2500, {5 * d_p + r_p + gap, 5 * d_p, 5 * d_p}, {vb, 0, 0});
+    q.add(2, k, 0, rb, 2500, {5 * d_p + rb + gap, 5 * d_p, 5 * d_p}, {vb, 0, 0});
   }
   s.init();
   long in_contact = 0;
@@ -106,6 +108,17 @@ TEST(DemHertz, RestitutionHoldsForFixedGrainsAndWalls) {
   // m_eff = m, and against the flat wall R* = r: e is kept, t_c is the exact one.
   for (int target : {1, 2}) {
     const Outcome o = collide(0.3, 0.1, target);
+    EXPECT_NEAR(o.e, 0.3, 0.003) << "target " << target;
+    EXPECT_NEAR(o.duration, 1, 0.01) << "target " << target;
+  }
+}
+
+TEST(DemHertz, UnequalGrainsMeetWithTheirOwnRadiusAndMass) {
+  // A grain against one twice its size (mobile and fixed): R* = r_a r_b / (r_a + r_b) = 2r/3 and
+  // m_eff from both masses, so e and t_c are still the exact ones. With equal grains R* = r/2
+  // cannot tell the harmonic form from, say, (r_a + r_b) / 4; here that would be 2.3 % off in t_c.
+  for (int target : {0, 1}) {
+    const Outcome o = collide(0.3, 0.1, target, 2.0);
     EXPECT_NEAR(o.e, 0.3, 0.003) << "target " << target;
     EXPECT_NEAR(o.duration, 1, 0.01) << "target " << target;
   }
