@@ -3,7 +3,7 @@
 // calls): linear spring-dashpot normal force, tangential spring with history and Coulomb limit
 // (Cundall & Strack 1979; paper sec. 2, eq. 1). contact_force is the default (clamped) law,
 // lammps_hooke_history_force the LAMMPS one; contact_law picks one at compile time.
-// Hertz-Mindlin is contact_force with coefficients that depend on the overlap (hertz_coef).
+// Hertz-Mindlin is contact_force with coefficients that depend on the overlap (contact_coef).
 #include <algorithm>
 #include <cmath>
 

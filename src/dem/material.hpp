@@ -3,7 +3,7 @@
 // (paper sec. 2, Cundall & Strack 1979, Tsuji et al. 1993) and Hertz-Mindlin with the damping
 // of Tsuji et al. (1992). Grain size is not a material property: the radius is per grain, so
 // the damping coefficient is formed per contact from the contact's own effective mass (see
-// damping_coefficient).
+// contact_coef in contact.hpp: eta_n = 2 gamma sqrt(m_eff k_n) for the linear springs).
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -45,11 +45,6 @@ inline real damping_ratio(real e) {
     (clamped_restitution(m) > e ? a : b) = m;
   }
   return 0.5 * (a + b);
-}
-
-/// Normal dashpot coefficient of one contact: eta_n = 2 gamma sqrt(m_eff k_n) [kg/s].
-inline real damping_coefficient(real gamma, real k_n, real m_eff) {
-  return 2.0 * gamma * std::sqrt(m_eff * k_n);
 }
 
 /// Duration of a binary contact (first touch to separation, overlap back to zero) of the
