@@ -159,28 +159,35 @@ Outcome run_case(const std::string& name, const Case& c, std::map<std::string, r
 
 const char* const cases[] = {"head_on", "oblique", "fixed", "wall", "touching"};
 
-}  // namespace
-
-TEST(DemLammpsCollision, MatchesLammpsHookeHistory) {
+// Every case (named prefix + case) under `model` within `tol` of LAMMPS in velocity, spin and
+// displacement; the oblique impacts must slide at the Coulomb limit, then stick, so that both
+// branches are exercised.
+void expect_matches(const std::string& prefix, ContactModel model, real tol) {
   const auto prm = read_parameters();
   const auto ref = read_reference(reference_path());
-  for (const char* name : cases) {
+  for (const char* base : cases) {
+    const std::string name = prefix + base;
     ASSERT_EQ(ref.count(name), 1u) << name << " missing from " << reference_path();
-    const Outcome o = run_case(name, ref.at(name), prm, ContactModel::lammps_hooke_history);
-    std::cout << "[lammps] " << name << ": max relative difference v " << o.v << ", w " << o.w
-              << ", x " << o.x << " (in contact " << o.sliding << " steps at the Coulomb limit, "
-              << o.sticking << " below)\n";
-    // Asked: 1e-6. The engines agree to round-off (~1e-15); 1e-11 also pins how the spring is
-    // projected (restoring its length, as the default law does, is 1e-10 to 2e-9 off here).
-    EXPECT_LT(o.v, 1e-11) << name;
-    EXPECT_LT(o.w, 1e-11) << name;
-    EXPECT_LT(o.x, 1e-11) << name;
-    // The oblique impacts slide at the Coulomb limit, then stick: both branches are exercised.
-    if (std::string(name) != "head_on") {
+    const Outcome o = run_case(name, ref.at(name), prm, model);
+    std::cout << "[" << static_cast<int>(model) << "] " << name << ": max relative difference v "
+              << o.v << ", w " << o.w << ", x " << o.x << " (in contact " << o.sliding
+              << " steps at the Coulomb limit, " << o.sticking << " below)\n";
+    EXPECT_LT(o.v, tol) << name;
+    EXPECT_LT(o.w, tol) << name;
+    EXPECT_LT(o.x, tol) << name;
+    if (std::string(base) != "head_on") {
       EXPECT_GT(o.sliding, 5) << name;
       EXPECT_GT(o.sticking, 5) << name;
     }
   }
+}
+
+}  // namespace
+
+TEST(DemLammpsCollision, MatchesLammpsHookeHistory) {
+  // Asked: 1e-6. The engines agree to round-off (~1e-15); 1e-11 also pins how the spring is
+  // projected (restoring its length, as the default law does, is 1e-10 to 2e-9 off here).
+  expect_matches("", ContactModel::lammps_hooke_history, 1e-11);
 }
 
 TEST(DemLammpsCollision, DefaultLawDiffers) {
@@ -201,21 +208,5 @@ TEST(DemLammpsCollision, HertzMindlinMatchesLammpsHertzHistory) {
   // the Coulomb limit are compared. sandflow keeps the spring's length when it rotates it into
   // the tangent plane, LAMMPS projects it: the two differ by the square of the normal's
   // rotation over a step, as the linear law's do (1e-10 to 2e-9, DemLammpsCollision above).
-  const auto prm = read_parameters();
-  const auto ref = read_reference(reference_path());
-  for (const char* base : cases) {
-    const std::string name = std::string("hertz_") + base;
-    ASSERT_EQ(ref.count(name), 1u) << name << " missing from " << reference_path();
-    const Outcome o = run_case(name, ref.at(name), prm, ContactModel::hertz_mindlin);
-    std::cout << "[hertz] " << name << ": max relative difference v " << o.v << ", w " << o.w
-              << ", x " << o.x << " (in contact " << o.sliding << " steps at the Coulomb limit, "
-              << o.sticking << " below)\n";
-    EXPECT_LT(o.v, 1e-7) << name;
-    EXPECT_LT(o.w, 1e-7) << name;
-    EXPECT_LT(o.x, 1e-7) << name;
-    if (std::string(base) != "head_on") {
-      EXPECT_GT(o.sliding, 5) << name;
-      EXPECT_GT(o.sticking, 5) << name;
-    }
-  }
+  expect_matches("hertz_", ContactModel::hertz_mindlin, 1e-7);
 }
