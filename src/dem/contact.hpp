@@ -151,14 +151,69 @@ inline ContactCoef contact_coef(real k_n, real k_t, real mu, real g, real td, re
   return {k_n, k_t, mu, e, td * e};
 }
 
+/// Rolling resistance of one contact: the elastic-plastic spring-dashpot (EPSD) of Ai et al.
+/// (2011, "model C"). k_r = 2.25 k_n mu_r^2 R*^2 (Iwashita &
+/// Oda 1998; k_n the contact's normal stiffness), a limit m_max = mu_r R* F_n and a dashpot
+/// c_r = eta_r 2 sqrt(I_r k_r), 1/I_r = 1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2) (7/5 m r^2
+/// for a sphere; a fixed grain or a wall: infinite).
+struct RollingCoef {
+  real k_r, m_max, c_r;
+};
+
+/// 2.25 mu_r^2 R*^2: k_r over the contact's normal stiffness.
+inline real rolling_stiffness_factor(real mu_r, real r_eff) { return 2.25 * mu_r * mu_r * r_eff * r_eff; }
+
+inline RollingCoef rolling_coef(real k_n, real mu_r, real eta_r, real r_eff, real fn, real i_r) {
+  const real k_r = rolling_stiffness_factor(mu_r, r_eff) * k_n;
+  return {k_r, mu_r * r_eff * fn, eta_r * 2 * std::sqrt(i_r * k_r)};
+}
+
+/// The rolling torque on i (j receives -M). w = w_i - w_j; only its part in the tangent plane
+/// rolls (twisting about n is not resisted). h: the rolling spring theta_r, carried into the
+/// current tangent plane at constant length as xi_t and advanced by w_t dt when Update. M =
+/// -k_r theta_r - c_r w_t is held to |M| <= m_max as the tangential force is held to mu F_n:
+/// scaled to the limit, the spring reset to match it (theta_r = -(M + c_r w_t) / k_r), so a fast
+/// contact's dashpot cannot exceed the limit either. Every operation is odd under i <-> j (n, w
+/// and theta_r change sign), so the two sides' torques are exact opposites.
+template <bool Update>
+inline void rolling_torque(real nx, real ny, real nz, real wx, real wy, real wz,
+                           const RollingCoef& k, real dt, real* h, real* M) {
+  const real wn = wx * nx + wy * ny + wz * nz;
+  const real wtx = wx - wn * nx, wty = wy - wn * ny, wtz = wz - wn * nz;
+  real hx = h[0], hy = h[1], hz = h[2];
+  const real hn = hx * nx + hy * ny + hz * nz;
+  if (hn != 0) {
+    const real old2 = hx * hx + hy * hy + hz * hz;
+    hx -= hn * nx; hy -= hn * ny; hz -= hn * nz;
+    const real new2 = hx * hx + hy * hy + hz * hz;
+    const real s = new2 > 0 ? std::sqrt(old2 / new2) : real(0);
+    hx *= s; hy *= s; hz *= s;
+  }
+  if constexpr (Update) { hx += wtx * dt; hy += wty * dt; hz += wtz * dt; }
+  real mx = -(k.k_r * hx + k.c_r * wtx), my = -(k.k_r * hy + k.c_r * wty), mz = -(k.k_r * hz + k.c_r * wtz);
+  const real m2 = mx * mx + my * my + mz * mz;
+  if (m2 > k.m_max * k.m_max) {
+    const real s = k.m_max / std::sqrt(m2);
+    mx *= s; my *= s; mz *= s;
+    const real ik = k.k_r > 0 ? 1 / k.k_r : real(0);
+    hx = -(mx + k.c_r * wtx) * ik;
+    hy = -(my + k.c_r * wty) * ik;
+    hz = -(mz + k.c_r * wtz) * ik;
+  }
+  if constexpr (Update) { h[0] = hx; h[1] = hy; h[2] = hz; }
+  M[0] = mx; M[1] = my; M[2] = mz;
+}
+
 /// Elastic energy held by one contact (diagnostics): the normal spring's work, 1/2 k_n delta^2
-/// (Hertz-Mindlin: 2/5 k_n(delta) delta^2), and the tangential spring's 1/2 k_t |xi|^2 at the
-/// current stiffness; h2 = |xi|^2.
+/// (Hertz-Mindlin: 2/5 k_n(delta) delta^2), the tangential spring's 1/2 k_t |xi|^2 and the
+/// rolling spring's 1/2 k_r |theta_r|^2 at the current stiffness; h2 = |xi|^2, r2 = |theta_r|^2.
 inline real contact_energy(ContactModel m, const PairCoefficients& c, real r_eff, real delta,
-                           real h2) {
-  if (m != ContactModel::hertz_mindlin) return 0.5 * c.k_n * delta * delta + 0.5 * c.k_t * h2;
+                           real h2, real r2) {
+  const real kr = rolling_stiffness_factor(c.rolling_friction, r_eff);
+  if (m != ContactModel::hertz_mindlin)
+    return 0.5 * c.k_n * delta * delta + 0.5 * c.k_t * h2 + 0.5 * kr * c.k_n * r2;
   const real a = std::sqrt(r_eff * delta);
-  return 0.4 * c.k_hz * a * delta * delta + 0.5 * c.kt_hz * a * h2;
+  return 0.4 * c.k_hz * a * delta * delta + 0.5 * c.kt_hz * a * h2 + 0.5 * kr * c.k_hz * a * r2;
 }
 
 /// The law of model M, chosen at compile time (the force pass is instantiated per model).

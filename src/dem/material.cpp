@@ -87,7 +87,9 @@ void MaterialTable::rebuild_pairs() {
                                 unclamped_damping_ratio(B.restitution)),
                            hertz ? 4.0 / 3.0 * effective_youngs(A, B) : 0,
                            hertz ? 8 * effective_shear(A, B) : 0,
-                           hertz ? mean(hertz_damping(A.restitution), hertz_damping(B.restitution)) : 0};
+                           hertz ? mean(hertz_damping(A.restitution), hertz_damping(B.restitution)) : 0,
+                           mean(A.rolling_friction, B.rolling_friction),
+                           mean(A.rolling_damping, B.rolling_damping)};
     }
 }
 

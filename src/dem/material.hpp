@@ -21,6 +21,8 @@ struct Material {
   real tangential_damping = 0.5;  // eta_t / eta_n (LAMMPS gamma_t = gamma_n / 2)
   real youngs_modulus = 0;     // Y [Pa] of the Hertz-Mindlin model (0: not given)
   real poisson_ratio = 0.25;   // nu of the Hertz-Mindlin model, in [0, 0.5)
+  real rolling_friction = 0;   // mu_r of the rolling resistance (contact.hpp), >= 0; 0: none
+  real rolling_damping = 0.3;  // eta_r: the rolling dashpot's fraction of critical, in [0, 1]
 };
 
 /// Restitution of the linear spring-dashpot whose normal force is clamped at zero (no
@@ -114,10 +116,12 @@ enum class ContactModel : std::uint8_t { clamped, lammps_hooke_history, hertz_mi
 /// series of the two halves), gamma, mu and the tangential damping ratio arithmetic means.
 /// Hertz-Mindlin: k_hz = 4/3 Y*, kt_hz = 8 G* (effective_youngs, effective_shear), alpha the
 /// mean of the two materials' hertz_damping (0 when a material has no Young's modulus).
+/// Rolling resistance: mu_r and eta_r arithmetic means.
 struct PairCoefficients {
   real k_n, k_t, gamma, friction, tangential_damping;
   real gamma_unclamped;  // the damping ratio of the unclamped model (unclamped_damping_ratio)
   real k_hz, kt_hz, alpha;
+  real rolling_friction, rolling_damping;
 };
 
 /// What a contact model forms eta_n = g sqrt(m_eff k) with: g = 2 gamma and k = k_n for the

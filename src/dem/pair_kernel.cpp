@@ -28,11 +28,13 @@ namespace hn = hwy::HWY_NAMESPACE;
 // 1.44e7 particle-steps/s (one core, 2026-12-24); the 20,480-grain bed does not notice.
 constexpr std::size_t prefetch_rows = 6;
 
-template <ContactModel Law, bool Update, bool Multi, bool Uniform = false>
+template <ContactModel Law, bool Rolling, bool Update, bool Multi, bool Uniform = false>
 PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
   constexpr bool Lammps = Law == ContactModel::lammps_hooke_history;
   constexpr bool Hertz = Law == ContactModel::hertz_mindlin;
   static_assert(!(Hertz && Uniform), "Hertz-Mindlin's eta_n depends on the overlap");
+  static_assert(!(Lammps && Rolling), "the LAMMPS law has no rolling resistance");
+  constexpr std::size_t hc = Rolling ? 6 : 3;  // spring components per slot
   const hn::ScalableTag<real> d;
   const hn::RebindToSigned<decltype(d)> di;
   const hn::Rebind<std::int32_t, decltype(d)> di32;
@@ -45,10 +47,13 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
   V kn = hn::Set(d, a.k_n[0]), kt = hn::Set(d, a.k_t[0]), mu = hn::Set(d, a.friction[0]);
   V td = hn::Set(d, a.tangential_damping[0]), g2 = hn::Set(d, a.damping2[0]);
   const V em = hn::Set(d, Uniform ? a.eta_mobile[0] : 0), ef = hn::Set(d, Uniform ? a.eta_fixed[0] : 0);
+  V mur = hn::Set(d, Rolling ? a.rolling_friction[0] : 0), etar = hn::Set(d, Rolling ? a.rolling_damping[0] : 0);
+  const V c225 = hn::Set(d, 2.25), c14 = hn::Set(d, 1.4), two = hn::Set(d, 2.0);
   // A grain's record: x y z r at pos + 16 k, v and the mass at vel + 16 k, r w at spin + 16 k.
   const real* pos = a.rec;
   const real* vel = a.rec + 4;
   const real* spin = a.rec + 8;
+  const real* omega = a.rec + 11;  // w itself (rolling resistance)
   real* hx_ = a.hist;
   real* hy_ = a.hist + a.slots;
   real* hz_ = a.hist + 2 * a.slots;
@@ -68,7 +73,13 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
     const V vzi = hn::GatherIndex(d, vel + 2, i16), mi = hn::GatherIndex(d, vel + 3, i16);
     const V oxi = hn::GatherIndex(d, spin + 0, i16), oyi = hn::GatherIndex(d, spin + 1, i16);
     const V ozi = hn::GatherIndex(d, spin + 2, i16);
-    V F0 = zero, F1 = zero, F2 = zero, C0 = zero, C1 = zero, C2 = zero;
+    V wxi = zero, wyi = zero, wzi = zero;
+    if constexpr (Rolling) {
+      wxi = hn::GatherIndex(d, omega + 0, i16);
+      wyi = hn::GatherIndex(d, omega + 1, i16);
+      wzi = hn::GatherIndex(d, omega + 2, i16);
+    }
+    V F0 = zero, F1 = zero, F2 = zero, C0 = zero, C1 = zero, C2 = zero, M0 = zero, M1 = zero, M2 = zero;
     V worst_delta = zero, worst_rs = one;
 
     const std::size_t rows = a.group_length[g];
@@ -99,9 +110,7 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
       if (hn::AllFalse(d, touch)) {
         if constexpr (Update) {  // open contacts forget their springs (once: then they stay 0)
           if (sprung) {
-            hn::StoreU(zero, d, hx_ + s);
-            hn::StoreU(zero, d, hy_ + s);
-            hn::StoreU(zero, d, hz_ + s);
+            for (std::size_t c = 0; c < hc; ++c) hn::StoreU(zero, d, a.hist + c * a.slots + s);
             sprung = 0;
           }
         }
@@ -127,6 +136,10 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
         mu = hn::GatherIndex(d, a.friction, t);
         td = hn::GatherIndex(d, a.tangential_damping, t);
         g2 = hn::GatherIndex(d, a.damping2, t);
+        if constexpr (Rolling) {
+          mur = hn::GatherIndex(d, a.rolling_friction, t);
+          etar = hn::GatherIndex(d, a.rolling_damping, t);
+        }
       }
       // contact_coef: Hertz-Mindlin scales both stiffnesses by the contact radius
       // a = sqrt(R* delta), R* = r_i r_j / (r_i + r_j) (NaN in lanes out of contact: masked).
@@ -248,6 +261,69 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
         hn::StoreU(hn::IfThenElseZero(touch, hy), d, hy_ + s);
         hn::StoreU(hn::IfThenElseZero(touch, hz), d, hz_ + s);
       }
+      if constexpr (Rolling) {  // rolling_torque with rolling_coef, lane by lane
+        const V reff = hn::Div(hn::Mul(ri, rj), rs);
+        const V kr = hn::Mul(hn::Mul(hn::Mul(hn::Mul(hn::Mul(c225, mur), mur), reff), reff), knc);
+        const V mmax = hn::Mul(hn::Mul(mur, reff), fn);
+        // 1/I_r = 1/(7/5 m_i r_i^2) + 1/(7/5 m_j r_j^2); a fixed grain does not turn.
+        const V ii = hn::Mul(hn::Mul(c14, mi), hn::Mul(ri, ri));
+        const V ij = hn::Mul(hn::Mul(c14, mj), hn::Mul(rj, rj));
+        const V ir = hn::IfThenElse(fixed_j, ii, hn::Div(hn::Mul(ii, ij), hn::Add(ii, ij)));
+        const V cr = hn::Mul(hn::Mul(etar, two), hn::Sqrt(hn::Mul(ir, kr)));
+        const V wx = hn::Sub(wxi, hn::GatherIndex(d, omega + 0, j16));
+        const V wy = hn::Sub(wyi, hn::GatherIndex(d, omega + 1, j16));
+        const V wz = hn::Sub(wzi, hn::GatherIndex(d, omega + 2, j16));
+        const V wn = hn::Add(hn::Add(hn::Mul(wx, nx), hn::Mul(wy, ny)), hn::Mul(wz, nz));
+        const V wtx = hn::Sub(wx, hn::Mul(wn, nx));
+        const V wty = hn::Sub(wy, hn::Mul(wn, ny));
+        const V wtz = hn::Sub(wz, hn::Mul(wn, nz));
+        real* rx_ = a.hist + 3 * a.slots;
+        real* ry_ = a.hist + 4 * a.slots;
+        real* rz_ = a.hist + 5 * a.slots;
+        V px = hn::LoadU(d, rx_ + s), py = hn::LoadU(d, ry_ + s), pz = hn::LoadU(d, rz_ + s);
+        {  // into the current tangent plane at constant length
+          const V pn = hn::Add(hn::Add(hn::Mul(px, nx), hn::Mul(py, ny)), hn::Mul(pz, nz));
+          const V old2 = hn::Add(hn::Add(hn::Mul(px, px), hn::Mul(py, py)), hn::Mul(pz, pz));
+          const V qx = hn::Sub(px, hn::Mul(pn, nx));
+          const V qy = hn::Sub(py, hn::Mul(pn, ny));
+          const V qz = hn::Sub(pz, hn::Mul(pn, nz));
+          const V new2 = hn::Add(hn::Add(hn::Mul(qx, qx), hn::Mul(qy, qy)), hn::Mul(qz, qz));
+          const V sc = hn::IfThenElseZero(hn::Gt(new2, zero), hn::Sqrt(hn::Div(old2, new2)));
+          const auto rotate = hn::Ne(pn, zero);
+          px = hn::IfThenElse(rotate, hn::Mul(qx, sc), px);
+          py = hn::IfThenElse(rotate, hn::Mul(qy, sc), py);
+          pz = hn::IfThenElse(rotate, hn::Mul(qz, sc), pz);
+        }
+        if constexpr (Update) {
+          px = hn::Add(px, hn::Mul(wtx, dt));
+          py = hn::Add(py, hn::Mul(wty, dt));
+          pz = hn::Add(pz, hn::Mul(wtz, dt));
+        }
+        V mx = hn::Neg(hn::Add(hn::Mul(kr, px), hn::Mul(cr, wtx)));
+        V my = hn::Neg(hn::Add(hn::Mul(kr, py), hn::Mul(cr, wty)));
+        V mz = hn::Neg(hn::Add(hn::Mul(kr, pz), hn::Mul(cr, wtz)));
+        const V m2 = hn::Add(hn::Add(hn::Mul(mx, mx), hn::Mul(my, my)), hn::Mul(mz, mz));
+        const auto limit = hn::And(hn::Gt(m2, hn::Mul(mmax, mmax)), touch);
+        if (!hn::AllFalse(d, limit)) {  // held at mu_r R* F_n, the spring reset to match
+          const V sc = hn::Div(mmax, hn::Sqrt(m2));
+          const V sx = hn::Mul(mx, sc), sy = hn::Mul(my, sc), sz = hn::Mul(mz, sc);
+          const V ik = hn::IfThenElseZero(hn::Gt(kr, zero), hn::Div(one, kr));
+          px = hn::IfThenElse(limit, hn::Mul(hn::Neg(hn::Add(sx, hn::Mul(cr, wtx))), ik), px);
+          py = hn::IfThenElse(limit, hn::Mul(hn::Neg(hn::Add(sy, hn::Mul(cr, wty))), ik), py);
+          pz = hn::IfThenElse(limit, hn::Mul(hn::Neg(hn::Add(sz, hn::Mul(cr, wtz))), ik), pz);
+          mx = hn::IfThenElse(limit, sx, mx);
+          my = hn::IfThenElse(limit, sy, my);
+          mz = hn::IfThenElse(limit, sz, mz);
+        }
+        if constexpr (Update) {
+          hn::StoreU(hn::IfThenElseZero(touch, px), d, rx_ + s);
+          hn::StoreU(hn::IfThenElseZero(touch, py), d, ry_ + s);
+          hn::StoreU(hn::IfThenElseZero(touch, pz), d, rz_ + s);
+        }
+        M0 = hn::Add(M0, hn::IfThenElseZero(touch, mx));
+        M1 = hn::Add(M1, hn::IfThenElseZero(touch, my));
+        M2 = hn::Add(M2, hn::IfThenElseZero(touch, mz));
+      }
       F0 = hn::Add(F0, hn::IfThenElseZero(touch, hn::Add(hn::Mul(fn, nx), ftx)));
       F1 = hn::Add(F1, hn::IfThenElseZero(touch, hn::Add(hn::Mul(fn, ny), fty)));
       F2 = hn::Add(F2, hn::IfThenElseZero(touch, hn::Add(hn::Mul(fn, nz), ftz)));
@@ -269,6 +345,11 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
     hn::StoreU(C0, d, f + 3 * a.stride);
     hn::StoreU(C1, d, f + 4 * a.stride);
     hn::StoreU(C2, d, f + 5 * a.stride);
+    if constexpr (Rolling) {
+      hn::StoreU(M0, d, f + 6 * a.stride);
+      hn::StoreU(M1, d, f + 7 * a.stride);
+      hn::StoreU(M2, d, f + 8 * a.stride);
+    }
   }
   PairTally tally;
   tally.contacts = hn::GetLane(hn::SumOfLanes(d, contacts));
@@ -276,7 +357,7 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
   return tally;
 }
 
-// The pass's runtime choices (law, update, several materials, equal grains) as template
+// The pass's runtime choices (law, rolling resistance, update, several materials, equal grains) as template
 // arguments, so that no branch inside the slot loop depends on them.
 template <ContactModel Law, bool... Chosen, class... Rest>
 PairTally choose(const PairPass& a, std::size_t g0, std::size_t g1, bool next, Rest... rest) {
@@ -289,13 +370,15 @@ PairTally choose(const PairPass& a, std::size_t g0, std::size_t g1, bool next, R
 
 PairTally PairPassImpl(const PairPass& a, std::size_t g0, std::size_t g1) {
   const bool multi = a.type != nullptr, uniform = a.eta_mobile != nullptr;
+  const bool rolling = a.rolling_friction != nullptr;
   switch (a.law) {
-    case ContactModel::clamped: return choose<ContactModel::clamped>(a, g0, g1, a.update, multi, uniform);
+    case ContactModel::clamped:
+      return choose<ContactModel::clamped>(a, g0, g1, rolling, a.update, multi, uniform);
     case ContactModel::lammps_hooke_history:
-      return choose<ContactModel::lammps_hooke_history>(a, g0, g1, a.update, multi, uniform);
+      return choose<ContactModel::lammps_hooke_history, false>(a, g0, g1, a.update, multi, uniform);
     case ContactModel::hertz_mindlin: break;
   }
-  return choose<ContactModel::hertz_mindlin>(a, g0, g1, a.update, multi);
+  return choose<ContactModel::hertz_mindlin>(a, g0, g1, rolling, a.update, multi);
 }
 
 const char* TargetName() { return hwy::TargetName(HWY_TARGET); }

@@ -22,7 +22,7 @@
 namespace sandflow::dem {
 
 /// What the pass reads and writes (lists in NeighbourList's sliced-ELL layout). rec: 16 reals
-/// per grain (x, y, z, r, v, the mass or -1 for a fixed grain, r w, 5 unused); length: per
+/// per grain (x, y, z, r, v, the mass or -1 for a fixed grain, r w, w, 2 unused); length: per
 /// grain, padded to whole groups with zeros; group_length, group_start, nbr: the list; type:
 /// material pair per slot (nullptr with one material, pair 0); k_n, k_t, friction,
 /// tangential_damping, damping2 (model_damping_factor, 2 gamma for the linear laws): per
@@ -46,6 +46,10 @@ struct PairPass {
   // mobile and against a fixed grain, as the kernel would derive it (else nullptr; always
   // under Hertz-Mindlin, whose eta_n depends on the overlap).
   const real *eta_mobile, *eta_fixed;
+  // Rolling resistance per material pair (contact.hpp, rolling_torque): mu_r and eta_r, or
+  // nullptr without it. With it hist holds 6 components per slot (theta_r at 3..5) and force 9
+  // per grain (the rolling torque on the grain at 6..8).
+  const real *rolling_friction, *rolling_damping;
   real* hist;
   std::uint8_t* row_springs;  // per row of a group (slot / lanes): 0 only if its springs are all 0
   std::size_t slots;

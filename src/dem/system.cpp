@@ -27,35 +27,37 @@ void System::init() {
   compute_forces(false, false);
 }
 
-Vec3 System::spring(std::size_t s) const {
+System::Spring System::spring(std::size_t s) const {
   const std::size_t k = nl_.slots();
-  return {hist_[s], hist_[k + s], hist_[2 * k + s]};
+  Spring h{};
+  for (std::size_t c = 0; c < hc_; ++c) h[c] = hist_[c * k + s];
+  return h;
 }
 
-void System::set_spring(std::size_t s, Vec3 h) {
+void System::set_spring(std::size_t s, const Spring& h) {
   const std::size_t k = nl_.slots();
-  hist_[s] = h.x;
-  hist_[k + s] = h.y;
-  hist_[2 * k + s] = h.z;
+  for (std::size_t c = 0; c < hc_; ++c) hist_[c * k + s] = h[c];
   row_springs_[s / nl_.lanes()] = 1;
 }
 
-template <ContactModel M, bool Update>
+template <ContactModel M, bool Update, bool Rolling>
 void System::forces(bool kick) {
   const std::size_t n = p_.size(), n_all = n + ghosts_.size();
   const std::size_t lanes = nl_.lanes(), stride = nl_.groups() * lanes;
   // Pack what the pair loop reads of a grain into one record of two cache lines, so that a
   // neighbour costs two adjacent lines, not ten arrays: position and radius, velocity and the
   // mass (the kernel derives eta_n from the pair's masses; a fixed grain's is stored as -1, it
-  // counts as infinitely heavy), then r w. The ghosts' records follow the owned grains'.
+  // counts as infinitely heavy), then r w and w. The ghosts' records follow the owned grains'.
   rec_.resize(n_all);
-  acc_.resize(6 * stride);
+  constexpr std::size_t na = Rolling ? 9 : 6;
+  acc_.resize(na * stride);
   {
     GrainRecord* __restrict R = rec_.data();
     const auto pack = [](const Particles& q, std::size_t i) {
       return GrainRecord{{q.x[i], q.y[i], q.z[i], q.radius[i], q.vx[i], q.vy[i], q.vz[i],
                           q.is_fixed(i) ? -1 : q.mass[i], q.radius[i] * q.wx[i],
-                          q.radius[i] * q.wy[i], q.radius[i] * q.wz[i], 0, 0, 0, 0, 0}};
+                          q.radius[i] * q.wy[i], q.radius[i] * q.wz[i], q.wx[i], q.wy[i],
+                          q.wz[i], 0, 0}};
     };
     const Particles& q = p_;
 #pragma omp parallel for schedule(static) num_threads(threads())
@@ -75,7 +77,9 @@ void System::forces(bool kick) {
                       mat_.size() > 1 ? ptype_.data() : nullptr, pair_kn_.data(), pair_kt_.data(),
                       pair_mu_.data(), pair_td_.data(), pair_g2_.data(),
                       pair_eta_mobile_.empty() ? nullptr : pair_eta_mobile_.data(),
-                      pair_eta_fixed_.empty() ? nullptr : pair_eta_fixed_.data(), hist_.data(), row_springs_.data(), nl_.slots(), acc_.data(),
+                      pair_eta_fixed_.empty() ? nullptr : pair_eta_fixed_.data(),
+                      Rolling ? pair_mur_.data() : nullptr, Rolling ? pair_etar_.data() : nullptr,
+                      hist_.data(), row_springs_.data(), nl_.slots(), acc_.data(),
                       stride, n, dom_.periodic_x ? L.x : 0, dom_.periodic_x ? 1 / L.x : 0,
                       dom_.periodic_z ? L.z : 0, dom_.periodic_z ? 1 / L.z : 0, dt, Update,
                       M};
@@ -107,9 +111,9 @@ void System::forces(bool kick) {
       const Wall& W = walls[w];
       const real pos = R[i].v[W.axis];
       const real delta = ri - W.normal * (pos - W.position);
-      real* h = whist + 3 * (nw * i + w);
+      real* h = whist + hc_ * (nw * i + w);
       if (delta <= 0) {
-        if constexpr (Update) h[0] = h[1] = h[2] = 0;
+        if constexpr (Update) std::fill_n(h, hc_, real(0));
         continue;
       }
       // The wall is of the grain's own material, flat and infinitely heavy: m_eff = m_i,
@@ -125,6 +129,15 @@ void System::forces(bool kick) {
       const real* v = R[i].v;
       contact_law<M, Update>(nx, ny, nz, delta, v[4], v[5], v[6], v[8], v[9], v[10], k, dt, h, o);
       for (int c6 = 0; c6 < 6; ++c6) acc[c6 * stride + i] += o[c6];
+      if constexpr (Rolling) {
+        // Against a wall: R* = r_i, I_r = 7/5 m_i r_i^2 (the wall does not turn).
+        const real fn = o[0] * nx + o[1] * ny + o[2] * nz;
+        const RollingCoef rk = rolling_coef(k.k_n, c.rolling_friction, c.rolling_damping, ri,
+                                            fn, 1.4 * p.mass[i] * ri * ri);
+        real mr[3];
+        rolling_torque<Update>(nx, ny, nz, v[11], v[12], v[13], rk, dt, h + 3, mr);
+        for (int c3 = 0; c3 < 3; ++c3) acc[(6 + c3) * stride + i] += mr[c3];
+      }
       ++nc;
       maxov = std::max(maxov, delta / (2 * ri));
     }
@@ -148,6 +161,8 @@ void System::forces(bool kick) {
   real *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
   const real *__restrict a0 = acc, *__restrict a1 = acc + stride, *__restrict a2 = acc + 2 * stride;
   const real *__restrict a3 = acc + 3 * stride, *__restrict a4 = acc + 4 * stride, *__restrict a5 = acc + 5 * stride;
+  // The rolling torques (read only with rolling resistance).
+  const real *__restrict a6 = acc + 6 * stride, *__restrict a7 = acc + 7 * stride, *__restrict a8 = acc + 8 * stride;
   const auto fixed = static_cast<std::uint8_t>(Kind::fixed);
 #pragma omp parallel for simd schedule(static) num_threads(threads())
   for (std::size_t i = 0; i < n; ++i) {
@@ -156,9 +171,11 @@ void System::forces(bool kick) {
     const real Fx = mobile ? a0[i] + m * gx + fex[i] : 0;
     const real Fy = mobile ? a1[i] + m * gy + fey[i] : 0;
     const real Fz = mobile ? a2[i] + m * gz + fez[i] : 0;
-    const real Tx = mobile ? -ri * a3[i] + tex[i] : 0;
-    const real Ty = mobile ? -ri * a4[i] + tey[i] : 0;
-    const real Tz = mobile ? -ri * a5[i] + tez[i] : 0;
+    real Tx = -ri * a3[i] + tex[i], Ty = -ri * a4[i] + tey[i], Tz = -ri * a5[i] + tez[i];
+    if constexpr (Rolling) { Tx += a6[i]; Ty += a7[i]; Tz += a8[i]; }
+    Tx = mobile ? Tx : 0;
+    Ty = mobile ? Ty : 0;
+    Tz = mobile ? Tz : 0;
     fx[i] = Fx; fy[i] = Fy; fz[i] = Fz;
     tx[i] = Tx; ty[i] = Ty; tz[i] = Tz;
     const real a = hk * im[i], b = hk * ii[i];
@@ -170,16 +187,21 @@ void System::forces(bool kick) {
 }
 
 void System::compute_forces(bool update, bool kick) {
-  // The law is a template parameter of the force pass: no dispatch per contact.
+  // The law and the rolling resistance are template parameters of the force pass: no dispatch
+  // per contact. (read_dem_setup refuses rolling resistance with the LAMMPS law.)
+  const bool r = rolling();
   switch (prm_.contact_model) {
     case ContactModel::clamped:
-      return update ? forces<ContactModel::clamped, true>(kick) : forces<ContactModel::clamped, false>(kick);
+      if (r) return update ? forces<ContactModel::clamped, true, true>(kick) : forces<ContactModel::clamped, false, true>(kick);
+      return update ? forces<ContactModel::clamped, true, false>(kick) : forces<ContactModel::clamped, false, false>(kick);
     case ContactModel::lammps_hooke_history:
-      return update ? forces<ContactModel::lammps_hooke_history, true>(kick)
-                    : forces<ContactModel::lammps_hooke_history, false>(kick);
+      return update ? forces<ContactModel::lammps_hooke_history, true, false>(kick)
+                    : forces<ContactModel::lammps_hooke_history, false, false>(kick);
     case ContactModel::hertz_mindlin:
-      return update ? forces<ContactModel::hertz_mindlin, true>(kick)
-                    : forces<ContactModel::hertz_mindlin, false>(kick);
+      if (r) return update ? forces<ContactModel::hertz_mindlin, true, true>(kick)
+                           : forces<ContactModel::hertz_mindlin, false, true>(kick);
+      return update ? forces<ContactModel::hertz_mindlin, true, false>(kick)
+                    : forces<ContactModel::hertz_mindlin, false, false>(kick);
   }
 }
 
@@ -266,10 +288,11 @@ Diagnostics System::diagnostics() const {
       const real delta = p_.radius[i] + rj - std::sqrt(dx * dx + dy * dy + dz * dz);
       if (delta <= 0) continue;
       const PairCoefficients& c = mat_.pair(p_.material[i], material_of(j));
-      const Vec3 h = spring(s);
+      const Spring h = spring(s);
       const real ri = p_.radius[i];
       d.elastic += (fixed_of(j) ? 1 : 0.5) * contact_energy(prm_.contact_model, c, ri * rj / (ri + rj), delta,
-                                                          h.x * h.x + h.y * h.y + h.z * h.z);
+                                                          h[0] * h[0] + h[1] * h[1] + h[2] * h[2],
+                                                          h[3] * h[3] + h[4] * h[4] + h[5] * h[5]);
     }
   const std::size_t nw = walls_.size();
   for (std::size_t i = 0; i < p_.size(); ++i)
@@ -279,9 +302,10 @@ Diagnostics System::diagnostics() const {
       const real delta = p_.radius[i] - W.normal * (pos - W.position);
       if (delta <= 0) continue;
       const PairCoefficients& c = mat_.pairs()[p_.material[i] * (nm + 1)];
-      const real* h = &wall_hist_[3 * (nw * i + w)];
+      const real* h = &wall_hist_[hc_ * (nw * i + w)];
+      const real r2 = hc_ == 6 ? h[3] * h[3] + h[4] * h[4] + h[5] * h[5] : 0;
       d.elastic += contact_energy(prm_.contact_model, c, p_.radius[i], delta,
-                                  h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+                                  h[0] * h[0] + h[1] * h[1] + h[2] * h[2], r2);
     }
   d.contacts = contacts();
   d.max_overlap = max_overlap_;
@@ -302,16 +326,30 @@ Diagnostics System::diagnostics() const {
   return d;
 }
 
-Vec3 System::tangential_history(std::int64_t a, std::int64_t b) const {
-  for (std::size_t i = 0; i < nl_.rows(); ++i)
-    for (std::size_t m = 0; m < nl_.length[i]; ++m) {
-      const std::size_t s = nl_.slot(i, m);
-      const std::int64_t ia = hist_ids_[i], ib = hist_ids_[nl_.nbr[s]];
-      const Vec3 h = spring(s);
-      if (ia == a && ib == b) return h;
-      if (ia == b && ib == a) return {-h.x, -h.y, -h.z};
+namespace {
+// Component c0..c0+2 of a pair's springs from a's side (zero if the pair has no slot).
+template <class Slots, class Get>
+Vec3 pair_spring(const Slots& nl, const std::vector<std::int64_t>& ids, std::int64_t a,
+                 std::int64_t b, std::size_t c0, Get&& get) {
+  for (std::size_t i = 0; i < nl.rows(); ++i)
+    for (std::size_t m = 0; m < nl.length[i]; ++m) {
+      const std::size_t s = nl.slot(i, m);
+      const std::int64_t ia = ids[i], ib = ids[nl.nbr[s]];
+      const auto h = get(s);
+      const Vec3 v{h[c0], h[c0 + 1], h[c0 + 2]};
+      if (ia == a && ib == b) return v;
+      if (ia == b && ib == a) return {-v.x, -v.y, -v.z};
     }
   return {};
+}
+}  // namespace
+
+Vec3 System::tangential_history(std::int64_t a, std::int64_t b) const {
+  return pair_spring(nl_, hist_ids_, a, b, 0, [this](std::size_t s) { return spring(s); });
+}
+
+Vec3 System::rolling_history(std::int64_t a, std::int64_t b) const {
+  return pair_spring(nl_, hist_ids_, a, b, 3, [this](std::size_t s) { return spring(s); });
 }
 
 }  // namespace sandflow::dem

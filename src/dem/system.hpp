@@ -7,6 +7,7 @@
 // grains to particles(), then init(). After changing grains from outside (adding, removing,
 // moving them), call init() again: contact history is carried over by grain id.
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <unordered_map>
@@ -120,15 +121,22 @@ class System {
 
   /// Tangential spring of a grain-grain contact (by grain ids; zero if none), for tests.
   Vec3 tangential_history(std::int64_t id_a, std::int64_t id_b) const;
+  /// Its rolling spring theta_r (zero without rolling resistance), for tests.
+  Vec3 rolling_history(std::int64_t id_a, std::int64_t id_b) const;
+  /// Whether some material pair has rolling resistance (then 6 spring components per contact).
+  bool rolling() const { return hc_ == 6; }
 
  private:
+  /// The springs of one contact: xi_t, then (with rolling resistance) theta_r; both are odd
+  /// under i <-> j. Only the first hc_ components are used.
+  using Spring = std::array<real, 6>;
   void setup_derived();
   void check_time_step() const;
   void rebuild(bool allow_sort, bool dedupe = false);
   void build_from_reference();
   void wrap_positions();
   void collect_history();
-  /// put(key, xi_t) for every non-zero spring of the rows, keyed by (smaller id, larger id) and
+  /// put(key, springs) for every non-zero spring of the rows, keyed by (smaller id, larger id) and
   /// oriented from the smaller id's side (xi_t of (b, a) is -xi_t of (a, b)); a pair listed from
   /// both sides comes twice, with exactly opposite springs, so the same value.
   template <class Put>
@@ -137,11 +145,14 @@ class System {
     for (std::size_t i = 0; i < rows; ++i)
       for (std::size_t m = 0; m < nl_.length[i]; ++m) {
         const std::size_t s = nl_.slot(i, m);
-        const Vec3 h = spring(s);
-        if (h.x == 0 && h.y == 0 && h.z == 0) continue;
+        Spring h = spring(s);
+        if (std::all_of(h.begin(), h.end(), [](real v) { return v == 0; })) continue;
         const std::int64_t a = hist_ids_[i], b = hist_ids_[nl_.nbr[s]];
         if (a < b) put(PairKey{a, b}, h);
-        else put(PairKey{b, a}, Vec3{-h.x, -h.y, -h.z});
+        else {
+          for (real& v : h) v = -v;
+          put(PairKey{b, a}, h);
+        }
       }
   }
   /// After build_from_reference: the springs of saved_ into the slots of their pairs.
@@ -162,10 +173,10 @@ class System {
   real mass_of(std::size_t j) const;
   bool fixed_of(std::size_t j) const;
   std::size_t material_of(std::size_t j) const;
-  template <ContactModel M, bool Update>
+  template <ContactModel M, bool Update, bool Rolling>
   void forces(bool kick);
-  Vec3 spring(std::size_t slot) const;
-  void set_spring(std::size_t slot, Vec3 h);
+  Spring spring(std::size_t slot) const;
+  void set_spring(std::size_t slot, const Spring& h);
   /// Forces at the current state; Update advances the springs by one step, kick applies the
   /// closing half kick.
   void compute_forces(bool update, bool kick);
@@ -193,14 +204,16 @@ class System {
   real cutoff_ = 0;  // of the list: d_max + skin [m]
 
   NeighbourList nl_;
-  std::vector<real> hist_;    // tangential springs xi_t: x of every slot, then y, then z
+  std::size_t hc_ = 3;        // spring components per contact: 3 (xi_t), 6 (and theta_r)
+  std::vector<real> hist_;    // springs: component c of slot s at hist_[c * slots + s]
   std::vector<std::uint8_t> row_springs_;  // per row of lanes slots: 0 when its springs are all 0
   real listed_pairs_ = 0;
   std::vector<std::uint32_t> ptype_;  // per slot: material pair (several materials only)
   // Per material pair, for the vector kernel: k_n, k_t, mu, eta_t / eta_n, 2 gamma.
   std::vector<real> pair_kn_, pair_kt_, pair_mu_, pair_td_, pair_g2_;
+  std::vector<real> pair_mur_, pair_etar_;  // rolling resistance: mu_r, eta_r (empty without)
   std::vector<real> pair_eta_mobile_, pair_eta_fixed_;  // eta_n with equal mobile grains (else empty)
-  std::vector<real> wall_hist_;       // 3 per (grain, wall)
+  std::vector<real> wall_hist_;       // hc_ per (grain, wall)
   std::vector<std::uint32_t> wall_near_;  // mobile grains within reach of a wall until the next rebuild
   std::vector<Wall> hist_walls_;      // the walls wall_hist_ refers to
   std::vector<std::int64_t> hist_ids_;  // ids of the list's grains (owned, then ghosts)
@@ -209,10 +222,10 @@ class System {
   std::vector<real> rad_;               // radii of the list's grains
   std::vector<real> inv_m_, inv_i_;
   // What the pair loop reads of a grain, on two adjacent cache lines: x, y, z, r, v, mass (-1:
-  // fixed), r w, 5 unused.
+  // fixed), r w, w, 2 unused.
   struct alignas(128) GrainRecord { real v[16]; };
   std::vector<GrainRecord> rec_;
-  std::vector<real> acc_;     // per grain: force, sum n x F_t (component-major, padded)
+  std::vector<real> acc_;     // per grain: force, sum n x F_t, rolling torque (component-major, padded)
   real contacts_ = 0;  // sum of the weights of the touching slots, and the wall contacts
   real max_overlap_ = 0;
 
@@ -226,7 +239,7 @@ class System {
                                       static_cast<std::uint64_t>(k.b));
     }
   };
-  std::unordered_map<PairKey, Vec3, PairHash> saved_;  // history by id pair during a rebuild
+  std::unordered_map<PairKey, Spring, PairHash> saved_;  // history by id pair during a rebuild
   // The rows, springs and ids before a rebuild (one rank), and the previous row of each id.
   struct PreviousRows {
     std::vector<std::uint32_t> length, group_start, nbr;

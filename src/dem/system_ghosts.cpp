@@ -11,11 +11,11 @@ void System::migrate(bool dedupe) {
   // Each grain whose (wrapped) centre left the slab goes to its owner with its wall springs and
   // every saved spring of its pairs: its row's, which is all of them when the other grain is
   // fixed (fixed grains have no rows). Blocks per destination: [grains, records..., springs,
-  // (a, b, xi_t)...]. With `dedupe` (init: set-up code may have put the same grain on several
+  // (a, b, springs)...]. With `dedupe` (init: set-up code may have put the same grain on several
   // ranks) one copy of a grain is kept.
   const Comm& c = comm();
   const int me = c.rank(), P = c.size();
-  const std::size_t n = p_.size(), nw = walls_.size(), rec = Particles::record_size();
+  const std::size_t n = p_.size(), hw = hc_ * walls_.size(), rec = Particles::record_size();
   std::vector<int> dest(n);
   std::unordered_map<std::int64_t, int> leaving;
   std::vector<std::uint32_t> keep;
@@ -32,7 +32,7 @@ void System::migrate(bool dedupe) {
     leaving[p_.id[i]] = dest[i];
     std::vector<double>& b = send[dest[i]];
     p_.pack(i, b);
-    b.insert(b.end(), wall_hist_.begin() + 3 * nw * i, wall_hist_.begin() + 3 * nw * (i + 1));
+    b.insert(b.end(), wall_hist_.begin() + hw * i, wall_hist_.begin() + hw * (i + 1));
     ++b[0];
   }
   for (int r = 0; r < P; ++r)
@@ -40,9 +40,10 @@ void System::migrate(bool dedupe) {
       springs_at[r] = send[r].size();
       send[r].push_back(0);
     }
-  auto put = [&](int r, const PairKey& key, const Vec3& h) {
+  auto put = [&](int r, const PairKey& key, const Spring& h) {
     std::vector<double>& b = send[r];
-    b.insert(b.end(), {static_cast<double>(key.a), static_cast<double>(key.b), h.x, h.y, h.z});
+    b.insert(b.end(), {static_cast<double>(key.a), static_cast<double>(key.b)});
+    b.insert(b.end(), h.begin(), h.begin() + hc_);
     ++b[springs_at[r]];
   };
   if (!leaving.empty())
@@ -57,23 +58,25 @@ void System::migrate(bool dedupe) {
 
   p_.permute(keep);
   std::vector<real> w;
-  w.reserve(3 * nw * keep.size());
-  for (auto i : keep) w.insert(w.end(), wall_hist_.begin() + 3 * nw * i, wall_hist_.begin() + 3 * nw * (i + 1));
+  w.reserve(hw * keep.size());
+  for (auto i : keep) w.insert(w.end(), wall_hist_.begin() + hw * i, wall_hist_.begin() + hw * (i + 1));
   std::unordered_set<std::int64_t> have;
   if (dedupe && !got.empty()) have.insert(p_.id.begin(), p_.id.end());
   std::size_t q = 0;
   while (q < got.size()) {
     const auto ng = static_cast<std::size_t>(got[q++]);
-    for (std::size_t k = 0; k < ng; ++k, q += rec + 3 * nw) {
+    for (std::size_t k = 0; k < ng; ++k, q += rec + hw) {
       const auto id = static_cast<std::int64_t>(got[q]);
       if (dedupe && !have.insert(id).second) continue;
       p_.unpack(&got[q]);
-      w.insert(w.end(), got.begin() + q + rec, got.begin() + q + rec + 3 * nw);
+      w.insert(w.end(), got.begin() + q + rec, got.begin() + q + rec + hw);
     }
     const auto ns = static_cast<std::size_t>(got[q++]);
-    for (std::size_t k = 0; k < ns; ++k, q += 5)
-      saved_[{static_cast<std::int64_t>(got[q]), static_cast<std::int64_t>(got[q + 1])}] =
-          {got[q + 2], got[q + 3], got[q + 4]};
+    for (std::size_t k = 0; k < ns; ++k, q += 2 + hc_) {
+      Spring h{};
+      std::copy_n(got.begin() + q + 2, hc_, h.begin());
+      saved_[{static_cast<std::int64_t>(got[q]), static_cast<std::int64_t>(got[q + 1])}] = h;
+    }
   }
   wall_hist_.swap(w);
 }

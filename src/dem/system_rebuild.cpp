@@ -23,11 +23,11 @@ void System::wrap_positions() {
 
 void System::collect_history() {
   saved_.clear();
-  each_row_spring([this](const PairKey& k, const Vec3& h) { saved_[k] = h; });
+  each_row_spring([this](const PairKey& k, const Spring& h) { saved_[k] = h; });
 }
 
 void System::rebuild(bool allow_sort, bool dedupe) {
-  const std::size_t nw = walls_.size();
+  const std::size_t nw = walls_.size(), hw = hc_ * nw;  // wall springs per grain
   // On one rank the new rows take their springs from the previous rows directly (in parallel);
   // decomposed, grains change owner and carry their springs by id pair (saved_), as do ids too
   // sparse to index a table by.
@@ -41,18 +41,18 @@ void System::rebuild(bool allow_sort, bool dedupe) {
     return a.axis == b.axis && a.position == b.position && a.normal == b.normal;
   };
   if (!std::equal(walls_.begin(), walls_.end(), hist_walls_.begin(), hist_walls_.end(), same)) {
-    wall_hist_.assign(3 * nw * p_.size(), 0);
+    wall_hist_.assign(hw * p_.size(), 0);
     hist_walls_ = walls_;
   } else if (hist_owned_ != p_.size() ||
              !std::equal(p_.id.begin(), p_.id.end(), hist_ids_.begin())) {
     std::unordered_map<std::int64_t, std::size_t> old;
     for (std::size_t i = 0; i < hist_owned_; ++i) old[hist_ids_[i]] = i;
-    std::vector<real> w(3 * nw * p_.size(), 0);
-    if (wall_hist_.size() == 3 * nw * hist_owned_)
+    std::vector<real> w(hw * p_.size(), 0);
+    if (wall_hist_.size() == hw * hist_owned_)
       for (std::size_t i = 0; i < p_.size(); ++i) {
         auto it = old.find(p_.id[i]);
         if (it == old.end()) continue;
-        std::copy_n(&wall_hist_[3 * nw * it->second], 3 * nw, &w[3 * nw * i]);
+        std::copy_n(&wall_hist_[hw * it->second], hw, &w[hw * i]);
       }
     wall_hist_.swap(w);
   }
@@ -68,7 +68,7 @@ void System::rebuild(bool allow_sort, bool dedupe) {
     p_.permute(order);
     std::vector<real> w(wall_hist_.size());
     for (std::size_t i = 0; i < n; ++i)
-      std::copy_n(&wall_hist_[3 * nw * order[i]], 3 * nw, &w[3 * nw * i]);
+      std::copy_n(&wall_hist_[hw * order[i]], hw, &w[hw * i]);
     wall_hist_.swap(w);
     last_sort_ = step_;
   }
@@ -112,14 +112,14 @@ void System::restore_from_previous(std::size_t span) {
   if (o.rows == 0 || o.nbr.empty()) return;
   row_of_.assign(span, -1);
   for (std::size_t r = 0; r < o.rows; ++r) row_of_[o.ids[r]] = static_cast<std::int32_t>(r);
-  const std::size_t ks = o.nbr.size(), k = nl_.slots();
-  const auto find = [&o, ks](std::int32_t r, std::int64_t id, real* h) {
+  const std::size_t ks = o.nbr.size(), k = nl_.slots(), hc = hc_;
+  const auto find = [&o, ks, hc](std::int32_t r, std::int64_t id, real* h) {
     const std::size_t row = static_cast<std::size_t>(r);
     const std::size_t s0 = o.group_start[row / o.lanes] + row % o.lanes;
     for (std::size_t m = 0; m < o.length[row]; ++m) {
       const std::size_t s = s0 + m * o.lanes;
       if (o.ids[o.nbr[s]] != id) continue;
-      h[0] = o.hist[s], h[1] = o.hist[ks + s], h[2] = o.hist[2 * ks + s];
+      for (std::size_t c = 0; c < hc; ++c) h[c] = o.hist[c * ks + s];
       return true;
     }
     return false;
@@ -131,13 +131,13 @@ void System::restore_from_previous(std::size_t span) {
     for (std::size_t m = 0; m < nl_.length[i]; ++m) {
       const std::size_t s = nl_.slot(i, m);
       const std::int64_t b = hist_ids_[nl_.nbr[s]];
-      real h[3];
+      real h[6];
       if (!(ra >= 0 && find(ra, b, h))) {
         const std::int32_t rb = row_of_[b];
         if (!(rb >= 0 && find(rb, a, h))) continue;
-        h[0] = -h[0], h[1] = -h[1], h[2] = -h[2];
+        for (std::size_t c = 0; c < hc; ++c) h[c] = -h[c];
       }
-      hist_[s] = h[0], hist_[k + s] = h[1], hist_[2 * k + s] = h[2];
+      for (std::size_t c = 0; c < hc; ++c) hist_[c * k + s] = h[c];
     }
   }
 }
@@ -152,7 +152,9 @@ void System::restore_springs() {
       const real sign = a < b ? 1 : -1;
       auto it = saved_.find(a < b ? PairKey{a, b} : PairKey{b, a});
       if (it == saved_.end()) continue;
-      set_spring(s, {sign * it->second.x, sign * it->second.y, sign * it->second.z});
+      Spring h = it->second;
+      for (real& v : h) v *= sign;
+      set_spring(s, h);
     }
 }
 
@@ -192,7 +194,7 @@ void System::build_from_reference() {
       pair_eta_fixed_.push_back(pair_g2_[t] * std::sqrt(m0 * pair_kn_[t]));
     }
   hist_owned_ = n;
-  wall_hist_.resize(3 * walls_.size() * n, 0);
+  wall_hist_.resize(hc_ * walls_.size() * n, 0);
   // Grains that may touch a wall before the next rebuild (none moves more than skin/2); the
   // others' wall springs are zero, as they are not in contact now.
   const std::size_t nw = walls_.size();
@@ -204,12 +206,12 @@ void System::build_from_reference() {
       const Wall& W = walls_[w];
       const bool reach = p_.radius[i] - W.normal * (ref[W.axis] - W.position) > -skin_;
       near = near || reach;
-      if (!reach) std::fill_n(&wall_hist_[3 * (nw * i + w)], 3, real(0));
+      if (!reach) std::fill_n(&wall_hist_[hc_ * (nw * i + w)], hc_, real(0));
     }
     if (near && !p_.is_fixed(i)) wall_near_.push_back(static_cast<std::uint32_t>(i));
   }
   const std::size_t slots = nl_.slots();
-  hist_.assign(3 * slots, 0);
+  hist_.assign(hc_ * slots, 0);
   row_springs_.assign(slots / nl_.lanes(), 1);  // restore_springs fills some: check every row once
   const bool multi = mat_.size() > 1;
   ptype_.assign(multi ? slots : 0, 0);

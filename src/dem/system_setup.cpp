@@ -2,6 +2,7 @@
 // check), and the checkpoint of the complete DEM state.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -54,6 +55,15 @@ DemSetup read_dem_setup(Config& cfg) {
   mat.restitution = m.real("restitution", 0.3, between(min_restitution, 1.0));
   mat.friction = m.real("friction", 0.4, non_negative());
   mat.tangential_damping = m.real("tangential_damping", 0.5, non_negative());
+  mat.rolling_friction = m.real("rolling_friction", 0.0, non_negative());
+  if (mat.rolling_friction > 0) {
+    if (prm.contact_model == ContactModel::lammps_hooke_history)
+      m.fail("rolling_friction", "is not available with [dem] contact_model = "
+                                 "\"lammps_hooke_history\" (the law that replays LAMMPS' own)");
+    mat.rolling_damping = m.real("rolling_damping", mat.rolling_damping, between(0.0, 1.0));
+  } else if (m.has("rolling_damping")) {
+    m.fail("rolling_damping", "is read only with rolling_friction > 0");
+  }
 
   Section s = cfg.section("domain");
   const auto lo = s.require_vec3("lo");
@@ -120,26 +130,31 @@ void System::save(ArchiveWriter& w) const {
     w.put(name, gather_array(c, std::vector<real>(a->begin(), a->begin() + n)));
   // The springs by id pair, (smaller id, larger id) with the smaller one's spring, each pair
   // once and sorted: the list rebuilt from the reference positions finds them on any ranks.
+  // hc_ components per pair (xi_t, then theta_r with rolling resistance).
   std::vector<std::int64_t> ids;
   std::vector<real> h;
-  each_row_spring([&](const PairKey& k, const Vec3& v) {
+  each_row_spring([&](const PairKey& k, const Spring& v) {
     ids.insert(ids.end(), {k.a, k.b});
-    h.insert(h.end(), {v.x, v.y, v.z});
+    h.insert(h.end(), v.begin(), v.begin() + hc_);
   });
   ids = gather_array(c, ids);
   h = gather_array(c, h);
   // Pairs listed from both sides (on one rank or across a boundary) come twice: once each.
-  std::map<std::pair<std::int64_t, std::int64_t>, Vec3> pairs;
-  for (std::size_t q = 0; q < ids.size() / 2; ++q)
-    pairs[{ids[2 * q], ids[2 * q + 1]}] = {h[3 * q], h[3 * q + 1], h[3 * q + 2]};
+  std::map<std::pair<std::int64_t, std::int64_t>, Spring> pairs;
+  for (std::size_t q = 0; q < ids.size() / 2; ++q) {
+    Spring v{};
+    std::copy_n(h.begin() + hc_ * q, hc_, v.begin());
+    pairs[{ids[2 * q], ids[2 * q + 1]}] = v;
+  }
   ids.clear();
   h.clear();
   for (const auto& [k, v] : pairs) {
     ids.insert(ids.end(), {k.first, k.second});
-    h.insert(h.end(), {v.x, v.y, v.z});
+    h.insert(h.end(), v.begin(), v.begin() + hc_);
   }
   w.put("dem/spring_pairs", ids);
   w.put("dem/springs", h);
+  w.put("dem/spring_components", static_cast<std::uint64_t>(hc_));
   w.put("dem/entries", c.sum(static_cast<std::int64_t>(nl_.entries())));
   w.put("dem/walls", static_cast<std::uint64_t>(walls_.size()));
   w.put("dem/wall_history", gather_array(c, wall_hist_));
@@ -187,16 +202,26 @@ void System::load(const ArchiveReader& r) {
   std::vector<real> h;
   r.get("dem/spring_pairs", ids);
   r.get("dem/springs", h);
+  // Checkpoints written before rolling resistance existed hold 3 components per pair.
+  const std::size_t hc = r.has("dem/spring_components") ? r.get<std::uint64_t>("dem/spring_components") : 3;
+  if (hc != hc_)
+    throw InputError(fmt::format(
+        "{}: the checkpoint holds {} spring components per contact, the config needs {} ({}): "
+        "[material] rolling_friction cannot be switched on or off in a restart",
+        r.source(), hc, hc_, hc_ == 6 ? "with rolling resistance" : "without rolling resistance"));
   const std::unordered_set<std::int64_t> here(hist_ids_.begin(), hist_ids_.end());
   saved_.clear();
   for (std::size_t q = 0; q < ids.size() / 2; ++q)
-    if (here.count(ids[2 * q]) && here.count(ids[2 * q + 1]))
-      saved_[{ids[2 * q], ids[2 * q + 1]}] = {h[3 * q], h[3 * q + 1], h[3 * q + 2]};
+    if (here.count(ids[2 * q]) && here.count(ids[2 * q + 1])) {
+      Spring v{};
+      std::copy_n(h.begin() + hc * q, hc, v.begin());
+      saved_[{ids[2 * q], ids[2 * q + 1]}] = v;
+    }
   restore_springs();
   saved_.clear();
   std::vector<real> wh;
   r.get("dem/wall_history", wh);
-  wall_hist_ = select(wh, mine, 3 * walls_.size());
+  wall_hist_ = select(wh, mine, hc_ * walls_.size());
   hist_walls_ = walls_;
 }
 
@@ -234,7 +259,21 @@ void System::setup_derived() {
   }
   walls_ = walls_of(dom_);
   pair_kn_.clear(); pair_kt_.clear(); pair_mu_.clear(); pair_td_.clear(); pair_g2_.clear();
+  pair_mur_.clear(); pair_etar_.clear();
   const ContactModel cm = prm_.contact_model;
+  const bool rolling = std::any_of(mat_.pairs().begin(), mat_.pairs().end(),
+                                   [](const PairCoefficients& c) { return c.rolling_friction > 0; });
+  if (rolling && cm == ContactModel::lammps_hooke_history)
+    throw InputError("[material] rolling_friction > 0 is not available with [dem] contact_model = "
+                     "\"lammps_hooke_history\"");
+  if (rolling != (hc_ == 6)) {  // the springs change shape: none carries over
+    hc_ = rolling ? 6 : 3;
+    hist_.clear();
+    wall_hist_.clear();
+    hist_walls_.clear();
+    saved_.clear();
+    prev_ = {};
+  }
   for (const PairCoefficients& c : mat_.pairs()) {
     if (cm == ContactModel::hertz_mindlin && !(c.k_hz > 0))
       throw InputError("[dem] contact_model = \"hertz_mindlin\" needs every material's "
@@ -244,6 +283,10 @@ void System::setup_derived() {
     pair_kt_.push_back(model_tangential_stiffness(cm, c));
     pair_mu_.push_back(c.friction);
     pair_td_.push_back(c.tangential_damping);
+    if (rolling) {
+      pair_mur_.push_back(c.rolling_friction);
+      pair_etar_.push_back(c.rolling_damping);
+    }
   }
   for (std::size_t i = 0; i < n; ++i)
     if (p_.is_fixed(i)) {

@@ -96,14 +96,23 @@ TEST(DemDeterminism, RestartIsBitForBit) {
   // fresh System is set up as `sandflow restart` sets it up: from the resolved config that the
   // first run wrote to its run directory (config.toml), not from the original text, so every
   // value (defaults such as k_t = 2/7 k_n included) must survive that round trip exactly.
+  // Also with rolling resistance (the rolling springs saved and restored with the tangential).
+  for (const bool rolling : {false, true}) {
+  SCOPED_TRACE(::testing::Message() << "rolling resistance " << rolling);
+  std::string text = falling_bed_config;
+  if (rolling) text.replace(text.find("k_n = 200.0"), 11, "k_n = 200.0\nrolling_friction = 0.2");
   const long N = 1500;
   System full;
-  falling_bed(full);
+  {
+    Config c = Config::from_string(text, "case.toml");
+    falling_bed(full, c);
+  }
   full.init();
   full.run(2 * N);
+  EXPECT_EQ(full.rolling(), rolling);
 
   System first;
-  Config cfg = Config::from_string(falling_bed_config, "case.toml");
+  Config cfg = Config::from_string(text, "case.toml");
   falling_bed(first, cfg);
   first.init();
   first.run(N);
@@ -125,6 +134,7 @@ TEST(DemDeterminism, RestartIsBitForBit) {
   EXPECT_EQ(second.rebuilds(), full.rebuilds());
   EXPECT_EQ(second.time(), full.time());
   expect_identical(full.particles(), second.particles());
+  }
 }
 
 namespace {
@@ -135,15 +145,16 @@ namespace {
 // masses instead of the two values of equal grains.
 enum class Masses { equal, spread, lone_heavier };
 // model: hertz_mindlin gives the materials Young's moduli (5 and 3 MPa, the contact time of the
-// linear springs') and Poisson's ratios.
+// linear springs') and Poisson's ratios. rolling: rolling resistance, mu_r 0.2 and 0.1.
 void falling_bed_run(System& s, int threads, int materials, long steps,
-                     Masses masses = Masses::equal, ContactModel model = ContactModel::clamped) {
+                     Masses masses = Masses::equal, ContactModel model = ContactModel::clamped,
+                     bool rolling = false) {
   falling_bed(s);
   const bool hertz = model == ContactModel::hertz_mindlin;
-  if (hertz) {
+  {
     Material m = s.materials()[0];
-    m.youngs_modulus = 5e6;
-    m.poisson_ratio = 0.3;
+    if (hertz) m.youngs_modulus = 5e6, m.poisson_ratio = 0.3;
+    if (rolling) m.rolling_friction = 0.2;
     s.materials().clear();
     s.materials().add(m);
     DemParams prm = s.params();
@@ -165,6 +176,7 @@ void falling_bed_run(System& s, int threads, int materials, long steps,
     soft.k_n = 120;
     soft.k_t = 40;
     if (hertz) soft.youngs_modulus = 3e6, soft.poisson_ratio = 0.2;
+    if (rolling) soft.rolling_friction = 0.1, soft.rolling_damping = 0.5;
     s.materials().add(soft);
     Particles& p = s.particles();
     for (std::size_t i = 0; i < p.size(); ++i)
@@ -183,25 +195,28 @@ TEST(DemDeterminism, EveryInstructionSetGivesTheSameBits) {
   // wide as the vectors): the portable emulation, SSE4, AVX2 and AVX-512 must give identical
   // trajectories, with one material and with two (per-pair coefficients gathered).
   // Also with grains of unequal mass, whose eta_n the kernel derives from each pair's masses,
-  // and under Hertz-Mindlin (stiffness and damping from each contact's overlap).
+  // and under Hertz-Mindlin (stiffness and damping from each contact's overlap), with and
+  // without rolling resistance.
   const auto targets = pair_pass_targets();
   ASSERT_FALSE(targets.empty());
   constexpr auto linear = ContactModel::clamped, hertz = ContactModel::hertz_mindlin;
-  for (const auto& [materials, masses, model] :
-       {std::tuple{1, Masses::equal, linear}, {2, Masses::equal, linear}, {1, Masses::spread, linear},
-        {1, Masses::equal, hertz}, {2, Masses::spread, hertz}}) {
+  for (const auto& [materials, masses, model, rolling] :
+       {std::tuple{1, Masses::equal, linear, false}, {2, Masses::equal, linear, false},
+        {1, Masses::spread, linear, false}, {1, Masses::equal, hertz, false},
+        {2, Masses::spread, hertz, false}, {1, Masses::equal, linear, true},
+        {2, Masses::spread, hertz, true}}) {
     use_pair_pass_target(static_cast<int>(targets.size()) - 1);  // the last: the emulation
     System ref;
-    falling_bed_run(ref, 1, materials, 400, masses, model);
+    falling_bed_run(ref, 1, materials, 400, masses, model, rolling);
     EXPECT_GT(ref.rebuilds(), 2);
     EXPECT_GT(ref.contacts(), 100u);
     for (std::size_t t = 0; t + 1 < targets.size(); ++t) {
       SCOPED_TRACE(::testing::Message() << materials << " materials, masses " << static_cast<int>(masses)
-                                        << ", model " << static_cast<int>(model) << ", "
-                                        << targets[t] << " against " << targets.back());
+                                        << ", model " << static_cast<int>(model) << ", rolling " << rolling
+                                        << ", " << targets[t] << " against " << targets.back());
       use_pair_pass_target(static_cast<int>(t));
       System vec;
-      falling_bed_run(vec, 1, materials, 400, masses, model);
+      falling_bed_run(vec, 1, materials, 400, masses, model, rolling);
       EXPECT_EQ(vec.contacts(), ref.contacts());
       expect_identical(vec.particles(), ref.particles());
     }
@@ -247,12 +262,17 @@ TEST(DemDeterminism, NewtonsThirdLawHoldsToTheBit) {
   // velocities and spins, in a periodic box without gravity; the sign of a slip, a lost factor or
   // an order of operations that is not odd under i <-> j shows up as a difference of an ulp.
   // Run for equal grains and grains of unequal densities (eta_n from the pair's masses), under
-  // the linear law and Hertz-Mindlin.
-  for (const auto& [mixed, hertz] : {std::pair{false, false}, {true, false}, {false, true}, {true, true}}) {
-    SCOPED_TRACE(::testing::Message() << "mixed densities " << mixed << ", Hertz-Mindlin " << hertz);
+  // the linear law and Hertz-Mindlin. With rolling resistance and no sliding friction the
+  // torques are the rolling ones alone, and must be exact opposites.
+  for (const auto& [mixed, hertz, rolling] :
+       {std::tuple{false, false, false}, {true, false, false}, {false, true, false}, {true, true, false},
+        {false, false, true}, {true, true, true}}) {
+    SCOPED_TRACE(::testing::Message() << "mixed densities " << mixed << ", Hertz-Mindlin " << hertz
+                                      << ", rolling resistance " << rolling);
     System s;
-    Material mat = paper_material();
+    Material mat = paper_material(0.3, rolling ? 0.0 : 0.4);
     if (hertz) mat.youngs_modulus = 5e6, mat.poisson_ratio = 0.3;
+    if (rolling) mat.rolling_friction = 0.3;
     setup(s, mat, {0, 0, 0}, {60 * d_p, 60 * d_p, 60 * d_p}, true, true, false, false);
     if (hertz) {
       DemParams prm = s.params();
@@ -290,10 +310,11 @@ TEST(DemDeterminism, NewtonsThirdLawHoldsToTheBit) {
         ASSERT_EQ(p.fx[i], -p.fx[j]);
         ASSERT_EQ(p.fy[i], -p.fy[j]);
         ASSERT_EQ(p.fz[i], -p.fz[j]);
-        ASSERT_EQ(p.tx[i], p.tx[j]);
-        ASSERT_EQ(p.ty[i], p.ty[j]);
-        ASSERT_EQ(p.tz[i], p.tz[j]);
-        checked += p.fx[i] != 0;
+        const real sign = rolling ? -1 : 1;
+        ASSERT_EQ(p.tx[i], sign * p.tx[j]);
+        ASSERT_EQ(p.ty[i], sign * p.ty[j]);
+        ASSERT_EQ(p.tz[i], sign * p.tz[j]);
+        checked += p.fx[i] != 0 && (!rolling || p.tx[i] != 0);
       }
     }
     EXPECT_GT(checked, 60u * 200u) << "most pairs should stay in contact";

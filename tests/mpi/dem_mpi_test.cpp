@@ -35,9 +35,11 @@ constexpr real box_x = 10 * d_p, box_y = 30 * d_p, box_z = 12 * d_p;
 // 1,320 grains dropped from a jittered lattice onto a fixed layer and a bottom wall, periodic in
 // x and z, drifting in z at 0.5 m/s (two diameters in 2,000 steps): collisions, fixed grains, the
 // wall, rebuilds, re-sorts, and grains crossing every slab boundary and the periodic end.
-void falling_bed(System& s) {
-  setup(s, paper_material(), {0, 0, 0}, {box_x, box_y, box_z}, true, true, true, false,
-        {0, -9.81, 0});
+// rolling: with rolling resistance (mu_r 0.2), whose springs travel with the tangential ones.
+void falling_bed(System& s, bool rolling = false) {
+  Material mat = paper_material();
+  if (rolling) mat.rolling_friction = 0.2;
+  setup(s, mat, {0, 0, 0}, {box_x, box_y, box_z}, true, true, true, false, {0, -9.81, 0});
   s.set_dt(1e-6);
   s.set_skin(0.05);  // thin: many rebuilds, so many migrations
   s.set_sort_interval(50);
@@ -102,11 +104,13 @@ void expect_every_grain_once(const System& s, std::size_t n, long step) {
 constexpr real tolerance = 0;
 
 TEST(DecomposedGrains, FallingBedMatchesOneRankAndKeepsEveryGrain) {
+  for (const bool rolling : {false, true}) {
+  SCOPED_TRACE(::testing::Message() << "rolling resistance " << rolling);
   System one;
-  falling_bed(one);
+  falling_bed(one, rolling);
   one.init();
   System many;
-  falling_bed(many);  // every rank sets up every grain: init keeps one copy, at its owner
+  falling_bed(many, rolling);  // every rank sets up every grain: init keeps one copy, at its owner
   many.set_decomposition(slabs());
   many.init();
   const std::size_t n = one.particles().size();
@@ -142,6 +146,7 @@ TEST(DecomposedGrains, FallingBedMatchesOneRankAndKeepsEveryGrain) {
   // The sums over the ranks add the same terms in another grouping: round-off.
   EXPECT_NEAR(dm.kinetic_translational, d1.kinetic_translational, 1e-12 * d1.kinetic_translational);
   EXPECT_NEAR(dm.elastic, d1.elastic, 1e-12 * d1.elastic);
+  }
 }
 
 // Grains sliding in z over fixed grains, across a slab boundary and across the periodic end,
