@@ -62,11 +62,12 @@ dem::Material paper_material() {
 
 // The contact model of the timed runs: Hertz-Mindlin with softened sand (Y 5 MPa, nu 0.3,
 // whose contact time at 0.1 m/s, 1.07e-4 s, is near the linear springs' 6.9e-5 s), on the bed
-// the linear springs settled.
+// the linear springs settled; mu_r > 0 adds rolling resistance.
 void configure(dem::System& s, Vec3 lo, Vec3 hi,
-               dem::ContactModel model = dem::ContactModel::clamped) {
+               dem::ContactModel model = dem::ContactModel::clamped, real mu_r = 0) {
   dem::Material m = paper_material();
   if (model == dem::ContactModel::hertz_mindlin) m.youngs_modulus = 5e6, m.poisson_ratio = 0.3;
+  m.rolling_friction = mu_r;
   dem::DemParams prm = s.params();
   prm.contact_model = model;
   s.set_params(prm);
@@ -131,7 +132,8 @@ dem::ContactModel model_of(const std::string& name) {
 }
 
 void run_bench(long grains, long steps, const std::vector<int>& threads,
-               std::vector<std::string> isas, const std::vector<std::string>& models, real skin,
+               std::vector<std::string> isas, const std::vector<std::string>& models,
+               const std::vector<real>& rolling, real skin,
                const std::string& bed, std::string cache, long settle, long relax, int repeat) {
   for (const auto& name : models) model_of(name);
   if (isas.empty()) isas.push_back(dem::pair_pass_targets().front());
@@ -181,6 +183,7 @@ void run_bench(long grains, long steps, const std::vector<int>& threads,
   };
   for (int rep = 0; rep < repeat; ++rep)
     for (const std::string& model : models)
+    for (const real mu_r : rolling)
     for (const std::string& isa : isas)
     for (int t : threads) {
       dem::use_pair_pass_target(target_index(isa));
@@ -191,6 +194,10 @@ void run_bench(long grains, long steps, const std::vector<int>& threads,
           s.set_decomposition(std::make_shared<dem::Decomposition>(
               comm, dem::Decomposition::equal_cuts(base.domain().lo.z, base.domain().hi.z, comm.size())));
         s.load(start);  // the same state for every run
+        if (mu_r > 0) {  // the settled bed's tangential springs kept, rolling springs from zero
+          configure(s, base.domain().lo, base.domain().hi, model_of(model), mu_r);
+          s.init();
+        }
         if (skin != s.params().skin) {  // the list of another skin, the springs carried over
           s.set_skin(skin);
           s.init();
@@ -229,9 +236,9 @@ void run_bench(long grains, long steps, const std::vector<int>& threads,
             "\"particle_steps_per_s\":%.4g,\"seconds\":%.4g,\"particle_steps_per_cpu_s\":%.4g,"
             "\"cpu_seconds\":%.4g,\"contacts_per_grain\":%.3f,"
             "\"neighbours_per_grain\":%.3f,\"rebuilds\":%ld,\"isa\":\"%s\",\"list_padding\":%.3f,\"skin\":%g,"
-            "\"model\":\"%s\",\"bed\":\"%s\"%s}\n",
+            "\"model\":\"%s\",\"rolling_friction\":%g,\"bed\":\"%s\"%s}\n",
             n, t, steps, work / tm.seconds, tm.seconds, work / tm.cpu, tm.cpu, contacts / n,
-            pairs / n, tm.rebuilds, dem::pair_pass_target(), padding, skin, model.c_str(),
+            pairs / n, tm.rebuilds, dem::pair_pass_target(), padding, skin, model.c_str(), mu_r,
             source.c_str(), scaling.c_str());
       std::fflush(stdout);
     }
@@ -251,6 +258,7 @@ void add(CLI::App& root, int& /*exit_code*/) {
   auto isa = std::make_shared<std::vector<std::string>>();
   auto models = std::make_shared<std::vector<std::string>>(std::vector<std::string>{"clamped"});
   auto skin = std::make_shared<real>(dem::DemParams{}.skin);
+  auto rolling = std::make_shared<std::vector<real>>(std::vector<real>{0});
   cmd->add_option("--grains", *grains, "Grains of the lattice bed (NX x 20 x NX/4 sites)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--steps", *steps, "Timed steps per run")->check(CLI::PositiveNumber);
@@ -272,11 +280,16 @@ void add(CLI::App& root, int& /*exit_code*/) {
                   "Contact models of the timed runs, one run each (default clamped; "
                   "lammps_hooke_history, hertz_mindlin)")
       ->delimiter(',');
+  cmd->add_option("--rolling-friction", *rolling,
+                  "Rolling resistance mu_r of the timed runs, one run each (default 0: none; e.g. 0,0.1)")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--skin", *skin, "Neighbour-list skin of the timed runs, relative to the diameter")
       ->check(CLI::PositiveNumber);
   cmd->callback([=] {
     if (!bed->empty()) require_one_rank("sandflow bench dem --bed");
-    run_bench(*grains, *steps, *threads, *isa, *models, *skin, *bed, *cache, *settle, *relax, *repeat);
+    run_bench(*grains, *steps, *threads, *isa, *models, *rolling, *skin, *bed, *cache, *settle, *relax,
+              *repeat);
   });
 }
 

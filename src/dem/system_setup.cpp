@@ -266,13 +266,23 @@ void System::setup_derived() {
   if (rolling && cm == ContactModel::lammps_hooke_history)
     throw InputError("[material] rolling_friction > 0 is not available with [dem] contact_model = "
                      "\"lammps_hooke_history\"");
-  if (rolling != (hc_ == 6)) {  // the springs change shape: none carries over
-    hc_ = rolling ? 6 : 3;
-    hist_.clear();
-    wall_hist_.clear();
-    hist_walls_.clear();
-    saved_.clear();
-    prev_ = {};
+  if (rolling != (hc_ == 6)) {
+    // Rolling resistance switched on or off between inits: the tangential springs stay, the
+    // rolling ones start from (or go to) zero. The slot arrays are component-major (append or
+    // drop the last three components), the wall springs per (grain, wall) change stride.
+    const std::size_t from = hc_, to = rolling ? 6 : 3;
+    if (hist_.size() == from * nl_.slots()) hist_.resize(to * nl_.slots(), 0);
+    if (prev_.hist.size() == from * prev_.nbr.size()) prev_.hist.resize(to * prev_.nbr.size(), 0);
+    const std::size_t nw = hist_walls_.size();
+    if (nw > 0 && wall_hist_.size() % (from * nw) == 0) {
+      const std::size_t per = wall_hist_.size() / from;  // (grain, wall) entries
+      std::vector<real> w(to * per, 0);
+      for (std::size_t e = 0; e < per; ++e)
+        std::copy_n(&wall_hist_[from * e], 3, &w[to * e]);
+      wall_hist_.swap(w);
+    }
+    for (auto& [key, h] : saved_) std::fill(h.begin() + 3, h.end(), real(0));
+    hc_ = to;
   }
   for (const PairCoefficients& c : mat_.pairs()) {
     if (cm == ContactModel::hertz_mindlin && !(c.k_hz > 0))

@@ -208,3 +208,28 @@ TEST(DemRolling, ConfigKeys) {
   fails("rolling_damping = 0.2", "", "rolling_damping");
   fails("rolling_friction = 0.1", "contact_model = \"lammps_hooke_history\"", "rolling_friction");
 }
+
+TEST(DemRolling, SwitchedOnBetweenInitsKeepsTheTangentialSprings) {
+  // Set-up code may settle a bed without rolling resistance and switch it on before the run:
+  // the contacts keep their tangential springs, their rolling springs start from zero, and the
+  // next steps load them.
+  System s;
+  pair_on(s, rolling_material(0, 0.3), Target::grain, 2e-6, {3, 5, 7});
+  ASSERT_FALSE(s.rolling());
+  s.run(20);
+  const Vec3 xi = s.tangential_history(1, 2);
+  ASSERT_GT(std::abs(xi.x) + std::abs(xi.z), 0);
+  s.materials().clear();
+  s.materials().add(rolling_material(0.3, 0.3));
+  s.init();
+  ASSERT_TRUE(s.rolling());
+  const Vec3 kept = s.tangential_history(1, 2);
+  EXPECT_EQ(kept.x, xi.x);
+  EXPECT_EQ(kept.y, xi.y);
+  EXPECT_EQ(kept.z, xi.z);
+  const Vec3 th0 = s.rolling_history(1, 2);
+  EXPECT_EQ(th0.x, 0);
+  EXPECT_EQ(th0.z, 0);
+  s.step();
+  EXPECT_GT(std::abs(s.rolling_history(1, 2).z), 0);
+}
