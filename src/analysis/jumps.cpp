@@ -16,8 +16,9 @@ JumpStatistics::JumpStatistics(JumpParams prm) : prm_(prm) {
   counts_.assign(static_cast<std::size_t>(prm_.bins), 0);
 }
 
-void JumpStatistics::add(double, const dem::Particles& p) {
+void JumpStatistics::add(double time, const dem::Particles& p) {
   const real L = prm_.length;
+  const real dt = timed_ ? static_cast<real>(time - last_time_) : 0;
   for (std::size_t g = 0; g < p.size(); ++g) {
     if (p.is_fixed(g)) continue;
     const bool fast = p.vx[g] > prm_.threshold;
@@ -26,15 +27,19 @@ void JumpStatistics::add(double, const dem::Particles& p) {
     if (fresh) {
       id_.push_back(p.id[g]);
       last_x_.push_back(p.x[g]);
+      last_u_.push_back(p.vx[g]);
       unwrapped_.push_back(p.x[g]);
       start_.push_back(0);
       state_.push_back(fast ? cut : resting);
       continue;
     }
-    real d = p.x[g] - last_x_[s];  // the grain moved less than L/2 between samples
-    if (d > 0.5 * L) d -= L;
-    if (d < -0.5 * L) d += L;
+    // The image of the step nearest to the one the velocities predict (header). A grain that
+    // first appears now has no velocity before: 0 predicted.
+    real d = p.x[g] - last_x_[s];
+    const real predicted = 0.5 * (last_u_[s] + p.vx[g]) * dt;
+    d -= L * std::nearbyint((d - predicted) / L);
     last_x_[s] = p.x[g];
+    last_u_[s] = p.vx[g];
     unwrapped_[s] += d;
     if (state_[s] == resting && fast) {
       state_[s] = jumping;
@@ -54,6 +59,8 @@ void JumpStatistics::add(double, const dem::Particles& p) {
       state_[s] = resting;
     }
   }
+  last_time_ = time;
+  timed_ = true;
 }
 
 void JumpStatistics::save(ArchiveWriter& w, const std::string& prefix) const {
@@ -61,6 +68,8 @@ void JumpStatistics::save(ArchiveWriter& w, const std::string& prefix) const {
                                               static_cast<real>(prm_.bins)});
   w.put(prefix + ".id", id_);
   w.put(prefix + ".last_x", last_x_);
+  w.put(prefix + ".last_u", last_u_);
+  w.put(prefix + ".last_time", std::vector<double>{timed_ ? last_time_ : std::nan("")});
   w.put(prefix + ".unwrapped", unwrapped_);
   w.put(prefix + ".start", start_);
   w.put(prefix + ".state", state_);
@@ -79,6 +88,13 @@ void JumpStatistics::load(const ArchiveReader& r, const std::string& prefix) {
                     r.source(), prefix));
   id_ = r.get_vector<std::int64_t>(prefix + ".id");
   last_x_ = r.get_vector<real>(prefix + ".last_x");
+  // Checkpoints written before the velocities were kept: the next step is unwrapped to the
+  // nearest image of zero, as then.
+  const bool has_u = r.has(prefix + ".last_u");
+  last_u_ = has_u ? r.get_vector<real>(prefix + ".last_u") : std::vector<real>(last_x_.size(), 0);
+  const double t = has_u ? r.get_vector<double>(prefix + ".last_time").at(0) : std::nan("");
+  timed_ = !std::isnan(t);
+  last_time_ = timed_ ? t : 0;
   unwrapped_ = r.get_vector<real>(prefix + ".unwrapped");
   start_ = r.get_vector<real>(prefix + ".start");
   state_ = r.get_vector<std::uint8_t>(prefix + ".state");
@@ -86,7 +102,8 @@ void JumpStatistics::load(const ArchiveReader& r, const std::string& prefix) {
   const auto totals = r.get_vector<long>(prefix + ".totals");
   const auto sums = r.get_vector<real>(prefix + ".sums");
   const std::size_t n = id_.size();
-  if (last_x_.size() != n || unwrapped_.size() != n || start_.size() != n || state_.size() != n ||
+  if (last_x_.size() != n || last_u_.size() != n || unwrapped_.size() != n || start_.size() != n ||
+      state_.size() != n ||
       counts_.size() != static_cast<std::size_t>(prm_.bins) || totals.size() != 2 ||
       sums.size() != 2)
     throw InputError(fmt::format("{}: the jump statistics under \"{}\" are inconsistent",

@@ -2,7 +2,11 @@
 // Streamwise jump lengths (paper section 5.3): a grain is jumping while its streamwise velocity
 // exceeds the threshold U_d. Sampled at the output times, a jump starts at the first sample
 // with u_p > U_d and ends at the next sample with u_p <= U_d; its length is the streamwise
-// distance between the two (unwrapped across the periodic boundary). A grain already jumping
+// distance between the two, unwrapped across the periodic boundary: of the periodic images of
+// each step between samples, the one nearest to the step the grain's two velocities predict,
+// (u_1 + u_2) / 2 dt. (The image nearest to zero, which assumes steps below L_x / 2, fails
+// for saltating grains: 0.3 m/s over the 0.2 s between a ripple run's snapshots is 0.06 m, more
+// than half of a 0.1 m box.) A grain already jumping
 // at its first sample, or still jumping at the last, gives no length (its jump is cut by the
 // window). Accumulated in place during a run or from the snapshots afterwards.
 #include <cstdint>
@@ -47,7 +51,9 @@ class JumpStatistics {
   JumpParams prm_;
   std::unordered_map<std::int64_t, std::size_t> slot_;
   std::vector<std::int64_t> id_;
-  std::vector<real> last_x_, unwrapped_, start_;
+  std::vector<real> last_x_, last_u_, unwrapped_, start_;
+  double last_time_ = 0;  // of the previous sample
+  bool timed_ = false;    // last_u_ and last_time_ hold a previous sample's values
   std::vector<std::uint8_t> state_;
   std::vector<long> counts_;
   long overflow_ = 0, jumps_ = 0;

@@ -59,8 +59,9 @@ TEST(Jumps, HandMadeTrajectories) {
 
 TEST(Jumps, RandomJumpsRecoveredExactlyThroughACheckpoint) {
   // 200 grains, each alternating rests and jumps of random lengths (0.3 to 38 mm, crossing the
-  // 10 mm seam many times, steps < L/2); the histogram of the generated lengths is recovered
-  // count for count, with a save/load halfway.
+  // 10 mm seam many times, steps < 4 mm, 0.1 s apart, at 3 U_d: within L/2 of the step the
+  // velocities predict); the histogram of the generated lengths is recovered count for count,
+  // with a save/load halfway.
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<real> len(0.3e-3, 38e-3);
   const int grains = 200, samples = 120;
@@ -107,14 +108,14 @@ TEST(Jumps, RandomJumpsRecoveredExactlyThroughACheckpoint) {
   io::test::ScratchDir dir;
   {
     JumpStatistics first(prm);
-    for (int n = 0; n < samples / 2; ++n) first.add(n, sample(n));
+    for (int n = 0; n < samples / 2; ++n) first.add(0.1 * n, sample(n));
     io::CheckpointWriter w;
     first.save(w, "jumps");
     w.write(dir.path() / "c.bin");
   }
   JumpStatistics j(prm);
   j.load(io::CheckpointReader(dir.path() / "c.bin"), "jumps");
-  for (int n = samples / 2; n < samples; ++n) j.add(n, sample(n));
+  for (int n = samples / 2; n < samples; ++n) j.add(0.1 * n, sample(n));
   EXPECT_GT(want_n, 1000);
   EXPECT_EQ(j.jumps(), want_n);
   EXPECT_EQ(j.counts(), want);
@@ -129,4 +130,24 @@ TEST(Jumps, RandomJumpsRecoveredExactlyThroughACheckpoint) {
   }
   // The density integrates to the share of jumps inside the histogram's range.
   EXPECT_NEAR(integral, static_cast<real>(want_n - want_over) / static_cast<real>(want_n), 1e-12);
+}
+
+TEST(Jumps, StepsLongerThanHalfTheBoxFollowTheVelocity) {
+  // A saltating grain at 0.35 m/s sampled every 0.02 s moves 7 mm = 0.7 L between samples: the
+  // image of each step nearest to zero would be -3 mm (a jump of -9 mm, counted as 0), the one
+  // nearest to u dt is the step. Rest, three fast samples, landing 1 mm on: the jump runs from
+  // the first fast sample to the landing, 7 + 7 + 1 = 15 mm (nearest to zero: -3 - 3 + 1 = -5).
+  // A creeping grain beside it keeps its small steps.
+  JumpStatistics j({U_d, L, 1e-3, 40});
+  const real u = 0.35, dt = 0.02;
+  const std::vector<std::vector<Sample>> times = {
+      {{1, 2.0e-3, 0}, {2, 5.0e-3, 0.1 * U_d}},
+      {{1, std::fmod(2.0e-3 + 7e-3, L), u}, {2, 5.1e-3, 0.1 * U_d}},
+      {{1, std::fmod(2.0e-3 + 14e-3, L), u}, {2, 5.2e-3, 0.1 * U_d}},
+      {{1, std::fmod(2.0e-3 + 21e-3, L), u}, {2, 5.3e-3, 0.1 * U_d}},
+      {{1, std::fmod(2.0e-3 + 22e-3, L), 0.0}, {2, 5.4e-3, 0.1 * U_d}},
+  };
+  for (std::size_t n = 0; n < times.size(); ++n) j.add(dt * static_cast<double>(n), frame(times[n]));
+  EXPECT_EQ(j.jumps(), 1);
+  EXPECT_NEAR(j.mean_length(), 15e-3, 1e-15);
 }
