@@ -53,7 +53,8 @@ def plot(table, figure):
     fig.colorbar(im, ax=ax, label="(eta - <eta>) / d_p")
     ax.set_xlabel("x / d_p")
     ax.set_ylabel("t* = t U_b / H_b since the release")
-    ax.set_title("bed surface, ripple case (208 x 33 x 16 d_p)", fontsize=9)
+    length = len(xs) * (xs[1] - xs[0])  # the box, from the columns' spacing
+    ax.set_title(f"bed surface, ripple case ({length:.0f} x 33 x 16 d_p)", fontsize=9)
     axg.plot(span, ts, "k-", label="crest to trough")
     axg.plot(rms, ts, "k--", label="rms")
     axg.set_xlabel("height / d_p")
