@@ -13,6 +13,7 @@
 #include "analysis/csv_table.hpp"
 #include "analysis/figure_tables.hpp"
 #include "analysis/jumps.hpp"
+#include "analysis/size_classes.hpp"
 #include "analysis/loads.hpp"
 #include "analysis/moving_frame.hpp"
 #include "analysis/summary_table.hpp"
@@ -228,8 +229,14 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
   MovingFrameAverage frame(bins);
   JumpStatistics jumps({s.migration, L, o.jump_bin * d, o.jump_bins});
   std::vector<std::vector<double>> traj_rows;
-  std::map<std::int64_t, std::pair<int, real>> tracked;  // id -> (set, last x)
+  struct Tracked {
+    int set;
+    real x, u;  // at the previous sample
+  };
+  std::map<std::int64_t, Tracked> tracked;
   std::map<std::int64_t, real> unwrapped;
+  SizeClassTransport sizes(L, prm.width);
+  double last_time = 0;
   long used = 0;
   for (const auto& file : snapshot_files(run, "particles")) {
     const auto snap = io::read_particle_snapshot(file);
@@ -241,25 +248,25 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
       for (std::size_t r = rows.first; r < rows.last; ++r)
         if (std::abs(bed.time[r] - snap.time) < std::abs(bed.time[near] - snap.time)) near = r;
       const auto sel = select_tracked(p, bed.eta[near], L, d, o.trajectories);
-      for (auto id : sel.fast) tracked[id] = {0, 0};
-      for (auto id : sel.surface) tracked[id] = {1, 0};
+      for (auto id : sel.fast) tracked[id] = {0, 0, 0};
+      for (auto id : sel.surface) tracked[id] = {1, 0, 0};
     }
     frame.add(snap.time, p);
     jumps.add(snap.time, p);
+    sizes.add(p);
+    const real dt = used > 0 ? static_cast<real>(snap.time - last_time) : 0;
     for (std::size_t g = 0; g < p.size(); ++g) {
       const auto it = tracked.find(p.id[g]);
       if (it == tracked.end()) continue;
       auto [u, fresh] = unwrapped.try_emplace(p.id[g], p.x[g]);
-      if (!fresh) {
-        real dx = p.x[g] - it->second.second;
-        if (dx > 0.5 * L) dx -= L;
-        if (dx < -0.5 * L) dx += L;
-        u->second += dx;
-      }
-      it->second.second = p.x[g];
-      traj_rows.push_back({static_cast<double>(it->second.first), static_cast<double>(p.id[g]), ts,
+      Tracked& tr = it->second;
+      if (!fresh) u->second += periodic_step(p.x[g] - tr.x, 0.5 * (tr.u + p.vx[g]) * dt, L);
+      tr.x = p.x[g];
+      tr.u = p.vx[g];
+      traj_rows.push_back({static_cast<double>(tr.set), static_cast<double>(p.id[g]), ts,
                            u->second / d, p.y[g] / d, p.vx[g]});
     }
+    last_time = snap.time;
     ++used;
   }
   for (const auto& file : snapshot_files(run, "fluid")) {
@@ -275,6 +282,7 @@ BedformSummary analyze_bedforms(const BedformOptions& o) {
     jumps.write(out);
     s.jumps = jumps.jumps();
     s.mean_jump = jumps.mean_length();
+    if (sizes.graded()) sizes.write(out, prm.sed.d * prm.sed.sqrt_gRd());
   } else {
     const fs::path acc = out / accumulated_folder;
     if (!fs::exists(acc / "moving_frame.csv"))

@@ -37,7 +37,7 @@ void JumpStatistics::add(double time, const dem::Particles& p) {
     // first appears now has no velocity before: 0 predicted.
     real d = p.x[g] - last_x_[s];
     const real predicted = 0.5 * (last_u_[s] + p.vx[g]) * dt;
-    d -= L * std::nearbyint((d - predicted) / L);
+    d = periodic_step(d, predicted, L);
     last_x_[s] = p.x[g];
     last_u_[s] = p.vx[g];
     unwrapped_[s] += d;

@@ -9,6 +9,7 @@
 // than half of a 0.1 m box.) A grain already jumping
 // at its first sample, or still jumping at the last, gives no length (its jump is cut by the
 // window). Accumulated in place during a run or from the snapshots afterwards.
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -20,6 +21,12 @@
 #include "core/archive.hpp"
 
 namespace sandflow::analysis {
+
+/// The periodic image of a streamwise step d between two samples (period L) nearest to the step
+/// the grain's velocities predict, (u_1 + u_2) / 2 dt (the header's rule).
+inline real periodic_step(real d, real predicted, real L) {
+  return d - L * std::nearbyint((d - predicted) / L);
+}
 
 struct JumpParams {
   real threshold = 0;  // U_d [m/s]
