@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -156,8 +157,14 @@ void insert_random(dem::Particles& p, const InsertParams& prm, const Box& domain
 
   std::mt19937_64 rng(prm.seed);
   std::uniform_real_distribution<real> unit(0.0, 1.0);
+  // The diameters first, placed largest first: drawn in random order, a graded sand's last
+  // coarse grains find no hole among the fine ones (a lognormal bed of sigma_g 1.3 jammed at a
+  // solid fraction of 0.19-0.20). Equal grains draw nothing: their positions are unchanged.
+  std::vector<real> radii(static_cast<std::size_t>(prm.count));
+  for (real& r : radii) r = 0.5 * prm.size.sample(rng);
+  std::sort(radii.begin(), radii.end(), std::greater<>());
   for (long k = 0; k < prm.count; ++k) {
-    const real r = 0.5 * prm.size.sample(rng);
+    const real r = radii[static_cast<std::size_t>(k)];
     Vec3 pos;
     long attempt = 0;
     for (;; ++attempt) {

@@ -1,8 +1,8 @@
 #pragma once
 // Mobile grains at random, non-overlapping positions in a region (random sequential addition):
-// each candidate position is drawn uniformly and kept when it clears every grain already there,
-// fixed ones included, by the minimum gap. A cell grid makes each check O(1), so hundreds of
-// thousands of grains insert in seconds.
+// largest grain first, each candidate position is drawn uniformly and kept when it clears every
+// grain already there, fixed ones included, by the minimum gap. A cell grid makes each check
+// O(1), so hundreds of thousands of grains insert in seconds.
 #include <cstdint>
 
 #include "cases/size_distribution.hpp"

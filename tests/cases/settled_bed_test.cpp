@@ -1,5 +1,6 @@
 // The whole bed preparation with the DEM engine: a randomly settled monodisperse frictional bed
-// (mu = 0.4) has the solid fraction of a poured random packing.
+// (mu = 0.4) has the solid fraction of a poured random packing, and a graded one (lognormal,
+// sigma_g 1.3) packs at least as densely.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,14 +12,15 @@
 
 using namespace sandflow;
 
-TEST(SettledBed, SolidFractionOfAPouredFrictionalPacking) {
-  // 800 grains of 0.5 mm over a 10 x 10 d_p periodic footprint with one perturbed fixed layer,
-  // dropped from random positions (solid fraction 0.23 of the insertion region) and settled
-  // with the paper's contact parameters. dt = 2e-6 s is still t_c / 28 (contact time 5.6e-5
-  // s), which keeps the test short.
+namespace {
+// 800 grains of 0.5 mm (or their volume of a graded sand) over a 10 x 10 d_p periodic footprint
+// with one perturbed fixed layer, dropped from random positions and settled with the paper's
+// contact parameters; the solid fraction of a central slab, 1.5 d_p above the fixed bed (its
+// lattice order) and 2 d_p below the surface (its roughness), periodic in x and z.
+real settled_solid_fraction(const char* label, const std::string& mobile, int count, real dt) {
   auto cfg = Config::from_string(R"(
 [dem]
-dt = 2e-6
+dt = )" + std::to_string(dt) + R"(
 allow_large_dt = true
 [material]
 density = 2500.0
@@ -35,8 +37,7 @@ layers = 1
 diameter = 0.5e-3
 perturb = 0.3
 [bed.mobile]
-count = 800
-diameter = 0.5e-3
+count = )" + std::to_string(count) + "\n" + mobile + R"(
 region_hi = [0.005, 0.0105, 0.005]
 [bed.settle]
 ke_relative = 1e-4
@@ -48,25 +49,51 @@ t_max = 0.3
   const auto rep = cases::prepare_bed(sys, cfg);
   cfg.finish();
   log::set_quiet(false);
-  ASSERT_TRUE(rep.settled && rep.settled->converged);
-  EXPECT_EQ(rep.mobile, 800);
+  EXPECT_TRUE(rep.settled && rep.settled->converged);
+  EXPECT_EQ(rep.mobile, count);
   constexpr real d = 0.5e-3;
   const auto& p = sys.particles();
   // The free surface: laterally averaged top of the mobile grains.
   const auto prof = analysis::surface_profile(p, 0, 0.005, 0, 0.005, 2 * d, 2 * d, rep.bed_top);
   real surface = 0;
   for (real h : prof.h) surface += h / static_cast<real>(prof.h.size());
-  // A central slab: 1.5 d_p above the fixed bed (its lattice order) and 2 d_p below the
-  // surface (its roughness); periodic in x and z, so no side walls.
   Box slab{{0, rep.bed_top + 1.5 * d, 0}, {0.005, surface - 2 * d, 0.005}, {true, false, true}};
-  ASSERT_GT(slab.length(1), 2 * d);
+  EXPECT_GT(slab.length(1), 2 * d);
   const real phi = analysis::solid_fraction(p, slab, sys.domain().box(), 64);
+  std::printf("settled bed (%s): solid fraction %.4f in y = [%.3g, %.3g] m, surface %.3g m, t %.3g s\n",
+              label, phi, slab.lo.y, slab.hi.y, surface, rep.settled ? rep.settled->time : 0.0);
+  return phi;
+}
+// The equal grains' bed, settled once for both tests. dt = 2e-6 s is still t_c / 28 (contact
+// time 5.6e-5 s), which keeps the test short.
+real equal_grains_solid_fraction() {
+  static const real phi = settled_solid_fraction("equal grains", "diameter = 0.5e-3", 800, 2e-6);
+  return phi;
+}
+}  // namespace
+
+TEST(SettledBed, SolidFractionOfAPouredFrictionalPacking) {
+  const real phi = equal_grains_solid_fraction();
   // Poured random packings of frictional monodisperse spheres lie between random loose (0.55
   // at high friction) and random close (0.64) packing; with mu = 0.4 simulations and
   // experiments give 0.57-0.62 (e.g. Silbert et al. 2002; Song, Wang & Makse 2008).
   EXPECT_GT(phi, 0.57);
   EXPECT_LT(phi, 0.62);
   RecordProperty("solid_fraction", std::to_string(phi));
-  std::printf("settled bed: solid fraction %.4f in y = [%.3g, %.3g] m, surface %.3g m, t %.3g s\n",
-              phi, slab.lo.y, slab.hi.y, surface, rep.settled->time);
+}
+
+TEST(SettledBed, AGradedBedPacksAtLeastAsDenselyAsEqualGrains) {
+  // The same volume of a lognormal sand, d50 0.5 mm, sigma_g 1.3 (0.30-0.85 mm; 1,012 grains),
+  // at dt 1e-6 s (t_c / 31 of the smallest pair). Small grains fill the large ones' voids:
+  // random packings grow denser with the spread of sizes (random close packing from 0.64 to
+  // about 0.65-0.66 at this spread, a relative standard deviation of 0.26; Desmond & Weeks
+  // 2014), so the poured graded bed lies in the frictional band above the equal grains'
+  // fraction. Measured: 0.606 against 0.589 (the slab's sampling noise: ~0.005).
+  const real mono = equal_grains_solid_fraction();
+  const real graded = settled_solid_fraction(
+      "lognormal, sigma_g 1.3", "distribution = \"lognormal\"\nd50 = 0.5e-3\nsigma_g = 1.3\nmax_attempts = 100000", 1012, 1e-6);
+  EXPECT_GT(graded, 0.57);
+  EXPECT_LT(graded, 0.64);
+  EXPECT_GT(graded, mono);
+  RecordProperty("solid_fraction_graded", std::to_string(graded));
 }
