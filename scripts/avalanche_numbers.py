@@ -86,7 +86,11 @@ def main():
     x, h = np.array(fits[20]["profile_x"]), np.array(fits[20]["profile_h"])
     bed = np.min(h)
     front = np.max(x[h > bed + d]) if np.any(h > bed + d) else float("nan")
-    crit = f"every grain < {float(stop[-1]):.0e} m/s" if stop else "t_end"
+    # The run's own account of how it ended: the stop criterion, t_end, or a signal.
+    if "interrupted by a signal" in log.rsplit("stage", 1)[-1]:
+        crit = "stopped by a signal before the stop criterion"
+    else:
+        crit = f"every grain < {float(stop[-1]):.0e} m/s" if stop else "t_end"
     case = re.search(r"case '[^']*' from (\S+),", log)
     label = f"{case.group(1) if case else a.run_dir} (dry)"
     angles = " | ".join(f"{fits[w]['repose_angle_deg']:.1f}°" for w in (20, 10, 30))

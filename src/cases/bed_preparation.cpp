@@ -79,7 +79,11 @@ BedPlan read_plan(const dem::System& sys, Config& cfg, BedReport& rep, bool open
   // The default insertion region: above the fixed bed, inside the gate, up to the domain top.
   const real density = sys.materials()[0].density;
   rep.bed_top = domain.lo.y;
-  if (plan.fixed) {
+  if (plan.fixed && plan.fixed->graded) {
+    // Poured and settled at the run: its count is exact, its top the thickness asked for.
+    rep.bed_top = domain.lo.y + plan.fixed->thickness;
+    if (plan.from.empty()) rep.fixed = plan.fixed->graded_count(domain.length(0) * domain.length(2));
+  } else if (plan.fixed) {
     dem::Particles scratch;  // geometry only: cheap, and the count is exact
     const FixedBedInfo info = build_fixed_bed(scratch, *plan.fixed, domain, density, 0);
     rep.bed_top = info.top;
@@ -95,8 +99,8 @@ BedPlan read_plan(const dem::System& sys, Config& cfg, BedReport& rep, bool open
   if (plan.from.empty() || bed.has_sub("mobile"))
     plan.insert = read_insert(bed.sub("mobile"), domain, region);
   rep.mobile_diameter = plan.insert.size.d_max;
-  rep.min_diameter =
-      plan.fixed ? std::min(plan.insert.size.d_min, plan.fixed->diameter) : plan.insert.size.d_min;
+  const real fixed_min = !plan.fixed ? 0 : plan.fixed->graded ? plan.fixed->graded->d_min : plan.fixed->diameter;
+  rep.min_diameter = plan.fixed ? std::min(plan.insert.size.d_min, fixed_min) : plan.insert.size.d_min;
   rep.from = plan.from;
   if (plan.from.empty()) {
     rep.mobile = plan.insert.count;
@@ -167,7 +171,9 @@ BedBuild build_bed(dem::System& sys, Config& cfg) {
     return b;
   }
   b.needs_settling = true;
-  if (plan.fixed) {
+  if (plan.fixed && plan.fixed->graded) {
+    build_graded_fixed_bed(sys, all, *plan.fixed, plan.settle, density, 0);
+  } else if (plan.fixed) {
     const FixedBedInfo info = build_fixed_bed(all, *plan.fixed, domain, density, 0);
     log::info("[bed.fixed] {} fixed grains in {} layer(s) of {}, top at y = {:.4g} m "
               "(rows along {}, spacing {:.4g} x {:.4g} m)",

@@ -1,20 +1,44 @@
 #include "cases/fixed_bed.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
 
+#include "cases/insertion.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "dem/system.hpp"
+
 namespace sandflow::cases {
 
 FixedBedParams read_fixed_bed(Section s) {
   FixedBedParams p;
+  p.seed = static_cast<std::uint64_t>(s.integer("seed", 1, non_negative()));
+  const SizeDistribution size = read_size_distribution(s);
+  if (size.kind != SizeDistribution::Kind::monodisperse) {
+    for (const char* key : {"layers", "stacking", "perturb"})
+      if (s.has(key))
+        s.fail(key, "is a key of the lattice of equal grains: a graded fixed bed is poured and "
+                    "settled, and takes its settled thickness (thickness, m)");
+    p.graded = size;
+    p.thickness = s.require_real("thickness", positive());
+    p.diameter = size.d_max;
+    return p;
+  }
+  if (s.has("thickness"))
+    s.fail("thickness", "is read only with a graded fixed bed (distribution); equal grains stack in layers");
   p.layers = s.integer("layers", p.layers, between(1, 100));
-  p.diameter = s.require_real("diameter", positive());
+  p.diameter = size.d_max;
   p.stacking = s.choice("stacking", "fcc", {"fcc", "hcp"}) == "fcc" ? Stacking::fcc : Stacking::hcp;
   p.perturb = s.real("perturb", p.perturb, between(0.0, 1.0));
-  p.seed = static_cast<std::uint64_t>(s.integer("seed", 1, non_negative()));
   return p;
+}
+
+long FixedBedParams::graded_count(real area) const {
+  return std::lround(thickness * area * graded_packing / (pi / 6 * graded->mean_cube()));
 }
 
 namespace {
@@ -114,6 +138,53 @@ FixedBedInfo build_fixed_bed(dem::Particles& p, const FixedBedParams& prm, const
     if (layer == 0) info.per_layer = in_layer;
   }
   info.count = gid - first_id;
+  return info;
+}
+
+}  // namespace sandflow::cases
+
+namespace sandflow::cases {
+
+FixedBedInfo build_graded_fixed_bed(dem::System& sys, dem::Particles& p, const FixedBedParams& prm,
+                                    const SettleParams& settle_prm, real density, std::int64_t first_id) {
+  const dem::Domain& dom = sys.domain();
+  if (!dom.wall_bottom)
+    throw InputError("[bed.fixed] a graded fixed bed is poured onto the bottom wall: set [domain] "
+                     "wall_bottom = true");
+  const Box box = dom.box();
+  const real area = box.length(0) * box.length(2);
+  const SizeDistribution& size = *prm.graded;
+  const long n = prm.graded_count(area);
+  // Poured from a region loose enough to insert at once (solid fraction 0.2 of it).
+  InsertParams ins;
+  ins.size = size;
+  ins.count = n;
+  ins.seed = prm.seed;
+  ins.material = prm.material;
+  ins.lo = box.lo;
+  ins.hi = box.hi;
+  ins.hi.y = box.lo.y + static_cast<real>(n) * pi / 6 * size.mean_cube() / (0.2 * area) + size.d_max;
+  if (ins.hi.y > box.hi.y)
+    throw InputError(fmt::format(
+        "[bed.fixed] thickness = {:g} m: its {} grains are poured from {:.4g} m up, above the "
+        "domain's top at {:.4g} m; lower the thickness or raise [domain] hi",
+        prm.thickness, n, ins.hi.y, box.hi.y));
+  dem::Particles& q = sys.particles();
+  q = p;  // fixed grains already there are obstacles (none today)
+  insert_random(q, ins, box, density, first_id, "bed.fixed");
+  sys.init();
+  const SettleResult r = settle(sys, settle_prm, "bed.fixed");
+  FixedBedInfo info;
+  info.count = n;
+  info.top = box.lo.y;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    if (q.is_fixed(i)) continue;  // the obstacles, already in p
+    p.add(q.id[i], dem::Kind::fixed, q.material[i], q.radius[i], density, {q.x[i], q.y[i], q.z[i]});
+    info.top = std::max(info.top, q.y[i] + q.radius[i]);
+  }
+  q.clear();
+  log::info("[bed.fixed] {} graded grains poured and settled ({}, t = {:.3g} s), held fixed; "
+            "top at y = {:.4g} m", n, r.converged ? "at rest" : "stopped at t_max", r.time, info.top);
   return info;
 }
 

@@ -2,8 +2,14 @@
 // The rough bottom: layers of fixed grains, hexagonally close packed in the x-z plane and stacked
 // in y (paper section 4: "three layers of fixed particles are arranged hexagonally at the bottom";
 // appendix: one layer). The top layer is raised by a seeded random amount so that the mobile
-// grains cannot build a perfect lattice on it.
+// grains cannot build a perfect lattice on it. A graded fixed bed ([bed.fixed] distribution) is
+// no lattice: its grains are poured, settled on the bottom wall and then held (as the fixed
+// beds of Kidanemariam & Uhlmann 2014 are the bottom of a settled bed).
 #include <cstdint>
+#include <optional>
+
+#include "cases/settle.hpp"
+#include "cases/size_distribution.hpp"
 
 #include "config/config.hpp"
 #include "core/box.hpp"
@@ -20,7 +26,18 @@ struct FixedBedParams {
   real perturb = 0.2;            // top layer raised by U(0, perturb) d_p
   std::uint64_t seed = 1;
   std::uint16_t material = 0;
+  // A graded bed: its size distribution and settled thickness [m] (then layers, stacking and
+  // perturb do not apply).
+  std::optional<SizeDistribution> graded;
+  real thickness = 0;
+  /// The grains of a graded bed of this thickness over `area` [m^2]: thickness x area x
+  /// graded_packing / (pi/6 <d^3>).
+  long graded_count(real area) const;
 };
+
+/// The solid fraction a poured graded bed settles to, which sets its grain count: 0.606 measured
+/// for lognormal sigma_g 1.3 (tests/cases/settled_bed_test.cpp; equal grains 0.589).
+inline constexpr real graded_packing = 0.6;
 
 /// Reads [bed.fixed].
 FixedBedParams read_fixed_bed(Section s);
@@ -40,5 +57,12 @@ struct FixedBedInfo {
 /// axis, sites closer than one radius to a wall are dropped.
 FixedBedInfo build_fixed_bed(dem::Particles& p, const FixedBedParams& prm, const Box& box,
                              real density, std::int64_t first_id);
+
+/// A graded fixed bed: graded_count grains inserted at random over the whole footprint of `sys`'s
+/// domain (fixed grains already in `p` are obstacles), settled on the bottom wall with the DEM
+/// of `sys` (its materials and step; `settle` ends it) and appended to `p` as fixed grains at
+/// rest, ids from `first_id`. `sys`'s grains are replaced. The top is the highest grain top.
+FixedBedInfo build_graded_fixed_bed(dem::System& sys, dem::Particles& p, const FixedBedParams& prm,
+                                    const SettleParams& settle, real density, std::int64_t first_id);
 
 }  // namespace sandflow::cases
