@@ -386,12 +386,13 @@ std::uint64_t CoupledSimulation::memory_bytes() const {
   // per-grain arrays and sort, snapshot and checkpoint copies) and 178 reals per cell (the
   // fluid's fields and checkpoint, the coupling's 16 fields, the PCG's, three spectral solvers'
   // factors and FFT buffers). Counted with 10 % to spare; the dynamic subgrid model adds its
-  // inputs.
+  // inputs, rolling resistance its springs.
   const double grains = static_cast<double>(plan_.fixed + plan_.mobile);
   const double with_ghosts =
       static_cast<double>(grid_->nx + 2) * (grid_->ny + 2) * (grid_->nz + 2);
   const int model = fluid::sgs_model_fields(spec_.fluid.flow.sgs.model);
-  return static_cast<std::uint64_t>(1.1 * (2400 * grains + 8 * (178 + model) * with_ghosts));
+  const double rolling = sys_.materials_roll() ? dem::System::rolling_bytes_per_grain : 0;
+  return static_cast<std::uint64_t>(1.1 * ((2400 + rolling) * grains + 8 * (178 + model) * with_ghosts));
 }
 
 std::vector<std::string> CoupledSimulation::warnings() const {

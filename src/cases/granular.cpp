@@ -152,9 +152,11 @@ std::uint64_t GranularSimulation::memory_bytes() const {
   // accumulator), ids and cell indices; ~8 neighbour slots of 90 bytes (index, tangential
   // history, pair force, damping, cross-block index); a checkpoint's state (grains and
   // history) held twice while it is written. One cell index per cell of the grid (cells of one
-  // largest diameter). A test checks the estimate against a measured peak.
+  // largest diameter). Rolling resistance adds 3 spring components per slot and 3
+  // accumulators. A test checks the estimate against a measured peak.
   const double grains = static_cast<double>(plan_.fixed + plan_.mobile);
-  const double per_grain = 24 * 8 + 11 + 27 * 8 + 16 + 8 * 90 + 2 * (24 * 8 + 8 * 24);
+  const double per_grain = 24 * 8 + 11 + 27 * 8 + 16 + 8 * 90 + 2 * (24 * 8 + 8 * 24) +
+                           (sys_.materials_roll() ? dem::System::rolling_bytes_per_grain : 0);
   const Vec3 len = sys_.domain().length();
   const double d = std::max(plan_.mobile_diameter, plan_.min_diameter);
   const double cells = d > 0 ? (len[0] / d + 1) * (len[1] / d + 1) * (len[2] / d + 1) : 0;

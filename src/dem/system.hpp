@@ -125,6 +125,14 @@ class System {
   Vec3 rolling_history(std::int64_t id_a, std::int64_t id_b) const;
   /// Whether some material pair has rolling resistance (then 6 spring components per contact).
   bool rolling() const { return hc_ == 6; }
+  /// The same from the materials, before init(): what rolling() will be.
+  bool materials_roll() const {
+    return std::any_of(mat_.pairs().begin(), mat_.pairs().end(),
+                       [](const PairCoefficients& c) { return c.rolling_friction > 0; });
+  }
+  /// Memory that rolling resistance adds per grain [bytes]: 3 spring components on each of ~8
+  /// neighbour slots and 3 more accumulators.
+  static constexpr double rolling_bytes_per_grain = 8 * 3 * 8 + 3 * 8;
 
  private:
   /// The springs of one contact: xi_t, then (with rolling resistance) theta_r; both are odd

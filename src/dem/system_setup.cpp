@@ -261,8 +261,7 @@ void System::setup_derived() {
   pair_kn_.clear(); pair_kt_.clear(); pair_mu_.clear(); pair_td_.clear(); pair_g2_.clear();
   pair_mur_.clear(); pair_etar_.clear();
   const ContactModel cm = prm_.contact_model;
-  const bool rolling = std::any_of(mat_.pairs().begin(), mat_.pairs().end(),
-                                   [](const PairCoefficients& c) { return c.rolling_friction > 0; });
+  const bool rolling = materials_roll();
   if (rolling && cm == ContactModel::lammps_hooke_history)
     throw InputError("[material] rolling_friction > 0 is not available with [dem] contact_model = "
                      "\"lammps_hooke_history\"");
