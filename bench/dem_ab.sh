@@ -19,7 +19,7 @@ BED="$REPO_DIR/bench/work/dem/bed$GRAINS.data"
 rate() {
   # shellcheck disable=SC2086  # EXTRA is a list of options
   "$1" bench dem --bed "$BED" --steps "$NSTEP" --threads "$THREADS" ${EXTRA:-} 2>&1 |
-    grep -o '"particle_steps_per_s":[0-9.e+]*' | cut -d: -f2
+    grep -o '"particle_steps_per_s":[0-9.e+]*' | cut -d: -f2 || true  # checked by the caller
 }
 
 pairs=$(mktemp)
