@@ -5,7 +5,7 @@
 #include <algorithm>
 
 #include "cases/bed_preparation.hpp"
-#include "core/log.hpp"
+#include "prepared_bed.hpp"
 #include "io/particle_snapshot.hpp"
 
 using namespace sandflow;
@@ -37,12 +37,8 @@ t_max = 0.2
 
 TEST(BedStages, GateHoldsTheGrainsWhileTheySettleAndIsRemoved) {
   auto cfg = Config::from_string(small_case);
-  log::set_quiet(true);
   dem::System sys;
-  sys.set_from_config(cfg);
-  const auto rep = cases::prepare_bed(sys, cfg);
-  cfg.finish();
-  log::set_quiet(false);
+  const auto rep = test::prepare_quietly(sys, cfg);
   ASSERT_TRUE(rep.settled.has_value());
   EXPECT_TRUE(rep.settled->converged);
   EXPECT_EQ(rep.mobile, 60);
@@ -69,12 +65,9 @@ TEST(BedStages, InitialStateFromASnapshot) {
   io::write_particle_snapshot(dir, 0, 0.5, src);
   auto cfg = Config::from_string(std::string(small_case) + "[bed.initial]\nfrom = \"" +
                                  (dir / "particles_000000.h5").string() + "\"\n");
-  log::set_quiet(true);
   dem::System sys;
-  sys.set_from_config(cfg);
-  const auto rep = cases::prepare_bed(sys, cfg);
-  cfg.finish();  // the [bed] keys were read although the stages did not run
-  log::set_quiet(false);
+  // Every [bed] key is read (prepare_quietly finishes the config) although the stages do not run.
+  const auto rep = test::prepare_quietly(sys, cfg);
   EXPECT_FALSE(rep.settled.has_value());
   EXPECT_EQ(rep.fixed, 1);
   EXPECT_EQ(rep.mobile, 1);

@@ -10,7 +10,7 @@
 #include "analysis/solid_fraction.hpp"
 #include "cases/bed_preparation.hpp"
 #include "cases/fixed_bed.hpp"
-#include "core/log.hpp"
+#include "prepared_bed.hpp"
 
 using namespace sandflow;
 
@@ -50,12 +50,8 @@ real settled_solid_fraction(const char* label, const std::string& mobile, int co
   auto cfg = Config::from_string(
       bed_config("layers = 1\ndiameter = 0.5e-3\nperturb = 0.3",
                  "count = " + std::to_string(count) + "\n" + mobile + "\nregion_hi = [0.005, 0.0105, 0.005]", dt));
-  log::set_quiet(true);
   dem::System sys;
-  sys.set_from_config(cfg);
-  const auto rep = cases::prepare_bed(sys, cfg);
-  cfg.finish();
-  log::set_quiet(false);
+  const auto rep = test::prepare_quietly(sys, cfg);
   EXPECT_TRUE(rep.settled && rep.settled->converged);
   EXPECT_EQ(rep.mobile, count);
   constexpr real d = 0.5e-3;
@@ -117,12 +113,8 @@ TEST(GradedFixedBed, PouredSettledAndHeld) {
   // graded sizes, packed as a poured bed (0.606 measured for this sand, SettledBed tests), with a
   // rough top; the mobile grains settle on it.
   auto cfg = Config::from_string(bed_config("distribution = \"lognormal\"\nd50 = 0.5e-3\nsigma_g = 1.3\nthickness = 1.5e-3", mobile, 1e-6));
-  log::set_quiet(true);
   dem::System sys;
-  sys.set_from_config(cfg);
-  const auto rep = cases::prepare_bed(sys, cfg);
-  cfg.finish();
-  log::set_quiet(false);
+  const auto rep = test::prepare_quietly(sys, cfg);
   cases::SizeDistribution size;
   size.kind = cases::SizeDistribution::Kind::lognormal;
   size.d50 = 0.5e-3;
