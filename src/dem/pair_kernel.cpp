@@ -28,6 +28,39 @@ namespace hn = hwy::HWY_NAMESPACE;
 // 1.44e7 particle-steps/s (one core, 2026-12-24); the 20,480-grain bed does not notice.
 constexpr std::size_t prefetch_rows = 6;
 
+// Components off .. off+Count-1 (Count <= 4) of the records (16 reals each) of the grains
+// j[0 .. lanes), one vector per component. With AVX-512 the eight records' 32 bytes are loaded whole and
+// transposed by shuffles (eight loads and eight shuffles where four gathers would issue 32
+// element loads); elsewhere gathered. The values, and so the bits, are the same either way.
+template <int Count, class D, class VI>
+HWY_INLINE void columns(D d, const real* rec, const std::uint32_t* j, VI j16, std::size_t off,
+                         hn::Vec<D>& c0, hn::Vec<D>& c1, hn::Vec<D>& c2, hn::Vec<D>& c3) {
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+  (void)d;
+  (void)j16;
+  const auto half = [&](int k) {  // records k and k + 4 in the two halves of one register
+    return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(rec + 16 * std::size_t{j[k]} + off)),
+                              _mm256_loadu_pd(rec + 16 * std::size_t{j[k + 4]} + off), 1);
+  };
+  const __m512d z0 = half(0), z1 = half(1), z2 = half(2), z3 = half(3);
+  // t0 = [a0 a1 c0 c1 | a4 a5 c4 c5], t1 = [b0 b1 d0 d1 | ...], t2, t3 the same of grains 2, 3, 6, 7.
+  const __m512d t0 = _mm512_unpacklo_pd(z0, z1), t1 = _mm512_unpackhi_pd(z0, z1);
+  const __m512d t2 = _mm512_unpacklo_pd(z2, z3), t3 = _mm512_unpackhi_pd(z2, z3);
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  c0.raw = _mm512_permutex2var_pd(t0, lo, t2);
+  c1.raw = _mm512_permutex2var_pd(t1, lo, t3);
+  c2.raw = _mm512_permutex2var_pd(t0, hi, t2);
+  c3.raw = _mm512_permutex2var_pd(t1, hi, t3);
+#else
+  (void)j;
+  c0 = hn::GatherIndex(d, rec + off + 0, j16);
+  c1 = hn::GatherIndex(d, rec + off + 1, j16);
+  if constexpr (Count > 2) c2 = hn::GatherIndex(d, rec + off + 2, j16);
+  if constexpr (Count > 3) c3 = hn::GatherIndex(d, rec + off + 3, j16);
+#endif
+}
+
 template <ContactModel Law, bool Rolling, bool Update, bool Multi, bool Uniform = false>
 PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
   constexpr bool Lammps = Law == ContactModel::lammps_hooke_history;
@@ -97,12 +130,13 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
       const auto vj = hn::PromoteTo(di, hn::LoadU(di32, reinterpret_cast<const std::int32_t*>(a.nbr + s)));
       const auto active = hn::RebindMask(d, hn::Lt(hn::Set(di, static_cast<std::int64_t>(m)), len));
       const auto j16 = hn::ShiftLeft<4>(vj);
-      V dx = hn::Sub(xi, hn::GatherIndex(d, pos + 0, j16));
-      const V dy = hn::Sub(yi, hn::GatherIndex(d, pos + 1, j16));
-      V dz = hn::Sub(zi, hn::GatherIndex(d, pos + 2, j16));
+      V xj, yj, zj, rj;
+      columns<4>(d, a.rec, a.nbr + s, j16, 0, xj, yj, zj, rj);
+      V dx = hn::Sub(xi, xj);
+      const V dy = hn::Sub(yi, yj);
+      V dz = hn::Sub(zi, zj);
       dx = hn::Sub(dx, hn::Mul(Lx, hn::Round(hn::Mul(dx, iLx))));  // minimum image
       dz = hn::Sub(dz, hn::Mul(Lz, hn::Round(hn::Mul(dz, iLz))));
-      const V rj = hn::GatherIndex(d, pos + 3, j16);
       const V rs = hn::Add(ri, rj);
       const V d2 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
       const auto touch = hn::And(hn::Lt(d2, hn::Mul(rs, rs)), active);
@@ -123,12 +157,15 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
       const V inv = hn::Div(one, dist);
       const V nx = hn::Mul(dx, inv), ny = hn::Mul(dy, inv), nz = hn::Mul(dz, inv);
       const V delta = hn::Sub(rs, dist);
-      const V vx = hn::Sub(vxi, hn::GatherIndex(d, vel + 0, j16));
-      const V vy = hn::Sub(vyi, hn::GatherIndex(d, vel + 1, j16));
-      const V vz = hn::Sub(vzi, hn::GatherIndex(d, vel + 2, j16));
-      const V ox = hn::Add(oxi, hn::GatherIndex(d, spin + 0, j16));
-      const V oy = hn::Add(oyi, hn::GatherIndex(d, spin + 1, j16));
-      const V oz = hn::Add(ozi, hn::GatherIndex(d, spin + 2, j16));
+      V vxj, vyj, vzj, mj, oxj, oyj, ozj, wxj = zero;
+      columns<4>(d, a.rec, a.nbr + s, j16, 4, vxj, vyj, vzj, mj);
+      columns<Rolling ? 4 : 3>(d, a.rec, a.nbr + s, j16, 8, oxj, oyj, ozj, wxj);
+      const V vx = hn::Sub(vxi, vxj);
+      const V vy = hn::Sub(vyi, vyj);
+      const V vz = hn::Sub(vzi, vzj);
+      const V ox = hn::Add(oxi, oxj);
+      const V oy = hn::Add(oyi, oyj);
+      const V oz = hn::Add(ozi, ozj);
       if constexpr (Multi) {
         const auto t = hn::PromoteTo(di, hn::LoadU(di32, reinterpret_cast<const std::int32_t*>(a.type + s)));
         kn = hn::GatherIndex(d, a.k_n, t);
@@ -151,7 +188,6 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
       }
       // eta_n as contact_coef from the effective mass, in its order of operations; with
       // equal mobile grains its two values (against a mobile and a fixed grain), computed so.
-      const V mj = hn::GatherIndex(d, vel + 3, j16);
       const auto fixed_j = hn::Lt(mj, zero);
       V eta_n;
       if constexpr (Uniform) {
@@ -270,9 +306,11 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
         const V ij = hn::Mul(hn::Mul(c14, mj), hn::Mul(rj, rj));
         const V ir = hn::IfThenElse(fixed_j, ii, hn::Div(hn::Mul(ii, ij), hn::Add(ii, ij)));
         const V cr = hn::Mul(hn::Mul(etar, two), hn::Sqrt(hn::Mul(ir, kr)));
-        const V wx = hn::Sub(wxi, hn::GatherIndex(d, omega + 0, j16));
-        const V wy = hn::Sub(wyi, hn::GatherIndex(d, omega + 1, j16));
-        const V wz = hn::Sub(wzi, hn::GatherIndex(d, omega + 2, j16));
+        V wyj, wzj, unused0 = zero, unused1 = zero;
+        columns<2>(d, a.rec, a.nbr + s, j16, 12, wyj, wzj, unused0, unused1);
+        const V wx = hn::Sub(wxi, wxj);
+        const V wy = hn::Sub(wyi, wyj);
+        const V wz = hn::Sub(wzi, wzj);
         const V wn = hn::Add(hn::Add(hn::Mul(wx, nx), hn::Mul(wy, ny)), hn::Mul(wz, nz));
         const V wtx = hn::Sub(wx, hn::Mul(wn, nx));
         const V wty = hn::Sub(wy, hn::Mul(wn, ny));
