@@ -52,6 +52,18 @@ HWY_INLINE void columns(D d, const real* rec, const std::uint32_t* j, VI j16, st
   c1.raw = _mm512_permutex2var_pd(t1, lo, t3);
   c2.raw = _mm512_permutex2var_pd(t0, hi, t2);
   c3.raw = _mm512_permutex2var_pd(t1, hi, t3);
+#elif HWY_TARGET == HWY_AVX2
+  (void)d;
+  (void)j16;
+  const auto row = [&](int k) { return _mm256_loadu_pd(rec + 16 * std::size_t{j[k]} + off); };
+  const __m256d r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
+  // t0 = [a0 a1 c0 c1], t1 = [b0 b1 d0 d1], t2, t3 the same of grains 2, 3.
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+  c0.raw = _mm256_permute2f128_pd(t0, t2, 0x20);
+  c1.raw = _mm256_permute2f128_pd(t1, t3, 0x20);
+  c2.raw = _mm256_permute2f128_pd(t0, t2, 0x31);
+  c3.raw = _mm256_permute2f128_pd(t1, t3, 0x31);
 #else
   (void)j;
   c0 = hn::GatherIndex(d, rec + off + 0, j16);
@@ -82,11 +94,7 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
   const V em = hn::Set(d, Uniform ? a.eta_mobile[0] : 0), ef = hn::Set(d, Uniform ? a.eta_fixed[0] : 0);
   V mur = hn::Set(d, Rolling ? a.rolling_friction[0] : 0), etar = hn::Set(d, Rolling ? a.rolling_damping[0] : 0);
   const V c225 = hn::Set(d, 2.25), c14 = hn::Set(d, 1.4), two = hn::Set(d, 2.0);
-  // A grain's record: x y z r at pos + 16 k, v and the mass at vel + 16 k, r w at spin + 16 k.
-  const real* pos = a.rec;
-  const real* vel = a.rec + 4;
-  const real* spin = a.rec + 8;
-  const real* omega = a.rec + 11;  // w itself (rolling resistance)
+  // A grain's record (16 reals): x y z r at 0, v and the mass at 4, r w at 8, w at 11.
   real* hx_ = a.hist;
   real* hy_ = a.hist + a.slots;
   real* hz_ = a.hist + 2 * a.slots;
@@ -100,18 +108,13 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
     const auto vi = hn::Min(hn::Iota(di, static_cast<std::int64_t>(i0)), last);
     const auto len = hn::PromoteTo(di, hn::LoadU(di32, reinterpret_cast<const std::int32_t*>(a.length + i0)));
     const auto i16 = hn::ShiftLeft<4>(vi);
-    const V xi = hn::GatherIndex(d, pos + 0, i16), yi = hn::GatherIndex(d, pos + 1, i16);
-    const V zi = hn::GatherIndex(d, pos + 2, i16), ri = hn::GatherIndex(d, pos + 3, i16);
-    const V vxi = hn::GatherIndex(d, vel + 0, i16), vyi = hn::GatherIndex(d, vel + 1, i16);
-    const V vzi = hn::GatherIndex(d, vel + 2, i16), mi = hn::GatherIndex(d, vel + 3, i16);
-    const V oxi = hn::GatherIndex(d, spin + 0, i16), oyi = hn::GatherIndex(d, spin + 1, i16);
-    const V ozi = hn::GatherIndex(d, spin + 2, i16);
-    V wxi = zero, wyi = zero, wzi = zero;
-    if constexpr (Rolling) {
-      wxi = hn::GatherIndex(d, omega + 0, i16);
-      wyi = hn::GatherIndex(d, omega + 1, i16);
-      wzi = hn::GatherIndex(d, omega + 2, i16);
-    }
+    std::uint32_t own[hn::MaxLanes(d)];
+    for (std::size_t k = 0; k < N; ++k) own[k] = static_cast<std::uint32_t>(std::min(i0 + k, a.grains - 1));
+    V xi, yi, zi, ri, vxi, vyi, vzi, mi, oxi, oyi, ozi, wxi = zero, wyi = zero, wzi = zero, unused = zero;
+    columns<4>(d, a.rec, own, i16, 0, xi, yi, zi, ri);
+    columns<4>(d, a.rec, own, i16, 4, vxi, vyi, vzi, mi);
+    columns<Rolling ? 4 : 3>(d, a.rec, own, i16, 8, oxi, oyi, ozi, wxi);
+    if constexpr (Rolling) columns<2>(d, a.rec, own, i16, 12, wyi, wzi, unused, unused);
     V F0 = zero, F1 = zero, F2 = zero, C0 = zero, C1 = zero, C2 = zero, M0 = zero, M1 = zero, M2 = zero;
     V worst_delta = zero, worst_rs = one;
 
