@@ -9,6 +9,7 @@
 
 #include "dem/contact.hpp"
 #include "dem/pair_kernel.hpp"
+#include "dem/record_pack.hpp"
 
 namespace sandflow::dem {
 
@@ -52,17 +53,18 @@ void System::forces(bool kick) {
   constexpr std::size_t na = Rolling ? 9 : 6;
   acc_.resize(na * stride);
   {
-    GrainRecord* __restrict R = rec_.data();
-    const auto pack = [](const Particles& q, std::size_t i) {
-      return GrainRecord{{q.x[i], q.y[i], q.z[i], q.radius[i], q.vx[i], q.vy[i], q.vz[i],
-                          q.is_fixed(i) ? -1 : q.mass[i], q.radius[i] * q.wx[i],
-                          q.radius[i] * q.wy[i], q.radius[i] * q.wz[i], q.wx[i], q.wy[i],
-                          q.wz[i], 0, 0}};
+    const auto source = [](const Particles& q) {
+      return RecordSource{q.x.data(),  q.y.data(),  q.z.data(),  q.radius.data(),
+                          q.vx.data(), q.vy.data(), q.vz.data(), q.mass.data(),
+                          q.wx.data(), q.wy.data(), q.wz.data(), q.kind.data()};
     };
-    const Particles& q = p_;
+    static_assert(static_cast<int>(Kind::fixed) == 1, "pack_records marks kind 1 fixed");
+    real* R = reinterpret_cast<real*>(rec_.data());
+    const RecordSource own = source(p_);
+    constexpr std::size_t block = 1024;  // grains per call
 #pragma omp parallel for schedule(static) num_threads(threads())
-    for (std::size_t i = 0; i < n; ++i) R[i] = pack(q, i);
-    for (std::size_t k = 0; k < ghosts_.size(); ++k) R[n + k] = pack(ghosts_, k);
+    for (std::size_t b = 0; b < n; b += block) pack_records(own, b, std::min(n, b + block), R);
+    pack_records(source(ghosts_), 0, ghosts_.size(), R + 16 * n);
   }
   const GrainRecord* __restrict R = rec_.data();
   const PairCoefficients* pc = mat_.pairs().data();

@@ -1,0 +1,121 @@
+// Compiled once per instruction set by Highway's foreach_target (this file includes itself), as
+// the pair kernel; pack_records dispatches to the best one the CPU supports.
+#ifndef HWY_WANT_AVX3_DL
+#define HWY_WANT_AVX3_DL
+#endif
+#ifndef HWY_COMPILE_ALL_ATTAINABLE
+#define HWY_COMPILE_ALL_ATTAINABLE
+#endif
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "dem/record_pack.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include "dem/record_pack.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace sandflow::dem {
+namespace HWY_NAMESPACE {
+
+// One grain's record, as the vector paths build it.
+inline void pack_one(const RecordSource& s, std::size_t i, real* r) {
+  const real ri = s.radius[i];
+  const real v[16] = {s.x[i], s.y[i], s.z[i], ri, s.vx[i], s.vy[i], s.vz[i],
+                      s.kind[i] == 1 ? -1 : s.mass[i], ri * s.wx[i], ri * s.wy[i], ri * s.wz[i],
+                      s.wx[i], s.wy[i], s.wz[i], 0, 0};
+  for (int c = 0; c < 16; ++c) r[c] = v[c];
+}
+
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+// c[0..8) hold one component each of eight grains; line k of out (8 reals, 16 apart) gets grain
+// k's eight components.
+inline void store_transposed(const __m512d (&c)[8], real* out) {
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  __m512d u[8];  // u[2p]: [c2p_k c2p+1_k] of even grains k, u[2p+1] of odd ones
+  for (int p = 0; p < 4; ++p) {
+    u[2 * p] = _mm512_unpacklo_pd(c[2 * p], c[2 * p + 1]);
+    u[2 * p + 1] = _mm512_unpackhi_pd(c[2 * p], c[2 * p + 1]);
+  }
+  // w[0..4): components 0-3 of grains (0, 4), (1, 5), (2, 6), (3, 7); w[4..8) components 4-7.
+  __m512d w[8];
+  for (int h = 0; h < 2; ++h) {
+    __m512d* q = w + 4 * h;
+    const __m512d* t = u + 4 * h;
+    q[0] = _mm512_permutex2var_pd(t[0], lo, t[2]);
+    q[1] = _mm512_permutex2var_pd(t[1], lo, t[3]);
+    q[2] = _mm512_permutex2var_pd(t[0], hi, t[2]);
+    q[3] = _mm512_permutex2var_pd(t[1], hi, t[3]);
+  }
+  for (int k = 0; k < 4; ++k) {
+    _mm512_store_pd(out + 16 * k, _mm512_shuffle_f64x2(w[k], w[4 + k], 0x44));
+    _mm512_store_pd(out + 16 * (k + 4), _mm512_shuffle_f64x2(w[k], w[4 + k], 0xEE));
+  }
+}
+
+void PackImpl(const RecordSource& s, std::size_t i0, std::size_t i1, real* rec) {
+  std::size_t i = i0;
+  const __m512d minus_one = _mm512_set1_pd(-1), zero = _mm512_setzero_pd();
+  const __m128i fixed = _mm_set1_epi8(1);
+  for (; i + 8 <= i1; i += 8) {
+    const __m512d r = _mm512_loadu_pd(s.radius + i);
+    const __mmask8 f = static_cast<__mmask8>(
+        _mm_cmpeq_epi8_mask(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(s.kind + i)), fixed));
+    const __m512d m = _mm512_mask_blend_pd(f, _mm512_loadu_pd(s.mass + i), minus_one);
+    const __m512d wx = _mm512_loadu_pd(s.wx + i), wy = _mm512_loadu_pd(s.wy + i), wz = _mm512_loadu_pd(s.wz + i);
+    const __m512d first[8] = {_mm512_loadu_pd(s.x + i),  _mm512_loadu_pd(s.y + i),  _mm512_loadu_pd(s.z + i),  r,
+                              _mm512_loadu_pd(s.vx + i), _mm512_loadu_pd(s.vy + i), _mm512_loadu_pd(s.vz + i), m};
+    const __m512d second[8] = {_mm512_mul_pd(r, wx), _mm512_mul_pd(r, wy), _mm512_mul_pd(r, wz), wx, wy, wz, zero, zero};
+    store_transposed(first, rec + 16 * i);
+    store_transposed(second, rec + 16 * i + 8);
+  }
+  for (; i < i1; ++i) pack_one(s, i, rec + 16 * i);
+}
+#elif HWY_TARGET == HWY_AVX2
+// c[0..4) hold one component each of four grains; grain k's four go to out + 16 k.
+inline void store_transposed(const __m256d (&c)[4], real* out) {
+  const __m256d t0 = _mm256_unpacklo_pd(c[0], c[1]), t1 = _mm256_unpackhi_pd(c[0], c[1]);
+  const __m256d t2 = _mm256_unpacklo_pd(c[2], c[3]), t3 = _mm256_unpackhi_pd(c[2], c[3]);
+  _mm256_store_pd(out, _mm256_permute2f128_pd(t0, t2, 0x20));
+  _mm256_store_pd(out + 16, _mm256_permute2f128_pd(t1, t3, 0x20));
+  _mm256_store_pd(out + 32, _mm256_permute2f128_pd(t0, t2, 0x31));
+  _mm256_store_pd(out + 48, _mm256_permute2f128_pd(t1, t3, 0x31));
+}
+
+void PackImpl(const RecordSource& s, std::size_t i0, std::size_t i1, real* rec) {
+  std::size_t i = i0;
+  const __m256d minus_one = _mm256_set1_pd(-1), zero = _mm256_setzero_pd();
+  for (; i + 4 <= i1; i += 4) {
+    const __m256d r = _mm256_loadu_pd(s.radius + i);
+    // The four kind bytes widened to a lane mask (all ones where fixed).
+    const __m256i k = _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(*reinterpret_cast<const int*>(s.kind + i)));
+    const __m256d f = _mm256_castsi256_pd(_mm256_cmpeq_epi64(k, _mm256_set1_epi64x(1)));
+    const __m256d m = _mm256_blendv_pd(_mm256_loadu_pd(s.mass + i), minus_one, f);
+    const __m256d wx = _mm256_loadu_pd(s.wx + i), wy = _mm256_loadu_pd(s.wy + i), wz = _mm256_loadu_pd(s.wz + i);
+    real* out = rec + 16 * i;
+    store_transposed({_mm256_loadu_pd(s.x + i), _mm256_loadu_pd(s.y + i), _mm256_loadu_pd(s.z + i), r}, out);
+    store_transposed({_mm256_loadu_pd(s.vx + i), _mm256_loadu_pd(s.vy + i), _mm256_loadu_pd(s.vz + i), m}, out + 4);
+    store_transposed({_mm256_mul_pd(r, wx), _mm256_mul_pd(r, wy), _mm256_mul_pd(r, wz), wx}, out + 8);
+    store_transposed({wy, wz, zero, zero}, out + 12);
+  }
+  for (; i < i1; ++i) pack_one(s, i, rec + 16 * i);
+}
+#else
+void PackImpl(const RecordSource& s, std::size_t i0, std::size_t i1, real* rec) {
+  for (std::size_t i = i0; i < i1; ++i) pack_one(s, i, rec + 16 * i);
+}
+#endif
+
+}  // namespace HWY_NAMESPACE
+}  // namespace sandflow::dem
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace sandflow::dem {
+HWY_EXPORT(PackImpl);
+
+void pack_records(const RecordSource& s, std::size_t i0, std::size_t i1, real* rec) {
+  HWY_DYNAMIC_DISPATCH(PackImpl)(s, i0, i1, rec);
+}
+}  // namespace sandflow::dem
+#endif
