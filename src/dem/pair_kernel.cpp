@@ -17,6 +17,7 @@
 #include <hwy/highway.h>
 
 #include "dem/pair_kernel.hpp"
+#include "dem/record_pack.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace sandflow::dem {
@@ -28,7 +29,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 // 1.44e7 particle-steps/s (one core, 2026-12-24); the 20,480-grain bed does not notice.
 constexpr std::size_t prefetch_rows = 6;
 
-// Components off .. off+Count-1 (Count <= 4) of the records (16 reals each) of the grains
+// Components off .. off+Count-1 (Count <= 4, off a multiple of 4) of the records of the grains
 // j[0 .. lanes), one vector per component. With AVX-512 the eight records' 32 bytes are loaded whole and
 // transposed by shuffles (eight loads and eight shuffles where four gathers would issue 32
 // element loads); elsewhere gathered. The values, and so the bits, are the same either way.
@@ -39,8 +40,8 @@ HWY_INLINE void columns(D d, const real* rec, const std::uint32_t* j, VI j16, st
   (void)d;
   (void)j16;
   const auto half = [&](int k) {  // records k and k + 4 in the two halves of one register
-    return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(rec + 16 * std::size_t{j[k]} + off)),
-                              _mm256_loadu_pd(rec + 16 * std::size_t{j[k + 4]} + off), 1);
+    return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(rec + record_reals * j[k] + off)),
+                              _mm256_loadu_pd(rec + record_reals * j[k + 4] + off), 1);
   };
   const __m512d z0 = half(0), z1 = half(1), z2 = half(2), z3 = half(3);
   // t0 = [a0 a1 c0 c1 | a4 a5 c4 c5], t1 = [b0 b1 d0 d1 | ...], t2, t3 the same of grains 2, 3, 6, 7.
@@ -55,7 +56,7 @@ HWY_INLINE void columns(D d, const real* rec, const std::uint32_t* j, VI j16, st
 #elif HWY_TARGET == HWY_AVX2
   (void)d;
   (void)j16;
-  const auto row = [&](int k) { return _mm256_loadu_pd(rec + 16 * std::size_t{j[k]} + off); };
+  const auto row = [&](int k) { return _mm256_loadu_pd(rec + record_reals * j[k] + off); };
   const __m256d r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
   // t0 = [a0 a1 c0 c1], t1 = [b0 b1 d0 d1], t2, t3 the same of grains 2, 3.
   const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
@@ -94,7 +95,7 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
   const V em = hn::Set(d, Uniform ? a.eta_mobile[0] : 0), ef = hn::Set(d, Uniform ? a.eta_fixed[0] : 0);
   V mur = hn::Set(d, Rolling ? a.rolling_friction[0] : 0), etar = hn::Set(d, Rolling ? a.rolling_damping[0] : 0);
   const V c225 = hn::Set(d, 2.25), c14 = hn::Set(d, 1.4), two = hn::Set(d, 2.0);
-  // A grain's record (16 reals): x y z r at 0, v and the mass at 4, r w at 8, w at 11.
+  // A grain's record (record_pack.hpp): x y z r at 0, v and the mass at 4, w at 8.
   real* hx_ = a.hist;
   real* hy_ = a.hist + a.slots;
   real* hz_ = a.hist + 2 * a.slots;
@@ -107,14 +108,14 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
     // neighbours); their records once, for every slot of the row.
     const auto vi = hn::Min(hn::Iota(di, static_cast<std::int64_t>(i0)), last);
     const auto len = hn::PromoteTo(di, hn::LoadU(di32, reinterpret_cast<const std::int32_t*>(a.length + i0)));
-    const auto i16 = hn::ShiftLeft<4>(vi);
+    const auto i_rec = hn::Add(hn::ShiftLeft<3>(vi), hn::ShiftLeft<2>(vi));  // 12 i: the records
     std::uint32_t own[hn::MaxLanes(d)];
     for (std::size_t k = 0; k < N; ++k) own[k] = static_cast<std::uint32_t>(std::min(i0 + k, a.grains - 1));
-    V xi, yi, zi, ri, vxi, vyi, vzi, mi, oxi, oyi, ozi, wxi = zero, wyi = zero, wzi = zero, unused = zero;
-    columns<4>(d, a.rec, own, i16, 0, xi, yi, zi, ri);
-    columns<4>(d, a.rec, own, i16, 4, vxi, vyi, vzi, mi);
-    columns<Rolling ? 4 : 3>(d, a.rec, own, i16, 8, oxi, oyi, ozi, wxi);
-    if constexpr (Rolling) columns<2>(d, a.rec, own, i16, 12, wyi, wzi, unused, unused);
+    V xi, yi, zi, ri, vxi, vyi, vzi, mi, wxi, wyi, wzi, unused = zero;
+    columns<4>(d, a.rec, own, i_rec, 0, xi, yi, zi, ri);
+    columns<4>(d, a.rec, own, i_rec, 4, vxi, vyi, vzi, mi);
+    columns<3>(d, a.rec, own, i_rec, 8, wxi, wyi, wzi, unused);
+    const V oxi = hn::Mul(ri, wxi), oyi = hn::Mul(ri, wyi), ozi = hn::Mul(ri, wzi);  // r w
     V F0 = zero, F1 = zero, F2 = zero, C0 = zero, C1 = zero, C2 = zero, M0 = zero, M1 = zero, M2 = zero;
     V worst_delta = zero, worst_rs = one;
 
@@ -126,15 +127,15 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
       if (s + (prefetch_rows + 1) * N <= a.slots) {
         const std::uint32_t* ahead = a.nbr + s + prefetch_rows * N;
         for (std::size_t k = 0; k < N; ++k) {
-          __builtin_prefetch(a.rec + 16 * static_cast<std::size_t>(ahead[k]));
-          __builtin_prefetch(a.rec + 16 * static_cast<std::size_t>(ahead[k]) + 8);
+          __builtin_prefetch(a.rec + record_reals * ahead[k]);
+          __builtin_prefetch(a.rec + record_reals * ahead[k] + record_reals - 1);
         }
       }
       const auto vj = hn::PromoteTo(di, hn::LoadU(di32, reinterpret_cast<const std::int32_t*>(a.nbr + s)));
       const auto active = hn::RebindMask(d, hn::Lt(hn::Set(di, static_cast<std::int64_t>(m)), len));
-      const auto j16 = hn::ShiftLeft<4>(vj);
+      const auto j_rec = hn::Add(hn::ShiftLeft<3>(vj), hn::ShiftLeft<2>(vj));
       V xj, yj, zj, rj;
-      columns<4>(d, a.rec, a.nbr + s, j16, 0, xj, yj, zj, rj);
+      columns<4>(d, a.rec, a.nbr + s, j_rec, 0, xj, yj, zj, rj);
       V dx = hn::Sub(xi, xj);
       const V dy = hn::Sub(yi, yj);
       V dz = hn::Sub(zi, zj);
@@ -160,9 +161,10 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
       const V inv = hn::Div(one, dist);
       const V nx = hn::Mul(dx, inv), ny = hn::Mul(dy, inv), nz = hn::Mul(dz, inv);
       const V delta = hn::Sub(rs, dist);
-      V vxj, vyj, vzj, mj, oxj, oyj, ozj, wxj = zero;
-      columns<4>(d, a.rec, a.nbr + s, j16, 4, vxj, vyj, vzj, mj);
-      columns<Rolling ? 4 : 3>(d, a.rec, a.nbr + s, j16, 8, oxj, oyj, ozj, wxj);
+      V vxj, vyj, vzj, mj, wxj, wyj, wzj, unused_j = zero;
+      columns<4>(d, a.rec, a.nbr + s, j_rec, 4, vxj, vyj, vzj, mj);
+      columns<3>(d, a.rec, a.nbr + s, j_rec, 8, wxj, wyj, wzj, unused_j);
+      const V oxj = hn::Mul(rj, wxj), oyj = hn::Mul(rj, wyj), ozj = hn::Mul(rj, wzj);
       const V vx = hn::Sub(vxi, vxj);
       const V vy = hn::Sub(vyi, vyj);
       const V vz = hn::Sub(vzi, vzj);
@@ -309,8 +311,6 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
         const V ij = hn::Mul(hn::Mul(c14, mj), hn::Mul(rj, rj));
         const V ir = hn::IfThenElse(fixed_j, ii, hn::Div(hn::Mul(ii, ij), hn::Add(ii, ij)));
         const V cr = hn::Mul(hn::Mul(etar, two), hn::Sqrt(hn::Mul(ir, kr)));
-        V wyj, wzj, unused0 = zero, unused1 = zero;
-        columns<2>(d, a.rec, a.nbr + s, j16, 12, wyj, wzj, unused0, unused1);
         const V wx = hn::Sub(wxi, wxj);
         const V wy = hn::Sub(wyi, wyj);
         const V wz = hn::Sub(wzi, wzj);

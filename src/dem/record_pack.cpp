@@ -19,16 +19,16 @@ namespace HWY_NAMESPACE {
 
 // One grain's record, as the vector paths build it.
 inline void pack_one(const RecordSource& s, std::size_t i, real* r) {
-  const real ri = s.radius[i];
-  const real v[16] = {s.x[i], s.y[i], s.z[i], ri, s.vx[i], s.vy[i], s.vz[i],
-                      s.kind[i] == 1 ? -1 : s.mass[i], ri * s.wx[i], ri * s.wy[i], ri * s.wz[i],
-                      s.wx[i], s.wy[i], s.wz[i], 0, 0};
-  for (int c = 0; c < 16; ++c) r[c] = v[c];
+  const real v[record_reals] = {s.x[i],  s.y[i],  s.z[i],  s.radius[i], s.vx[i], s.vy[i],
+                                s.vz[i], s.kind[i] == 1 ? -1 : s.mass[i], s.wx[i], s.wy[i],
+                                s.wz[i], 0};
+  for (std::size_t c = 0; c < record_reals; ++c) r[c] = v[c];
 }
 
+constexpr std::size_t R = record_reals;
+
 #if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
-// c[0..8) hold one component each of eight grains; line k of out (8 reals, 16 apart) gets grain
-// k's eight components.
+// c[0..8) hold one component each of eight grains; grain k's eight go to out + R k.
 inline void store_transposed(const __m512d (&c)[8], real* out) {
   const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
   const __m512i hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
@@ -47,9 +47,25 @@ inline void store_transposed(const __m512d (&c)[8], real* out) {
     q[2] = _mm512_permutex2var_pd(t[0], hi, t[2]);
     q[3] = _mm512_permutex2var_pd(t[1], hi, t[3]);
   }
-  for (int k = 0; k < 4; ++k) {
-    _mm512_store_pd(out + 16 * k, _mm512_shuffle_f64x2(w[k], w[4 + k], 0x44));
-    _mm512_store_pd(out + 16 * (k + 4), _mm512_shuffle_f64x2(w[k], w[4 + k], 0xEE));
+  for (int k = 0; k < 4; ++k) {  // an odd grain's 64 bytes straddle two lines
+    _mm512_storeu_pd(out + R * k, _mm512_shuffle_f64x2(w[k], w[4 + k], 0x44));
+    _mm512_storeu_pd(out + R * (k + 4), _mm512_shuffle_f64x2(w[k], w[4 + k], 0xEE));
+  }
+}
+
+// c[0..4) hold one component each of eight grains; grain k's four go to out + R k.
+inline void store_transposed(const __m512d (&c)[4], real* out) {
+  const __m512d u0 = _mm512_unpacklo_pd(c[0], c[1]), u1 = _mm512_unpackhi_pd(c[0], c[1]);
+  const __m512d u2 = _mm512_unpacklo_pd(c[2], c[3]), u3 = _mm512_unpackhi_pd(c[2], c[3]);
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11);
+  const __m512i hi = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+  // Grains (0, 2), (4, 6) from the even unpacks, (1, 3), (5, 7) from the odd ones.
+  const __m512d w[4] = {_mm512_permutex2var_pd(u0, lo, u2), _mm512_permutex2var_pd(u0, hi, u2),
+                        _mm512_permutex2var_pd(u1, lo, u3), _mm512_permutex2var_pd(u1, hi, u3)};
+  const int first[4] = {0, 4, 1, 5};
+  for (int q = 0; q < 4; ++q) {
+    _mm256_store_pd(out + R * first[q], _mm512_castpd512_pd256(w[q]));
+    _mm256_store_pd(out + R * (first[q] + 2), _mm512_extractf64x4_pd(w[q], 1));
   }
 }
 
@@ -58,51 +74,48 @@ void PackImpl(const RecordSource& s, std::size_t i0, std::size_t i1, real* rec) 
   const __m512d minus_one = _mm512_set1_pd(-1), zero = _mm512_setzero_pd();
   const __m128i fixed = _mm_set1_epi8(1);
   for (; i + 8 <= i1; i += 8) {
-    const __m512d r = _mm512_loadu_pd(s.radius + i);
     const __mmask8 f = static_cast<__mmask8>(
         _mm_cmpeq_epi8_mask(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(s.kind + i)), fixed));
     const __m512d m = _mm512_mask_blend_pd(f, _mm512_loadu_pd(s.mass + i), minus_one);
-    const __m512d wx = _mm512_loadu_pd(s.wx + i), wy = _mm512_loadu_pd(s.wy + i), wz = _mm512_loadu_pd(s.wz + i);
-    const __m512d first[8] = {_mm512_loadu_pd(s.x + i),  _mm512_loadu_pd(s.y + i),  _mm512_loadu_pd(s.z + i),  r,
-                              _mm512_loadu_pd(s.vx + i), _mm512_loadu_pd(s.vy + i), _mm512_loadu_pd(s.vz + i), m};
-    const __m512d second[8] = {_mm512_mul_pd(r, wx), _mm512_mul_pd(r, wy), _mm512_mul_pd(r, wz), wx, wy, wz, zero, zero};
-    store_transposed(first, rec + 16 * i);
-    store_transposed(second, rec + 16 * i + 8);
+    const __m512d first[8] = {_mm512_loadu_pd(s.x + i),  _mm512_loadu_pd(s.y + i),  _mm512_loadu_pd(s.z + i),
+                              _mm512_loadu_pd(s.radius + i), _mm512_loadu_pd(s.vx + i),
+                              _mm512_loadu_pd(s.vy + i), _mm512_loadu_pd(s.vz + i), m};
+    const __m512d last[4] = {_mm512_loadu_pd(s.wx + i), _mm512_loadu_pd(s.wy + i), _mm512_loadu_pd(s.wz + i), zero};
+    store_transposed(first, rec + R * i);
+    store_transposed(last, rec + R * i + 8);
   }
-  for (; i < i1; ++i) pack_one(s, i, rec + 16 * i);
+  for (; i < i1; ++i) pack_one(s, i, rec + R * i);
 }
 #elif HWY_TARGET == HWY_AVX2
-// c[0..4) hold one component each of four grains; grain k's four go to out + 16 k.
+// c[0..4) hold one component each of four grains; grain k's four go to out + R k.
 inline void store_transposed(const __m256d (&c)[4], real* out) {
   const __m256d t0 = _mm256_unpacklo_pd(c[0], c[1]), t1 = _mm256_unpackhi_pd(c[0], c[1]);
   const __m256d t2 = _mm256_unpacklo_pd(c[2], c[3]), t3 = _mm256_unpackhi_pd(c[2], c[3]);
   _mm256_store_pd(out, _mm256_permute2f128_pd(t0, t2, 0x20));
-  _mm256_store_pd(out + 16, _mm256_permute2f128_pd(t1, t3, 0x20));
-  _mm256_store_pd(out + 32, _mm256_permute2f128_pd(t0, t2, 0x31));
-  _mm256_store_pd(out + 48, _mm256_permute2f128_pd(t1, t3, 0x31));
+  _mm256_store_pd(out + R, _mm256_permute2f128_pd(t1, t3, 0x20));
+  _mm256_store_pd(out + 2 * R, _mm256_permute2f128_pd(t0, t2, 0x31));
+  _mm256_store_pd(out + 3 * R, _mm256_permute2f128_pd(t1, t3, 0x31));
 }
 
 void PackImpl(const RecordSource& s, std::size_t i0, std::size_t i1, real* rec) {
   std::size_t i = i0;
   const __m256d minus_one = _mm256_set1_pd(-1), zero = _mm256_setzero_pd();
   for (; i + 4 <= i1; i += 4) {
-    const __m256d r = _mm256_loadu_pd(s.radius + i);
     // The four kind bytes widened to a lane mask (all ones where fixed).
     const __m256i k = _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(*reinterpret_cast<const int*>(s.kind + i)));
     const __m256d f = _mm256_castsi256_pd(_mm256_cmpeq_epi64(k, _mm256_set1_epi64x(1)));
     const __m256d m = _mm256_blendv_pd(_mm256_loadu_pd(s.mass + i), minus_one, f);
-    const __m256d wx = _mm256_loadu_pd(s.wx + i), wy = _mm256_loadu_pd(s.wy + i), wz = _mm256_loadu_pd(s.wz + i);
-    real* out = rec + 16 * i;
-    store_transposed({_mm256_loadu_pd(s.x + i), _mm256_loadu_pd(s.y + i), _mm256_loadu_pd(s.z + i), r}, out);
+    real* out = rec + R * i;
+    store_transposed({_mm256_loadu_pd(s.x + i), _mm256_loadu_pd(s.y + i), _mm256_loadu_pd(s.z + i),
+                      _mm256_loadu_pd(s.radius + i)}, out);
     store_transposed({_mm256_loadu_pd(s.vx + i), _mm256_loadu_pd(s.vy + i), _mm256_loadu_pd(s.vz + i), m}, out + 4);
-    store_transposed({_mm256_mul_pd(r, wx), _mm256_mul_pd(r, wy), _mm256_mul_pd(r, wz), wx}, out + 8);
-    store_transposed({wy, wz, zero, zero}, out + 12);
+    store_transposed({_mm256_loadu_pd(s.wx + i), _mm256_loadu_pd(s.wy + i), _mm256_loadu_pd(s.wz + i), zero}, out + 8);
   }
-  for (; i < i1; ++i) pack_one(s, i, rec + 16 * i);
+  for (; i < i1; ++i) pack_one(s, i, rec + R * i);
 }
 #else
 void PackImpl(const RecordSource& s, std::size_t i0, std::size_t i1, real* rec) {
-  for (std::size_t i = i0; i < i1; ++i) pack_one(s, i, rec + 16 * i);
+  for (std::size_t i = i0; i < i1; ++i) pack_one(s, i, rec + R * i);
 }
 #endif
 

@@ -45,10 +45,10 @@ template <ContactModel M, bool Update, bool Rolling>
 void System::forces(bool kick) {
   const std::size_t n = p_.size(), n_all = n + ghosts_.size();
   const std::size_t lanes = nl_.lanes(), stride = nl_.groups() * lanes;
-  // Pack what the pair loop reads of a grain into one record of two cache lines, so that a
-  // neighbour costs two adjacent lines, not ten arrays: position and radius, velocity and the
-  // mass (the kernel derives eta_n from the pair's masses; a fixed grain's is stored as -1, it
-  // counts as infinitely heavy), then r w and w. The ghosts' records follow the owned grains'.
+  // Pack what the pair loop reads of a grain into one record of 96 bytes, so that a neighbour
+  // costs two lines, not ten arrays: position and radius, velocity and the mass (the kernel
+  // derives eta_n from the pair's masses; a fixed grain's is stored as -1, it counts as
+  // infinitely heavy), then w. The ghosts' records follow the owned grains'.
   rec_.resize(n_all);
   constexpr std::size_t na = Rolling ? 9 : 6;
   acc_.resize(na * stride);
@@ -64,7 +64,7 @@ void System::forces(bool kick) {
     constexpr std::size_t block = 1024;  // grains per call
 #pragma omp parallel for schedule(static) num_threads(threads())
     for (std::size_t b = 0; b < n; b += block) pack_records(own, b, std::min(n, b + block), R);
-    pack_records(source(ghosts_), 0, ghosts_.size(), R + 16 * n);
+    pack_records(source(ghosts_), 0, ghosts_.size(), R + record_reals * n);
   }
   const GrainRecord* __restrict R = rec_.data();
   const PairCoefficients* pc = mat_.pairs().data();
@@ -129,7 +129,7 @@ void System::forces(bool kick) {
                  nz = W.axis == 2 ? W.normal : 0;
       real o[6];
       const real* v = R[i].v;
-      contact_law<M, Update>(nx, ny, nz, delta, v[4], v[5], v[6], v[8], v[9], v[10], k, dt, h, o);
+      contact_law<M, Update>(nx, ny, nz, delta, v[4], v[5], v[6], ri * v[8], ri * v[9], ri * v[10], k, dt, h, o);
       for (int c6 = 0; c6 < 6; ++c6) acc[c6 * stride + i] += o[c6];
       if constexpr (Rolling) {
         // Against a wall: R* = r_i, I_r = 7/5 m_i r_i^2 (the wall does not turn).
@@ -137,7 +137,7 @@ void System::forces(bool kick) {
         const RollingCoef rk = rolling_coef(k.k_n, c.rolling_friction, c.rolling_damping, ri,
                                             fn, 1.4 * p.mass[i] * ri * ri);
         real mr[3];
-        rolling_torque<Update>(nx, ny, nz, v[11], v[12], v[13], rk, dt, h + 3, mr);
+        rolling_torque<Update>(nx, ny, nz, v[8], v[9], v[10], rk, dt, h + 3, mr);
         for (int c3 = 0; c3 < 3; ++c3) acc[(6 + c3) * stride + i] += mr[c3];
       }
       ++nc;

@@ -21,6 +21,7 @@
 #include "dem/neighbour_list.hpp"
 #include "dem/params.hpp"
 #include "dem/particles.hpp"
+#include "dem/record_pack.hpp"
 
 namespace sandflow {
 class ArchiveWriter;
@@ -229,9 +230,8 @@ class System {
   std::vector<real> rx_, ry_, rz_;      // positions at the last rebuild (owned, then ghosts)
   std::vector<real> rad_;               // radii of the list's grains
   std::vector<real> inv_m_, inv_i_;
-  // What the pair loop reads of a grain, on two adjacent cache lines: x, y, z, r, v, mass (-1:
-  // fixed), r w, w, 2 unused.
-  struct alignas(128) GrainRecord { real v[16]; };
+  // What the pair loop reads of a grain (record_pack.hpp): x, y, z, r, v, mass (-1: fixed), w.
+  struct alignas(32) GrainRecord { real v[record_reals]; };
   std::vector<GrainRecord> rec_;
   std::vector<real> acc_;     // per grain: force, sum n x F_t, rolling torque (component-major, padded)
   real contacts_ = 0;  // sum of the weights of the touching slots, and the wall contacts
