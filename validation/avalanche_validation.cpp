@@ -5,6 +5,8 @@
 #include "analysis/repose.hpp"
 #include "cases/granular.hpp"
 #include "config/config.hpp"
+#include "driver/memory_budget.hpp"
+#include "driver/schedule.hpp"
 
 using namespace sandflow;
 
@@ -12,10 +14,21 @@ TEST(AvalancheValidation, DemoHeapReposeAngle) {
   auto cfg = Config::from_file(std::string(SANDFLOW_SOURCE_DIR) + "/cases/avalanche_demo.toml");
   cfg.section("case").string("type", "granular");
   auto sim = cases::make_granular(cfg);
+  // The driver's sections ([run], [output], [memory]) are read as `sandflow run` reads them, so
+  // that finish() still rejects a misspelt key of the case.
+  (void)Schedule::from_config(cfg);
+  (void)MemoryBudget::from_config(cfg);
   cfg.finish();
   sim->prepare();
-  // The heap is at rest well before 1 s (the demo stops at |u| < 1e-4 m/s after ~0.25 s).
-  while (!sim->finished() && sim->time() < 1.0) sim->advance();
+  // The stages as the driver runs them (settling behind the gate, then the release), each to its
+  // own criterion. The heap is at rest well before 1 s (the demo stops at |u| < 1e-4 m/s, at
+  // t = 0.36 s on 2026-12-24).
+  const int stages = static_cast<int>(sim->stages().size());
+  for (int k = 0; k < stages; ++k) {
+    sim->begin_stage(k);
+    const bool last = k + 1 == stages;
+    while (sim->time() < 1.0 && !(last ? sim->finished() : sim->stage_done(k))) sim->advance();
+  }
   ASSERT_TRUE(sim->finished());
   auto& g = dynamic_cast<cases::GranularSimulation&>(*sim);
   const auto r = analysis::repose_angle(g.system().particles(), analysis::ReposeParams{});
