@@ -30,15 +30,16 @@ namespace hn = hwy::HWY_NAMESPACE;
 constexpr std::size_t prefetch_rows = 6;
 
 // Components off .. off+Count-1 (Count <= 4, off a multiple of 4) of the records of the grains
-// j[0 .. lanes), one vector per component. With AVX-512 the eight records' 32 bytes are loaded whole and
-// transposed by shuffles (eight loads and eight shuffles where four gathers would issue 32
-// element loads); elsewhere gathered. The values, and so the bits, are the same either way.
+// j[0 .. lanes), one vector per component. With AVX-512 the eight records' 32-byte quarters are
+// loaded whole and transposed by shuffles (eight loads and eight shuffles where four gathers
+// would issue 32 element loads), with AVX2 the four records'; elsewhere gathered at jr (12 j,
+// where the records start). The values, and so the bits, are the same either way.
 template <int Count, class D, class VI>
-HWY_INLINE void columns(D d, const real* rec, const std::uint32_t* j, VI j16, std::size_t off,
+HWY_INLINE void columns(D d, const real* rec, const std::uint32_t* j, VI jr, std::size_t off,
                          hn::Vec<D>& c0, hn::Vec<D>& c1, hn::Vec<D>& c2, hn::Vec<D>& c3) {
 #if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
   (void)d;
-  (void)j16;
+  (void)jr;
   const auto half = [&](int k) {  // records k and k + 4 in the two halves of one register
     return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(rec + record_reals * j[k] + off)),
                               _mm256_loadu_pd(rec + record_reals * j[k + 4] + off), 1);
@@ -55,7 +56,7 @@ HWY_INLINE void columns(D d, const real* rec, const std::uint32_t* j, VI j16, st
   c3.raw = _mm512_permutex2var_pd(t1, hi, t3);
 #elif HWY_TARGET == HWY_AVX2
   (void)d;
-  (void)j16;
+  (void)jr;
   const auto row = [&](int k) { return _mm256_loadu_pd(rec + record_reals * j[k] + off); };
   const __m256d r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
   // t0 = [a0 a1 c0 c1], t1 = [b0 b1 d0 d1], t2, t3 the same of grains 2, 3.
@@ -67,10 +68,10 @@ HWY_INLINE void columns(D d, const real* rec, const std::uint32_t* j, VI j16, st
   c3.raw = _mm256_permute2f128_pd(t1, t3, 0x31);
 #else
   (void)j;
-  c0 = hn::GatherIndex(d, rec + off + 0, j16);
-  c1 = hn::GatherIndex(d, rec + off + 1, j16);
-  if constexpr (Count > 2) c2 = hn::GatherIndex(d, rec + off + 2, j16);
-  if constexpr (Count > 3) c3 = hn::GatherIndex(d, rec + off + 3, j16);
+  c0 = hn::GatherIndex(d, rec + off + 0, jr);
+  c1 = hn::GatherIndex(d, rec + off + 1, jr);
+  if constexpr (Count > 2) c2 = hn::GatherIndex(d, rec + off + 2, jr);
+  if constexpr (Count > 3) c3 = hn::GatherIndex(d, rec + off + 3, jr);
 #endif
 }
 
@@ -108,7 +109,7 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
     // neighbours); their records once, for every slot of the row.
     const auto vi = hn::Min(hn::Iota(di, static_cast<std::int64_t>(i0)), last);
     const auto len = hn::PromoteTo(di, hn::LoadU(di32, reinterpret_cast<const std::int32_t*>(a.length + i0)));
-    const auto i_rec = hn::Add(hn::ShiftLeft<3>(vi), hn::ShiftLeft<2>(vi));  // 12 i: the records
+    const auto i_rec = hn::Add(hn::ShiftLeft<3>(vi), hn::ShiftLeft<2>(vi));  // 12 i: where the records start
     std::uint32_t own[hn::MaxLanes(d)];
     for (std::size_t k = 0; k < N; ++k) own[k] = static_cast<std::uint32_t>(std::min(i0 + k, a.grains - 1));
     V xi, yi, zi, ri, vxi, vyi, vzi, mi, wxi, wyi, wzi, unused = zero;
