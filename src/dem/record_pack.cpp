@@ -11,6 +11,8 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include <cstring>
+
 #include "dem/record_pack.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -102,7 +104,9 @@ void PackImpl(const RecordSource& s, std::size_t i0, std::size_t i1, real* rec) 
   const __m256d minus_one = _mm256_set1_pd(-1), zero = _mm256_setzero_pd();
   for (; i + 4 <= i1; i += 4) {
     // The four kind bytes widened to a lane mask (all ones where fixed).
-    const __m256i k = _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(*reinterpret_cast<const int*>(s.kind + i)));
+    int k4;
+    std::memcpy(&k4, s.kind + i, sizeof k4);
+    const __m256i k = _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(k4));
     const __m256d f = _mm256_castsi256_pd(_mm256_cmpeq_epi64(k, _mm256_set1_epi64x(1)));
     const __m256d m = _mm256_blendv_pd(_mm256_loadu_pd(s.mass + i), minus_one, f);
     real* out = rec + R * i;
