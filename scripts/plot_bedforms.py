@@ -21,6 +21,7 @@ usage: /usr/bin/python3 scripts/plot_bedforms.py RUN_DIR/analysis
 import json
 import os
 import sys
+import warnings
 
 import matplotlib
 
@@ -33,7 +34,9 @@ def table(folder, name):
     path = os.path.join(folder, name)
     with open(path) as f:
         names = f.readline().strip().split(",")
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    with warnings.catch_warnings():  # a table with a header only is a valid result (none found)
+        warnings.filterwarnings("ignore", message="loadtxt: input contained no data")
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
     return names, data
 
 
@@ -132,6 +135,9 @@ def main(folder):
     for ax, which, title in ((axes[0], 0, "fast grains on the stoss side"),
                              (axes[1], 1, "grains on the surface at the start")):
         sel = tr[tr[:, 0] == which] if tr.size else tr
+        if not sel.size:
+            ax.text(0.5, 0.5, "no grain of this set tracked", ha="center", va="center",
+                    transform=ax.transAxes, fontsize=9)
         for gid in np.unique(sel[:, 1]) if sel.size else []:
             g = sel[sel[:, 1] == gid]
             ax.plot(g[:, 3], g[:, 4], "-", lw=0.8)
