@@ -1,16 +1,6 @@
-// Compiled once per instruction set by Highway's foreach_target (this file includes itself);
-// pair_pass dispatches to the best one the CPU supports.
-// Highway 1.0.3 (Debian 12) leaves AVX3_DL out of the dispatch list even when the build's own
-// baseline has it (-march=native on a Zen 4 or Ice Lake), and then refuses to compile; opting
-// in is its documented way round that.
-#ifndef HWY_WANT_AVX3_DL
-#define HWY_WANT_AVX3_DL
-#endif
-// Every attainable target, the portable emulation included: the fallback on any x86-64 in a
-// portable build, and the reference that tests compare the vector targets with.
-#ifndef HWY_COMPILE_ALL_ATTAINABLE
-#define HWY_COMPILE_ALL_ATTAINABLE
-#endif
+// Compiled once per instruction set (simd_targets.hpp) by Highway's foreach_target (this file
+// includes itself); pair_pass dispatches to the best one the CPU supports.
+#include "dem/simd_targets.hpp"
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "dem/pair_kernel.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep

@@ -1,8 +1,8 @@
 #pragma once
 // The grain-grain pass of the contact laws (contact.hpp) as an explicit-SIMD kernel (Highway) over
-// the full neighbour list: each lane is one grain of a group, its neighbours' records gathered
-// by index one slot at a time, the law evaluated branch-free with masks and the force summed in
-// a register. No grain receives from another lane, so there is no scatter; the pair's other
+// the full neighbour list: each lane is one grain of a group, its neighbours' records loaded
+// by index one slot at a time (whole and transposed, or gathered: pair_kernel.cpp), the law
+// evaluated branch-free with masks and the force summed in a register. No grain receives from another lane, so there is no scatter; the pair's other
 // grain evaluates the same law from its side, and because every operation of the law is odd
 // under i <-> j in IEEE arithmetic (n, v, the spring and so F change sign exactly), the two
 // forces are exact opposites: Newton's third law holds to the bit. Every lane performs the
@@ -21,8 +21,8 @@
 
 namespace sandflow::dem {
 
-/// What the pass reads and writes (lists in NeighbourList's sliced-ELL layout). rec: 16 reals
-/// per grain (x, y, z, r, v, the mass or -1 for a fixed grain, r w, w, 2 unused); length: per
+/// What the pass reads and writes (lists in NeighbourList's sliced-ELL layout). rec: record_reals
+/// per grain (record_pack.hpp: x, y, z, r, v, the mass or -1 for a fixed grain, w, 0); length: per
 /// grain, padded to whole groups with zeros; group_length, group_start, nbr: the list; type:
 /// material pair per slot (nullptr with one material, pair 0); k_n, k_t, friction,
 /// tangential_damping, damping2 (model_damping_factor, 2 gamma for the linear laws): per

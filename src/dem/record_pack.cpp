@@ -1,11 +1,6 @@
 // Compiled once per instruction set by Highway's foreach_target (this file includes itself), as
 // the pair kernel; pack_records dispatches to the best one the CPU supports.
-#ifndef HWY_WANT_AVX3_DL
-#define HWY_WANT_AVX3_DL
-#endif
-#ifndef HWY_COMPILE_ALL_ATTAINABLE
-#define HWY_COMPILE_ALL_ATTAINABLE
-#endif
+#include "dem/simd_targets.hpp"
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "dem/record_pack.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
