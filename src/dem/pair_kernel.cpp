@@ -6,8 +6,9 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "dem/grain_records.hpp"
 #include "dem/pair_kernel.hpp"
-#include "dem/record_pack.hpp"
+#include "dem/record_transpose-inl.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace sandflow::dem {
@@ -20,42 +21,17 @@ namespace hn = hwy::HWY_NAMESPACE;
 constexpr std::size_t prefetch_rows = 6;
 
 // Components off .. off+Count-1 (Count <= 4, off a multiple of 4) of the records of the grains
-// j[0 .. lanes), one vector per component. With AVX-512 the eight records' 32-byte quarters are
-// loaded whole and transposed by shuffles (eight loads and eight shuffles where four gathers
-// would issue 32 element loads), with AVX2 the four records'; elsewhere gathered at jr (12 j,
-// where the records start). The values, and so the bits, are the same either way.
+// j[0 .. lanes), one vector per component: with AVX-512 and AVX2 the records' quarters loaded
+// whole and transposed (record_transpose-inl.hpp; eight loads and eight shuffles where four
+// gathers would issue 32 element loads), elsewhere gathered at jr (12 j, where the records
+// start). The values, and so the bits, are the same either way.
 template <int Count, class D, class VI>
 HWY_INLINE void columns(D d, const real* rec, const std::uint32_t* j, VI jr, std::size_t off,
                          hn::Vec<D>& c0, hn::Vec<D>& c1, hn::Vec<D>& c2, hn::Vec<D>& c3) {
-#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL || HWY_TARGET == HWY_AVX2
   (void)d;
   (void)jr;
-  const auto half = [&](int k) {  // records k and k + 4 in the two halves of one register
-    return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(rec + record_reals * j[k] + off)),
-                              _mm256_loadu_pd(rec + record_reals * j[k + 4] + off), 1);
-  };
-  const __m512d z0 = half(0), z1 = half(1), z2 = half(2), z3 = half(3);
-  // t0 = [a0 a1 c0 c1 | a4 a5 c4 c5], t1 = [b0 b1 d0 d1 | ...], t2, t3 the same of grains 2, 3, 6, 7.
-  const __m512d t0 = _mm512_unpacklo_pd(z0, z1), t1 = _mm512_unpackhi_pd(z0, z1);
-  const __m512d t2 = _mm512_unpacklo_pd(z2, z3), t3 = _mm512_unpackhi_pd(z2, z3);
-  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
-  const __m512i hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-  c0.raw = _mm512_permutex2var_pd(t0, lo, t2);
-  c1.raw = _mm512_permutex2var_pd(t1, lo, t3);
-  c2.raw = _mm512_permutex2var_pd(t0, hi, t2);
-  c3.raw = _mm512_permutex2var_pd(t1, hi, t3);
-#elif HWY_TARGET == HWY_AVX2
-  (void)d;
-  (void)jr;
-  const auto row = [&](int k) { return _mm256_loadu_pd(rec + record_reals * j[k] + off); };
-  const __m256d r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
-  // t0 = [a0 a1 c0 c1], t1 = [b0 b1 d0 d1], t2, t3 the same of grains 2, 3.
-  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
-  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-  c0.raw = _mm256_permute2f128_pd(t0, t2, 0x20);
-  c1.raw = _mm256_permute2f128_pd(t1, t3, 0x20);
-  c2.raw = _mm256_permute2f128_pd(t0, t2, 0x31);
-  c3.raw = _mm256_permute2f128_pd(t1, t3, 0x31);
+  load_quarters([&](int k) { return rec + record_reals * j[k] + off; }, c0.raw, c1.raw, c2.raw, c3.raw);
 #else
   (void)j;
   c0 = hn::GatherIndex(d, rec + off + 0, jr);
@@ -86,7 +62,7 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
   const V em = hn::Set(d, Uniform ? a.eta_mobile[0] : 0), ef = hn::Set(d, Uniform ? a.eta_fixed[0] : 0);
   V mur = hn::Set(d, Rolling ? a.rolling_friction[0] : 0), etar = hn::Set(d, Rolling ? a.rolling_damping[0] : 0);
   const V c225 = hn::Set(d, 2.25), c14 = hn::Set(d, 1.4), two = hn::Set(d, 2.0);
-  // A grain's record (record_pack.hpp): x y z r at 0, v and the mass at 4, w at 8.
+  // A grain's record (grain_records.hpp): x y z r at 0, v and the mass at 4, w at 8.
   real* hx_ = a.hist;
   real* hy_ = a.hist + a.slots;
   real* hz_ = a.hist + 2 * a.slots;

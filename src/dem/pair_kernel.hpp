@@ -22,7 +22,7 @@
 namespace sandflow::dem {
 
 /// What the pass reads and writes (lists in NeighbourList's sliced-ELL layout). rec: record_reals
-/// per grain (record_pack.hpp: x, y, z, r, v, the mass or -1 for a fixed grain, w, 0); length: per
+/// per grain (grain_records.hpp: x, y, z, r, v, the mass or -1 for a fixed grain, w, 0); length: per
 /// grain, padded to whole groups with zeros; group_length, group_start, nbr: the list; type:
 /// material pair per slot (nullptr with one material, pair 0); k_n, k_t, friction,
 /// tangential_damping, damping2 (model_damping_factor, 2 gamma for the linear laws): per

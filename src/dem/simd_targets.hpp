@@ -1,4 +1,4 @@
-// Which instruction sets the DEM's Highway kernels (pair_kernel.cpp, record_pack.cpp) are
+// Which instruction sets the DEM's Highway kernels (pair_kernel.cpp, grain_records.cpp) are
 // compiled for: included by each before <hwy/foreach_target.h>. No include guard: the defines
 // are guarded themselves.
 //

@@ -9,7 +9,7 @@
 
 #include "dem/contact.hpp"
 #include "dem/pair_kernel.hpp"
-#include "dem/record_pack.hpp"
+#include "dem/grain_records.hpp"
 
 namespace sandflow::dem {
 
@@ -25,7 +25,11 @@ void System::init() {
   setup_derived();
   check_time_step();
   rebuild(prm_.sort_interval > 0, true);
-  compute_forces(false, false);
+  pack_owned();
+  pack_ghosts();
+  compute_forces(false);
+  if (rolling()) close<true>(false);
+  else close<false>(false);
 }
 
 System::Spring System::spring(std::size_t s) const {
@@ -41,31 +45,52 @@ void System::set_spring(std::size_t s, const Spring& h) {
   row_springs_[s / nl_.lanes()] = 1;
 }
 
+namespace {
+RecordSource record_source(const Particles& q) {
+  return RecordSource{q.x.data(),  q.y.data(),  q.z.data(),  q.radius.data(),
+                      q.vx.data(), q.vy.data(), q.vz.data(), q.mass.data(),
+                      q.wx.data(), q.wy.data(), q.wz.data(), q.kind.data()};
+}
+}  // namespace
+
+void System::pack_owned() {
+  // What the pair loop reads of a grain, in one record of 96 bytes, so that a neighbour costs
+  // two lines, not ten arrays: position and radius, velocity and the mass (the kernel derives
+  // eta_n from the pair's masses; a fixed grain's is stored as -1, it counts as infinitely
+  // heavy), then w. The ghosts' records follow the owned grains'.
+  static_assert(static_cast<int>(Kind::fixed) == 1, "pack_records marks kind 1 fixed");
+  const std::size_t n = p_.size();
+  rec_.resize(n + ghosts_.size());
+  real* R = reinterpret_cast<real*>(rec_.data());
+  const RecordSource own = record_source(p_);
+  constexpr std::size_t block = 1024;  // grains per call
+#pragma omp parallel for schedule(static) num_threads(threads())
+  for (std::size_t b = 0; b < n; b += block) pack_records(own, b, std::min(n, b + block), R);
+}
+
+void System::pack_ghosts() {
+  pack_records(record_source(ghosts_), 0, ghosts_.size(), reinterpret_cast<real*>(rec_.data()) + record_reals * p_.size());
+}
+
+void System::unpack_motion() {
+  Particles& p = p_;
+  const GrainRecord* R = rec_.data();
+  const long n = static_cast<long>(p.size());
+#pragma omp parallel for schedule(static) num_threads(threads())
+  for (long i = 0; i < n; ++i) {
+    const real* r = R[i].v;
+    p.x[i] = r[0], p.y[i] = r[1], p.z[i] = r[2];
+    p.vx[i] = r[4], p.vy[i] = r[5], p.vz[i] = r[6];
+    p.wx[i] = r[8], p.wy[i] = r[9], p.wz[i] = r[10];
+  }
+}
+
 template <ContactModel M, bool Update, bool Rolling>
-void System::forces(bool kick) {
-  const std::size_t n = p_.size(), n_all = n + ghosts_.size();
+void System::contact_forces() {
+  const std::size_t n = p_.size();
   const std::size_t lanes = nl_.lanes(), stride = nl_.groups() * lanes;
-  // Pack what the pair loop reads of a grain into one record of 96 bytes, so that a neighbour
-  // costs two lines, not ten arrays: position and radius, velocity and the mass (the kernel
-  // derives eta_n from the pair's masses; a fixed grain's is stored as -1, it counts as
-  // infinitely heavy), then w. The ghosts' records follow the owned grains'.
-  rec_.resize(n_all);
   constexpr std::size_t na = Rolling ? 9 : 6;
   acc_.resize(na * stride);
-  {
-    const auto source = [](const Particles& q) {
-      return RecordSource{q.x.data(),  q.y.data(),  q.z.data(),  q.radius.data(),
-                          q.vx.data(), q.vy.data(), q.vz.data(), q.mass.data(),
-                          q.wx.data(), q.wy.data(), q.wz.data(), q.kind.data()};
-    };
-    static_assert(static_cast<int>(Kind::fixed) == 1, "pack_records marks kind 1 fixed");
-    real* R = reinterpret_cast<real*>(rec_.data());
-    const RecordSource own = source(p_);
-    constexpr std::size_t block = 1024;  // grains per call
-#pragma omp parallel for schedule(static) num_threads(threads())
-    for (std::size_t b = 0; b < n; b += block) pack_records(own, b, std::min(n, b + block), R);
-    pack_records(source(ghosts_), 0, ghosts_.size(), R + record_reals * n);
-  }
   const GrainRecord* __restrict R = rec_.data();
   const PairCoefficients* pc = mat_.pairs().data();
   const Vec3 L = dom_.length();
@@ -145,22 +170,51 @@ void System::forces(bool kick) {
     }
   }
 
-  // Pass 3, a streaming pass over the grains: gravity, the external (fluid) force and, when
-  // asked, the closing half kick of velocity Verlet. Fixed grains get no force (and, with
-  // v = 0, no kick); branch-free, so that it vectorises.
+  contacts_ = nc;
+  max_overlap_ = maxov;
+}
+
+void System::compute_forces(bool update) {
+  // The law and the rolling resistance are template parameters of the force pass: no dispatch
+  // per contact. (read_dem_setup refuses rolling resistance with the LAMMPS law.)
+  const bool r = rolling();
+  switch (prm_.contact_model) {
+    case ContactModel::clamped:
+      if (r) return update ? contact_forces<ContactModel::clamped, true, true>() : contact_forces<ContactModel::clamped, false, true>();
+      return update ? contact_forces<ContactModel::clamped, true, false>() : contact_forces<ContactModel::clamped, false, false>();
+    case ContactModel::lammps_hooke_history:
+      return update ? contact_forces<ContactModel::lammps_hooke_history, true, false>()
+                    : contact_forces<ContactModel::lammps_hooke_history, false, false>();
+    case ContactModel::hertz_mindlin:
+      if (r) return update ? contact_forces<ContactModel::hertz_mindlin, true, true>()
+                           : contact_forces<ContactModel::hertz_mindlin, false, true>();
+      return update ? contact_forces<ContactModel::hertz_mindlin, true, false>()
+                    : contact_forces<ContactModel::hertz_mindlin, false, false>();
+  }
+}
+
+template <bool Rolling>
+void System::close(bool kick) {
+  // Gravity, the external (fluid) force and, when asked, the closing half kick of velocity
+  // Verlet, with the motion taken from the records (where a run advanced it). Fixed grains get
+  // no force (and, with v = 0, no kick); branch-free, so that it vectorises.
+  Particles& p = p_;
+  const std::size_t n = p.size(), stride = nl_.groups() * nl_.lanes();
+  const GrainRecord* __restrict R = rec_.data();
   const real gx = prm_.gravity.x, gy = prm_.gravity.y, gz = prm_.gravity.z;
   const real hk = kick ? 0.5 * prm_.dt : 0;
   const real* __restrict im = inv_m_.data();
   const real* __restrict ii = inv_i_.data();
   const real* __restrict mass = p.mass.data();
-  const real* __restrict rad = p.radius.data();
   const std::uint8_t* __restrict kind = p.kind.data();
   const real *__restrict fex = p.fex.data(), *__restrict fey = p.fey.data(), *__restrict fez = p.fez.data();
   const real *__restrict tex = p.tex.data(), *__restrict tey = p.tey.data(), *__restrict tez = p.tez.data();
   real *__restrict fx = p.fx.data(), *__restrict fy = p.fy.data(), *__restrict fz = p.fz.data();
   real *__restrict tx = p.tx.data(), *__restrict ty = p.ty.data(), *__restrict tz = p.tz.data();
+  real *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
   real *__restrict vx = p.vx.data(), *__restrict vy = p.vy.data(), *__restrict vz = p.vz.data();
   real *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
+  const real* __restrict acc = acc_.data();
   const real *__restrict a0 = acc, *__restrict a1 = acc + stride, *__restrict a2 = acc + 2 * stride;
   const real *__restrict a3 = acc + 3 * stride, *__restrict a4 = acc + 4 * stride, *__restrict a5 = acc + 5 * stride;
   // The rolling torques (read only with rolling resistance).
@@ -168,7 +222,8 @@ void System::forces(bool kick) {
   const auto fixed = static_cast<std::uint8_t>(Kind::fixed);
 #pragma omp parallel for simd schedule(static) num_threads(threads())
   for (std::size_t i = 0; i < n; ++i) {
-    const real m = mass[i], ri = rad[i];
+    const real* r = R[i].v;
+    const real m = mass[i], ri = r[3];
     const bool mobile = kind[i] != fixed;
     const real Fx = mobile ? a0[i] + m * gx + fex[i] : 0;
     const real Fy = mobile ? a1[i] + m * gy + fey[i] : 0;
@@ -181,29 +236,9 @@ void System::forces(bool kick) {
     fx[i] = Fx; fy[i] = Fy; fz[i] = Fz;
     tx[i] = Tx; ty[i] = Ty; tz[i] = Tz;
     const real a = hk * im[i], b = hk * ii[i];
-    vx[i] += a * Fx; vy[i] += a * Fy; vz[i] += a * Fz;
-    wx[i] += b * Tx; wy[i] += b * Ty; wz[i] += b * Tz;
-  }
-  contacts_ = nc;
-  max_overlap_ = maxov;
-}
-
-void System::compute_forces(bool update, bool kick) {
-  // The law and the rolling resistance are template parameters of the force pass: no dispatch
-  // per contact. (read_dem_setup refuses rolling resistance with the LAMMPS law.)
-  const bool r = rolling();
-  switch (prm_.contact_model) {
-    case ContactModel::clamped:
-      if (r) return update ? forces<ContactModel::clamped, true, true>(kick) : forces<ContactModel::clamped, false, true>(kick);
-      return update ? forces<ContactModel::clamped, true, false>(kick) : forces<ContactModel::clamped, false, false>(kick);
-    case ContactModel::lammps_hooke_history:
-      return update ? forces<ContactModel::lammps_hooke_history, true, false>(kick)
-                    : forces<ContactModel::lammps_hooke_history, false, false>(kick);
-    case ContactModel::hertz_mindlin:
-      if (r) return update ? forces<ContactModel::hertz_mindlin, true, true>(kick)
-                           : forces<ContactModel::hertz_mindlin, false, true>(kick);
-      return update ? forces<ContactModel::hertz_mindlin, true, false>(kick)
-                    : forces<ContactModel::hertz_mindlin, false, false>(kick);
+    x[i] = r[0]; y[i] = r[1]; z[i] = r[2];
+    vx[i] = r[4] + a * Fx; vy[i] = r[5] + a * Fy; vz[i] = r[6] + a * Fz;
+    wx[i] = r[8] + b * Tx; wy[i] = r[9] + b * Ty; wz[i] = r[10] + b * Tz;
   }
 }
 
@@ -248,16 +283,48 @@ void System::shift_external(real sign) {
   }
 }
 
-void System::step() {
+bool System::close_kick_drift() {
+  const std::size_t n = p_.size(), stride = nl_.groups() * nl_.lanes();
+  const Particles& p = p_;
+  const real* acc = acc_.data();
+  RecordMotion m{{}, p.fex.data(), p.fey.data(), p.fez.data(), p.tex.data(), p.tey.data(), p.tez.data(),
+                 inv_m_.data(), inv_i_.data(), rx_.data(), ry_.data(), rz_.data(),
+                 prm_.gravity.x, prm_.gravity.y, prm_.gravity.z, prm_.dt};
+  for (std::size_t c = 0; c < (rolling() ? 9u : 6u); ++c) m.sum[c] = acc + c * stride;
+  real* R = reinterpret_cast<real*>(rec_.data());
+  real maxd2 = 0;
+  constexpr std::size_t block = 1024;  // grains per call, the pack's blocks
+#pragma omp parallel for schedule(static) num_threads(threads()) reduction(max : maxd2)
+  for (std::size_t b = 0; b < n; b += block) maxd2 = std::max(maxd2, advance_records(m, b, std::min(n, b + block), R));
+  return 4 * maxd2 > skin_ * skin_;
+}
+
+void System::run(long steps) {
+  // Velocity Verlet (paper eq. 1): each step a half kick and the drift, the list rebuilt when a
+  // grain has moved more than half the skin, the forces, the closing half kick. The first step
+  // starts from p_ as the caller left it; the steps after it advance the records the kernel
+  // reads, and p_ takes the motion back when a rebuild needs it and when the run ends.
+  if (steps <= 0) return;
   bool stale = kick_drift();
-  if (decomposed()) stale = comm().any(stale);  // every rank rebuilds at the same step
-  if (stale)
-    rebuild(prm_.sort_interval > 0 && step_ + 1 - last_sort_ >= prm_.sort_interval);
-  else if (decomposed())
-    refresh_ghosts();
-  compute_forces(true, true);
-  ++step_;
-  time_ += prm_.dt;
+  for (long s = 0;;) {
+    if (decomposed()) stale = comm().any(stale);  // every rank rebuilds at the same step
+    if (stale) {
+      if (s > 0) unpack_motion();
+      rebuild(prm_.sort_interval > 0 && step_ + 1 - last_sort_ >= prm_.sort_interval);
+    }
+    if (s == 0 || stale) pack_owned();
+    if (decomposed()) {
+      if (!stale) refresh_ghosts();
+      pack_ghosts();
+    }
+    compute_forces(true);
+    ++step_;
+    time_ += prm_.dt;
+    if (++s == steps) break;
+    stale = close_kick_drift();
+  }
+  if (rolling()) close<true>(true);
+  else close<false>(true);
 }
 
 Diagnostics System::diagnostics() const {

@@ -21,7 +21,7 @@
 #include "dem/neighbour_list.hpp"
 #include "dem/params.hpp"
 #include "dem/particles.hpp"
-#include "dem/record_pack.hpp"
+#include "dem/grain_records.hpp"
 
 namespace sandflow {
 class ArchiveWriter;
@@ -89,8 +89,10 @@ class System {
   /// Validates the set-up (time-step guard included), wraps, sorts, builds the neighbour list
   /// (carrying contact history over by grain id) and evaluates the forces.
   void init();
-  void step();
-  void run(long steps) { for (long s = 0; s < steps; ++s) step(); }
+  void step() { run(1); }
+  /// steps steps. Between them the grains advance in the records the kernel reads
+  /// (grain_records.hpp); particles() holds them again, whole, when run returns.
+  void run(long steps);
   /// The totals fx..tz of the last force pass carry the external force and torque fex..tez of
   /// that pass, and the next step opens with a half kick of them. A caller that changes the
   /// external force between steps (the coupled step: a new fluid force each fluid step) takes the
@@ -182,15 +184,28 @@ class System {
   real mass_of(std::size_t j) const;
   bool fixed_of(std::size_t j) const;
   std::size_t material_of(std::size_t j) const;
+  /// The records of the owned grains (sized for the ghosts too) and of the ghosts, from p_ and
+  /// ghosts_.
+  void pack_owned();
+  void pack_ghosts();
+  /// p_'s positions and velocities from the records (before a rebuild reads and reorders them).
+  void unpack_motion();
   template <ContactModel M, bool Update, bool Rolling>
-  void forces(bool kick);
+  void contact_forces();
   Spring spring(std::size_t slot) const;
   void set_spring(std::size_t slot, const Spring& h);
-  /// Forces at the current state; Update advances the springs by one step, kick applies the
-  /// closing half kick.
-  void compute_forces(bool update, bool kick);
-  /// Opening half kick and drift; true when the list must be rebuilt.
+  /// The grain-grain and wall forces at the records' state, summed in acc_; update advances the
+  /// springs by one step.
+  void compute_forces(bool update);
+  /// The step's totals F, T into p_ (with gravity and the external force) and, with kick, its
+  /// closing half kick; p_'s positions and velocities from the records.
+  template <bool Rolling>
+  void close(bool kick);
+  /// Opening half kick and drift of p_; true when the list must be rebuilt.
   bool kick_drift();
+  /// The closing half kick of a step, the opening one of the next and its drift, on the
+  /// records (advance_records); true when the list must be rebuilt.
+  bool close_kick_drift();
   /// fx..tz += sign (fex..tez) on the mobile grains.
   void shift_external(real sign);
   int threads() const;
@@ -230,7 +245,7 @@ class System {
   std::vector<real> rx_, ry_, rz_;      // positions at the last rebuild (owned, then ghosts)
   std::vector<real> rad_;               // radii of the list's grains
   std::vector<real> inv_m_, inv_i_;
-  // What the pair loop reads of a grain (record_pack.hpp): x, y, z, r, v, mass (-1: fixed), w.
+  // What the pair loop reads of a grain (grain_records.hpp): x, y, z, r, v, mass (-1: fixed), w.
   struct alignas(32) GrainRecord { real v[record_reals]; };
   std::vector<GrainRecord> rec_;
   std::vector<real> acc_;     // per grain: force, sum n x F_t, rolling torque (component-major, padded)

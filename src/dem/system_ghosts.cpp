@@ -119,16 +119,18 @@ void System::exchange_ghosts() {
 }
 
 void System::refresh_ghosts() {
-  // Every step: the ghosts' positions and velocities, in the order of the last exchange.
+  // Every step: the ghosts' positions and velocities, in the order of the last exchange, from
+  // the owners' records (which System::run advances).
   const std::size_t k = ghost_send_.size();
   gsend_.resize(k);
   grecv_.resize(k);
   for (std::size_t q = 0; q < k; ++q) {
     std::vector<double>& b = gsend_[q];
     b.clear();
-    for (const std::uint32_t i : ghost_send_[q])
-      b.insert(b.end(), {p_.x[i], p_.y[i], p_.z[i], p_.vx[i], p_.vy[i], p_.vz[i], p_.wx[i],
-                         p_.wy[i], p_.wz[i]});
+    for (const std::uint32_t i : ghost_send_[q]) {
+      const real* r = rec_[i].v;
+      b.insert(b.end(), {r[0], r[1], r[2], r[4], r[5], r[6], r[8], r[9], r[10]});
+    }
     grecv_[q].resize(9 * ghost_recv_[q]);
   }
   dec_->exchange_neighbours(gsend_, grecv_);

@@ -1,0 +1,208 @@
+// Compiled once per instruction set by Highway's foreach_target (this file includes itself), as
+// the pair kernel; pack_records and advance_records dispatch to the best one the CPU supports.
+#include "dem/simd_targets.hpp"
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "dem/grain_records.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "dem/grain_records.hpp"
+#include "dem/record_transpose-inl.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace sandflow::dem {
+namespace HWY_NAMESPACE {
+
+// One grain's record, as the vector paths build it.
+inline void pack_one(const RecordSource& s, std::size_t i, real* r) {
+  const real v[record_reals] = {s.x[i],  s.y[i],  s.z[i],  s.radius[i], s.vx[i], s.vy[i],
+                                s.vz[i], s.kind[i] == 1 ? -1 : s.mass[i], s.wx[i], s.wy[i],
+                                s.wz[i], 0};
+  for (std::size_t c = 0; c < record_reals; ++c) r[c] = v[c];
+}
+
+constexpr std::size_t R = record_reals;
+
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+// c[0..8) hold one component each of eight grains; grain k's eight go to out + R k.
+inline void store_transposed(const __m512d (&c)[8], real* out) {
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  __m512d u[8];  // u[2p]: [c2p_k c2p+1_k] of even grains k, u[2p+1] of odd ones
+  for (int p = 0; p < 4; ++p) {
+    u[2 * p] = _mm512_unpacklo_pd(c[2 * p], c[2 * p + 1]);
+    u[2 * p + 1] = _mm512_unpackhi_pd(c[2 * p], c[2 * p + 1]);
+  }
+  // w[0..4): components 0-3 of grains (0, 4), (1, 5), (2, 6), (3, 7); w[4..8) components 4-7.
+  __m512d w[8];
+  for (int h = 0; h < 2; ++h) {
+    __m512d* q = w + 4 * h;
+    const __m512d* t = u + 4 * h;
+    q[0] = _mm512_permutex2var_pd(t[0], lo, t[2]);
+    q[1] = _mm512_permutex2var_pd(t[1], lo, t[3]);
+    q[2] = _mm512_permutex2var_pd(t[0], hi, t[2]);
+    q[3] = _mm512_permutex2var_pd(t[1], hi, t[3]);
+  }
+  for (int k = 0; k < 4; ++k) {  // an odd grain's 64 bytes straddle two lines
+    _mm512_storeu_pd(out + R * k, _mm512_shuffle_f64x2(w[k], w[4 + k], 0x44));
+    _mm512_storeu_pd(out + R * (k + 4), _mm512_shuffle_f64x2(w[k], w[4 + k], 0xEE));
+  }
+}
+
+void PackImpl(const RecordSource& s, std::size_t i0, std::size_t i1, real* rec) {
+  std::size_t i = i0;
+  const __m512d minus_one = _mm512_set1_pd(-1), zero = _mm512_setzero_pd();
+  const __m128i fixed = _mm_set1_epi8(1);
+  for (; i + 8 <= i1; i += 8) {
+    const __mmask8 f = static_cast<__mmask8>(
+        _mm_cmpeq_epi8_mask(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(s.kind + i)), fixed));
+    const __m512d m = _mm512_mask_blend_pd(f, _mm512_loadu_pd(s.mass + i), minus_one);
+    const __m512d first[8] = {_mm512_loadu_pd(s.x + i),  _mm512_loadu_pd(s.y + i),  _mm512_loadu_pd(s.z + i),
+                              _mm512_loadu_pd(s.radius + i), _mm512_loadu_pd(s.vx + i),
+                              _mm512_loadu_pd(s.vy + i), _mm512_loadu_pd(s.vz + i), m};
+    const __m512d last[4] = {_mm512_loadu_pd(s.wx + i), _mm512_loadu_pd(s.wy + i), _mm512_loadu_pd(s.wz + i), zero};
+    store_transposed(first, rec + R * i);
+    real* w = rec + R * i + 8;
+    store_quarters(last[0], last[1], last[2], last[3], [&](int k) { return w + R * k; });
+  }
+  for (; i < i1; ++i) pack_one(s, i, rec + R * i);
+}
+#elif HWY_TARGET == HWY_AVX2
+void PackImpl(const RecordSource& s, std::size_t i0, std::size_t i1, real* rec) {
+  std::size_t i = i0;
+  const __m256d minus_one = _mm256_set1_pd(-1), zero = _mm256_setzero_pd();
+  for (; i + 4 <= i1; i += 4) {
+    // The four kind bytes widened to a lane mask (all ones where fixed).
+    int k4;
+    std::memcpy(&k4, s.kind + i, sizeof k4);
+    const __m256i k = _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(k4));
+    const __m256d f = _mm256_castsi256_pd(_mm256_cmpeq_epi64(k, _mm256_set1_epi64x(1)));
+    const __m256d m = _mm256_blendv_pd(_mm256_loadu_pd(s.mass + i), minus_one, f);
+    real* out = rec + R * i;
+    const auto at = [&](std::size_t off) { return [=](int k) { return out + off + R * k; }; };
+    store_quarters(_mm256_loadu_pd(s.x + i), _mm256_loadu_pd(s.y + i), _mm256_loadu_pd(s.z + i),
+                   _mm256_loadu_pd(s.radius + i), at(0));
+    store_quarters(_mm256_loadu_pd(s.vx + i), _mm256_loadu_pd(s.vy + i), _mm256_loadu_pd(s.vz + i), m, at(4));
+    store_quarters(_mm256_loadu_pd(s.wx + i), _mm256_loadu_pd(s.wy + i), _mm256_loadu_pd(s.wz + i), zero, at(8));
+  }
+  for (; i < i1; ++i) pack_one(s, i, rec + R * i);
+}
+#else
+void PackImpl(const RecordSource& s, std::size_t i0, std::size_t i1, real* rec) {
+  for (std::size_t i = i0; i < i1; ++i) pack_one(s, i, rec + R * i);
+}
+#endif
+
+namespace hn = hwy::HWY_NAMESPACE;
+
+// One grain of advance_records, in the order of operations of System's close and kick_drift.
+template <bool Rolling>
+inline real advance_one(const RecordMotion& a, std::size_t i, real* r) {
+  const real h = 0.5 * a.dt;
+  const real m = r[7], ri = r[3];
+  const bool mobile = m >= 0;  // -1 marks a fixed grain
+  const real Fx = mobile ? a.sum[0][i] + m * a.gx + a.fex[i] : 0;
+  const real Fy = mobile ? a.sum[1][i] + m * a.gy + a.fey[i] : 0;
+  const real Fz = mobile ? a.sum[2][i] + m * a.gz + a.fez[i] : 0;
+  real Tx = -ri * a.sum[3][i] + a.tex[i], Ty = -ri * a.sum[4][i] + a.tey[i], Tz = -ri * a.sum[5][i] + a.tez[i];
+  if constexpr (Rolling) { Tx += a.sum[6][i]; Ty += a.sum[7][i]; Tz += a.sum[8][i]; }
+  Tx = mobile ? Tx : 0;
+  Ty = mobile ? Ty : 0;
+  Tz = mobile ? Tz : 0;
+  const real ka = h * a.inv_m[i], kb = h * a.inv_i[i];
+  real v[3] = {r[4] + ka * Fx, r[5] + ka * Fy, r[6] + ka * Fz};  // the closing half kick
+  v[0] += ka * Fx; v[1] += ka * Fy; v[2] += ka * Fz;              // the opening one
+  real w[3] = {r[8] + kb * Tx, r[9] + kb * Ty, r[10] + kb * Tz};
+  w[0] += kb * Tx; w[1] += kb * Ty; w[2] += kb * Tz;
+  const real X = r[0] + a.dt * v[0], Y = r[1] + a.dt * v[1], Z = r[2] + a.dt * v[2];
+  r[0] = X; r[1] = Y; r[2] = Z;
+  for (int c = 0; c < 3; ++c) r[4 + c] = v[c], r[8 + c] = w[c];
+  const real dx = X - a.rx[i], dy = Y - a.ry[i], dz = Z - a.rz[i];
+  return dx * dx + dy * dy + dz * dz;
+}
+
+template <bool Rolling>
+real AdvanceRun(const RecordMotion& a, std::size_t i0, std::size_t i1, real* rec) {
+  std::size_t i = i0;
+  real worst = 0;
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL || HWY_TARGET == HWY_AVX2
+  // Whole vectors of grains, their records transposed to components and back.
+  const hn::ScalableTag<real> d;
+  using V = hn::Vec<decltype(d)>;
+  const std::size_t N = hn::Lanes(d);
+  const V zero = hn::Zero(d), h = hn::Set(d, 0.5 * a.dt), dt = hn::Set(d, a.dt);
+  const V gx = hn::Set(d, a.gx), gy = hn::Set(d, a.gy), gz = hn::Set(d, a.gz);
+  V far = zero;
+  const auto ld = [&](const real* p) { return hn::LoadU(d, p + i); };
+  for (; i + N <= i1; i += N) {
+    real* base = rec + R * i;
+    const auto at = [&](std::size_t off) { return [=](int k) { return base + off + R * k; }; };
+    V x, y, z, r, vx, vy, vz, m, wx, wy, wz, pad;
+    load_quarters(at(0), x.raw, y.raw, z.raw, r.raw);
+    load_quarters(at(4), vx.raw, vy.raw, vz.raw, m.raw);
+    load_quarters(at(8), wx.raw, wy.raw, wz.raw, pad.raw);
+    const auto mobile = m >= zero;
+    const V Fx = hn::IfThenElseZero(mobile, hn::Add(hn::Add(ld(a.sum[0]), hn::Mul(m, gx)), ld(a.fex)));
+    const V Fy = hn::IfThenElseZero(mobile, hn::Add(hn::Add(ld(a.sum[1]), hn::Mul(m, gy)), ld(a.fey)));
+    const V Fz = hn::IfThenElseZero(mobile, hn::Add(hn::Add(ld(a.sum[2]), hn::Mul(m, gz)), ld(a.fez)));
+    const V nr = hn::Neg(r);
+    V Tx = hn::Add(hn::Mul(nr, ld(a.sum[3])), ld(a.tex));
+    V Ty = hn::Add(hn::Mul(nr, ld(a.sum[4])), ld(a.tey));
+    V Tz = hn::Add(hn::Mul(nr, ld(a.sum[5])), ld(a.tez));
+    if constexpr (Rolling) {
+      Tx = hn::Add(Tx, ld(a.sum[6]));
+      Ty = hn::Add(Ty, ld(a.sum[7]));
+      Tz = hn::Add(Tz, ld(a.sum[8]));
+    }
+    Tx = hn::IfThenElseZero(mobile, Tx);
+    Ty = hn::IfThenElseZero(mobile, Ty);
+    Tz = hn::IfThenElseZero(mobile, Tz);
+    const V ka = hn::Mul(h, ld(a.inv_m)), kb = hn::Mul(h, ld(a.inv_i));
+    const V kx = hn::Mul(ka, Fx), ky = hn::Mul(ka, Fy), kz = hn::Mul(ka, Fz);
+    vx = hn::Add(hn::Add(vx, kx), kx);
+    vy = hn::Add(hn::Add(vy, ky), ky);
+    vz = hn::Add(hn::Add(vz, kz), kz);
+    const V lx = hn::Mul(kb, Tx), ly = hn::Mul(kb, Ty), lz = hn::Mul(kb, Tz);
+    wx = hn::Add(hn::Add(wx, lx), lx);
+    wy = hn::Add(hn::Add(wy, ly), ly);
+    wz = hn::Add(hn::Add(wz, lz), lz);
+    x = hn::Add(x, hn::Mul(dt, vx));
+    y = hn::Add(y, hn::Mul(dt, vy));
+    z = hn::Add(z, hn::Mul(dt, vz));
+    const V dx = hn::Sub(x, ld(a.rx)), dy = hn::Sub(y, ld(a.ry)), dz = hn::Sub(z, ld(a.rz));
+    far = hn::Max(far, hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz)));
+    store_quarters(x.raw, y.raw, z.raw, r.raw, at(0));
+    store_quarters(vx.raw, vy.raw, vz.raw, m.raw, at(4));
+    store_quarters(wx.raw, wy.raw, wz.raw, pad.raw, at(8));
+  }
+  worst = hn::GetLane(hn::MaxOfLanes(d, far));
+#endif
+  for (; i < i1; ++i) worst = std::max(worst, advance_one<Rolling>(a, i, rec + R * i));
+  return worst;
+}
+
+real AdvanceImpl(const RecordMotion& a, std::size_t i0, std::size_t i1, real* rec) {
+  return a.sum[6] ? AdvanceRun<true>(a, i0, i1, rec) : AdvanceRun<false>(a, i0, i1, rec);
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace sandflow::dem
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace sandflow::dem {
+HWY_EXPORT(PackImpl);
+HWY_EXPORT(AdvanceImpl);
+
+void pack_records(const RecordSource& s, std::size_t i0, std::size_t i1, real* rec) {
+  HWY_DYNAMIC_DISPATCH(PackImpl)(s, i0, i1, rec);
+}
+
+real advance_records(const RecordMotion& m, std::size_t i0, std::size_t i1, real* rec) {
+  return HWY_DYNAMIC_DISPATCH(AdvanceImpl)(m, i0, i1, rec);
+}
+}  // namespace sandflow::dem
+#endif
