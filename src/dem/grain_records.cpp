@@ -100,15 +100,16 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 // One grain of advance_records, in the order of operations of System's close and kick_drift.
 template <bool Rolling>
-inline real advance_one(const RecordMotion& a, std::size_t i, real* r) {
+inline real advance_one(const RecordMotion& a, std::size_t i, const real* r, real* o) {
   const real h = 0.5 * a.dt;
   const real m = r[7], ri = r[3];
   const bool mobile = m >= 0;  // -1 marks a fixed grain
-  const real Fx = mobile ? a.sum[0][i] + m * a.gx + a.fex[i] : 0;
-  const real Fy = mobile ? a.sum[1][i] + m * a.gy + a.fey[i] : 0;
-  const real Fz = mobile ? a.sum[2][i] + m * a.gz + a.fez[i] : 0;
-  real Tx = -ri * a.sum[3][i] + a.tex[i], Ty = -ri * a.sum[4][i] + a.tey[i], Tz = -ri * a.sum[5][i] + a.tez[i];
-  if constexpr (Rolling) { Tx += a.sum[6][i]; Ty += a.sum[7][i]; Tz += a.sum[8][i]; }
+  const std::size_t k = i - a.first;
+  const real Fx = mobile ? a.sum[0][k] + m * a.gx + a.fex[i] : 0;
+  const real Fy = mobile ? a.sum[1][k] + m * a.gy + a.fey[i] : 0;
+  const real Fz = mobile ? a.sum[2][k] + m * a.gz + a.fez[i] : 0;
+  real Tx = -ri * a.sum[3][k] + a.tex[i], Ty = -ri * a.sum[4][k] + a.tey[i], Tz = -ri * a.sum[5][k] + a.tez[i];
+  if constexpr (Rolling) { Tx += a.sum[6][k]; Ty += a.sum[7][k]; Tz += a.sum[8][k]; }
   Tx = mobile ? Tx : 0;
   Ty = mobile ? Ty : 0;
   Tz = mobile ? Tz : 0;
@@ -118,14 +119,14 @@ inline real advance_one(const RecordMotion& a, std::size_t i, real* r) {
   real w[3] = {r[8] + kb * Tx, r[9] + kb * Ty, r[10] + kb * Tz};
   w[0] += kb * Tx; w[1] += kb * Ty; w[2] += kb * Tz;
   const real X = r[0] + a.dt * v[0], Y = r[1] + a.dt * v[1], Z = r[2] + a.dt * v[2];
-  r[0] = X; r[1] = Y; r[2] = Z;
-  for (int c = 0; c < 3; ++c) r[4 + c] = v[c], r[8 + c] = w[c];
+  const real out[R] = {X, Y, Z, ri, v[0], v[1], v[2], m, w[0], w[1], w[2], r[11]};
+  for (std::size_t c = 0; c < R; ++c) o[c] = out[c];
   const real dx = X - a.rx[i], dy = Y - a.ry[i], dz = Z - a.rz[i];
   return dx * dx + dy * dy + dz * dz;
 }
 
 template <bool Rolling>
-real AdvanceRun(const RecordMotion& a, std::size_t i0, std::size_t i1, real* rec) {
+real AdvanceRun(const RecordMotion& a, std::size_t i0, std::size_t i1, const real* now, real* next) {
   std::size_t i = i0;
   real worst = 0;
 #if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL || HWY_TARGET == HWY_AVX2
@@ -137,25 +138,28 @@ real AdvanceRun(const RecordMotion& a, std::size_t i0, std::size_t i1, real* rec
   const V gx = hn::Set(d, a.gx), gy = hn::Set(d, a.gy), gz = hn::Set(d, a.gz);
   V far = zero;
   const auto ld = [&](const real* p) { return hn::LoadU(d, p + i); };
+  const auto sum = [&](int c) { return hn::LoadU(d, a.sum[c] + (i - a.first)); };
   for (; i + N <= i1; i += N) {
-    real* base = rec + R * i;
-    const auto at = [&](std::size_t off) { return [=](int k) { return base + off + R * k; }; };
+    const real* from = now + R * i;
+    real* to = next + R * i;
+    const auto in = [&](std::size_t off) { return [=](int k) { return from + off + R * k; }; };
+    const auto out = [&](std::size_t off) { return [=](int k) { return to + off + R * k; }; };
     V x, y, z, r, vx, vy, vz, m, wx, wy, wz, pad;
-    load_quarters(at(0), x.raw, y.raw, z.raw, r.raw);
-    load_quarters(at(4), vx.raw, vy.raw, vz.raw, m.raw);
-    load_quarters(at(8), wx.raw, wy.raw, wz.raw, pad.raw);
+    load_quarters(in(0), x.raw, y.raw, z.raw, r.raw);
+    load_quarters(in(4), vx.raw, vy.raw, vz.raw, m.raw);
+    load_quarters(in(8), wx.raw, wy.raw, wz.raw, pad.raw);
     const auto mobile = m >= zero;
-    const V Fx = hn::IfThenElseZero(mobile, hn::Add(hn::Add(ld(a.sum[0]), hn::Mul(m, gx)), ld(a.fex)));
-    const V Fy = hn::IfThenElseZero(mobile, hn::Add(hn::Add(ld(a.sum[1]), hn::Mul(m, gy)), ld(a.fey)));
-    const V Fz = hn::IfThenElseZero(mobile, hn::Add(hn::Add(ld(a.sum[2]), hn::Mul(m, gz)), ld(a.fez)));
+    const V Fx = hn::IfThenElseZero(mobile, hn::Add(hn::Add(sum(0), hn::Mul(m, gx)), ld(a.fex)));
+    const V Fy = hn::IfThenElseZero(mobile, hn::Add(hn::Add(sum(1), hn::Mul(m, gy)), ld(a.fey)));
+    const V Fz = hn::IfThenElseZero(mobile, hn::Add(hn::Add(sum(2), hn::Mul(m, gz)), ld(a.fez)));
     const V nr = hn::Neg(r);
-    V Tx = hn::Add(hn::Mul(nr, ld(a.sum[3])), ld(a.tex));
-    V Ty = hn::Add(hn::Mul(nr, ld(a.sum[4])), ld(a.tey));
-    V Tz = hn::Add(hn::Mul(nr, ld(a.sum[5])), ld(a.tez));
+    V Tx = hn::Add(hn::Mul(nr, sum(3)), ld(a.tex));
+    V Ty = hn::Add(hn::Mul(nr, sum(4)), ld(a.tey));
+    V Tz = hn::Add(hn::Mul(nr, sum(5)), ld(a.tez));
     if constexpr (Rolling) {
-      Tx = hn::Add(Tx, ld(a.sum[6]));
-      Ty = hn::Add(Ty, ld(a.sum[7]));
-      Tz = hn::Add(Tz, ld(a.sum[8]));
+      Tx = hn::Add(Tx, sum(6));
+      Ty = hn::Add(Ty, sum(7));
+      Tz = hn::Add(Tz, sum(8));
     }
     Tx = hn::IfThenElseZero(mobile, Tx);
     Ty = hn::IfThenElseZero(mobile, Ty);
@@ -174,18 +178,18 @@ real AdvanceRun(const RecordMotion& a, std::size_t i0, std::size_t i1, real* rec
     z = hn::Add(z, hn::Mul(dt, vz));
     const V dx = hn::Sub(x, ld(a.rx)), dy = hn::Sub(y, ld(a.ry)), dz = hn::Sub(z, ld(a.rz));
     far = hn::Max(far, hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz)));
-    store_quarters(x.raw, y.raw, z.raw, r.raw, at(0));
-    store_quarters(vx.raw, vy.raw, vz.raw, m.raw, at(4));
-    store_quarters(wx.raw, wy.raw, wz.raw, pad.raw, at(8));
+    store_quarters(x.raw, y.raw, z.raw, r.raw, out(0));
+    store_quarters(vx.raw, vy.raw, vz.raw, m.raw, out(4));
+    store_quarters(wx.raw, wy.raw, wz.raw, pad.raw, out(8));
   }
   worst = hn::GetLane(hn::MaxOfLanes(d, far));
 #endif
-  for (; i < i1; ++i) worst = std::max(worst, advance_one<Rolling>(a, i, rec + R * i));
+  for (; i < i1; ++i) worst = std::max(worst, advance_one<Rolling>(a, i, now + R * i, next + R * i));
   return worst;
 }
 
-real AdvanceImpl(const RecordMotion& a, std::size_t i0, std::size_t i1, real* rec) {
-  return a.sum[6] ? AdvanceRun<true>(a, i0, i1, rec) : AdvanceRun<false>(a, i0, i1, rec);
+real AdvanceImpl(const RecordMotion& a, std::size_t i0, std::size_t i1, const real* now, real* next) {
+  return a.sum[6] ? AdvanceRun<true>(a, i0, i1, now, next) : AdvanceRun<false>(a, i0, i1, now, next);
 }
 
 }  // namespace HWY_NAMESPACE
@@ -201,8 +205,8 @@ void pack_records(const RecordSource& s, std::size_t i0, std::size_t i1, real* r
   HWY_DYNAMIC_DISPATCH(PackImpl)(s, i0, i1, rec);
 }
 
-real advance_records(const RecordMotion& m, std::size_t i0, std::size_t i1, real* rec) {
-  return HWY_DYNAMIC_DISPATCH(AdvanceImpl)(m, i0, i1, rec);
+real advance_records(const RecordMotion& m, std::size_t i0, std::size_t i1, const real* now, real* next) {
+  return HWY_DYNAMIC_DISPATCH(AdvanceImpl)(m, i0, i1, now, next);
 }
 }  // namespace sandflow::dem
 #endif

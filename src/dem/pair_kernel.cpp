@@ -346,7 +346,7 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
       worst_rs = hn::IfThenElse(deeper, rs, worst_rs);
     }
     worst = hn::Max(worst, hn::Div(worst_delta, worst_rs));
-    real* f = a.force + i0;
+    real* f = a.force + (i0 - a.first);
     hn::StoreU(F0, d, f);
     hn::StoreU(F1, d, f + a.stride);
     hn::StoreU(F2, d, f + 2 * a.stride);

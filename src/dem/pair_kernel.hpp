@@ -33,7 +33,7 @@ namespace sandflow::dem {
 /// and 1/2 against a mobile one (listed from both sides): per slot only the neighbour, the
 /// material pair and the spring are read. hist: the springs, component c of slot s at
 /// hist[c * slots + s]; force: per grain, force and sum of n x F_t, component c of grain i at
-/// force[c * stride + i] (stride: grains padded to whole groups).
+/// force[c * stride + i - first] (stride: at least the grains of the groups of one call).
 struct PairPass {
   const real* rec;
   const std::uint32_t* length;
@@ -54,6 +54,7 @@ struct PairPass {
   std::uint8_t* row_springs;  // per row of a group (slot / lanes): 0 only if its springs are all 0
   std::size_t slots;
   real* force;
+  std::size_t first;  // the grain whose sums start force
   std::size_t stride;
   std::size_t grains;
   real Lx, iLx, Lz, iLz;  // periodic lengths and their inverses (0 where not periodic)

@@ -27,9 +27,7 @@ void System::init() {
   rebuild(prm_.sort_interval > 0, true);
   pack_owned();
   pack_ghosts();
-  compute_forces(false);
-  if (rolling()) close<true>(false);
-  else close<false>(false);
+  compute_forces(false, Closing::no_kick);
 }
 
 System::Spring System::spring(std::size_t s) const {
@@ -61,6 +59,7 @@ void System::pack_owned() {
   static_assert(static_cast<int>(Kind::fixed) == 1, "pack_records marks kind 1 fixed");
   const std::size_t n = p_.size();
   rec_.resize(n + ghosts_.size());
+  rec_next_.resize(rec_.size());
   real* R = reinterpret_cast<real*>(rec_.data());
   const RecordSource own = record_source(p_);
   constexpr std::size_t block = 1024;  // grains per call
@@ -86,53 +85,21 @@ void System::unpack_motion() {
 }
 
 template <ContactModel M, bool Update, bool Rolling>
-void System::contact_forces() {
-  const std::size_t n = p_.size();
-  const std::size_t lanes = nl_.lanes(), stride = nl_.groups() * lanes;
-  constexpr std::size_t na = Rolling ? 9 : 6;
-  acc_.resize(na * stride);
+void System::wall_forces(std::size_t i0, std::size_t i1, real* sums, std::size_t span, real& nc,
+                         real& maxov) {
+  // Only the grains of [i0, i1) that can reach a wall before the next rebuild (wall_near_, in
+  // grain order), added to their sums (component c of grain i at sums[c span + i - i0]).
   const GrainRecord* __restrict R = rec_.data();
+  const Particles& p = p_;
   const PairCoefficients* pc = mat_.pairs().data();
-  const Vec3 L = dom_.length();
-  const real dt = prm_.dt;
-  real nc = 0;
-  real maxov = 0;
-
-  // Pass 1, grain-grain: whole groups of rows per call, each grain's sum in its row order.
-  const PairPass pass{R->v, nl_.length.data(), nl_.group_length.data(),
-                      nl_.group_start.data(), nl_.nbr.data(),
-                      mat_.size() > 1 ? ptype_.data() : nullptr, pair_kn_.data(), pair_kt_.data(),
-                      pair_mu_.data(), pair_td_.data(), pair_g2_.data(),
-                      pair_eta_mobile_.empty() ? nullptr : pair_eta_mobile_.data(),
-                      pair_eta_fixed_.empty() ? nullptr : pair_eta_fixed_.data(),
-                      Rolling ? pair_mur_.data() : nullptr, Rolling ? pair_etar_.data() : nullptr,
-                      hist_.data(), row_springs_.data(), nl_.slots(), acc_.data(),
-                      stride, n, dom_.periodic_x ? L.x : 0, dom_.periodic_x ? 1 / L.x : 0,
-                      dom_.periodic_z ? L.z : 0, dom_.periodic_z ? 1 / L.z : 0, dt, Update,
-                      M};
-  constexpr std::size_t chunk = 64;  // groups per call
-  const std::size_t ng = nl_.groups();
-  const std::size_t nchunks = (ng + chunk - 1) / chunk;
-#pragma omp parallel for schedule(static) num_threads(threads()) reduction(+ : nc) reduction(max : maxov)
-  for (std::size_t c = 0; c < nchunks; ++c) {
-    const PairTally t = pair_pass(pass, c * chunk, std::min(ng, (c + 1) * chunk));
-    nc += t.contacts;
-    maxov = std::max(maxov, t.worst_overlap);
-  }
-
-  // Pass 2, walls: only the grains that can reach one before the next rebuild (wall_near_),
-  // added to their sums.
-  Particles& p = p_;
-  real* __restrict acc = acc_.data();
-  const std::size_t nw = walls_.size();
+  const std::size_t nw = walls_.size(), nmat = mat_.size();
   const Wall* walls = walls_.data();
   real* __restrict whist = wall_hist_.data();
-  const std::size_t nmat = mat_.size();
-  const std::uint32_t* near = wall_near_.data();
-  const std::size_t nnear = wall_near_.size();
-#pragma omp parallel for schedule(static) num_threads(threads()) reduction(+ : nc) reduction(max : maxov)
-  for (std::size_t q = 0; q < nnear; ++q) {
-    const std::size_t i = near[q];
+  const real dt = prm_.dt;
+  const auto q0 = std::lower_bound(wall_near_.begin(), wall_near_.end(), i0);
+  const auto q1 = std::lower_bound(q0, wall_near_.end(), i1);
+  for (auto q = q0; q != q1; ++q) {
+    const std::size_t i = *q;
     const real ri = R[i].v[3];
     for (std::size_t w = 0; w < nw; ++w) {
       const Wall& W = walls[w];
@@ -155,7 +122,8 @@ void System::contact_forces() {
       real o[6];
       const real* v = R[i].v;
       contact_law<M, Update>(nx, ny, nz, delta, v[4], v[5], v[6], ri * v[8], ri * v[9], ri * v[10], k, dt, h, o);
-      for (int c6 = 0; c6 < 6; ++c6) acc[c6 * stride + i] += o[c6];
+      real* sum = sums + (i - i0);
+      for (int c6 = 0; c6 < 6; ++c6) sum[c6 * span] += o[c6];
       if constexpr (Rolling) {
         // Against a wall: R* = r_i, I_r = 7/5 m_i r_i^2 (the wall does not turn).
         const real fn = o[0] * nx + o[1] * ny + o[2] * nz;
@@ -163,43 +131,20 @@ void System::contact_forces() {
                                             fn, 1.4 * p.mass[i] * ri * ri);
         real mr[3];
         rolling_torque<Update>(nx, ny, nz, v[8], v[9], v[10], rk, dt, h + 3, mr);
-        for (int c3 = 0; c3 < 3; ++c3) acc[(6 + c3) * stride + i] += mr[c3];
+        for (int c3 = 0; c3 < 3; ++c3) sum[(6 + c3) * span] += mr[c3];
       }
       ++nc;
       maxov = std::max(maxov, delta / (2 * ri));
     }
   }
-
-  contacts_ = nc;
-  max_overlap_ = maxov;
-}
-
-void System::compute_forces(bool update) {
-  // The law and the rolling resistance are template parameters of the force pass: no dispatch
-  // per contact. (read_dem_setup refuses rolling resistance with the LAMMPS law.)
-  const bool r = rolling();
-  switch (prm_.contact_model) {
-    case ContactModel::clamped:
-      if (r) return update ? contact_forces<ContactModel::clamped, true, true>() : contact_forces<ContactModel::clamped, false, true>();
-      return update ? contact_forces<ContactModel::clamped, true, false>() : contact_forces<ContactModel::clamped, false, false>();
-    case ContactModel::lammps_hooke_history:
-      return update ? contact_forces<ContactModel::lammps_hooke_history, true, false>()
-                    : contact_forces<ContactModel::lammps_hooke_history, false, false>();
-    case ContactModel::hertz_mindlin:
-      if (r) return update ? contact_forces<ContactModel::hertz_mindlin, true, true>()
-                           : contact_forces<ContactModel::hertz_mindlin, false, true>();
-      return update ? contact_forces<ContactModel::hertz_mindlin, true, false>()
-                    : contact_forces<ContactModel::hertz_mindlin, false, false>();
-  }
 }
 
 template <bool Rolling>
-void System::close(bool kick) {
+void System::close(std::size_t i0, std::size_t i1, const real* sums, std::size_t span, bool kick) {
   // Gravity, the external (fluid) force and, when asked, the closing half kick of velocity
   // Verlet, with the motion taken from the records (where a run advanced it). Fixed grains get
   // no force (and, with v = 0, no kick); branch-free, so that it vectorises.
   Particles& p = p_;
-  const std::size_t n = p.size(), stride = nl_.groups() * nl_.lanes();
   const GrainRecord* __restrict R = rec_.data();
   const real gx = prm_.gravity.x, gy = prm_.gravity.y, gz = prm_.gravity.z;
   const real hk = kick ? 0.5 * prm_.dt : 0;
@@ -214,32 +159,111 @@ void System::close(bool kick) {
   real *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
   real *__restrict vx = p.vx.data(), *__restrict vy = p.vy.data(), *__restrict vz = p.vz.data();
   real *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
-  const real* __restrict acc = acc_.data();
-  const real *__restrict a0 = acc, *__restrict a1 = acc + stride, *__restrict a2 = acc + 2 * stride;
-  const real *__restrict a3 = acc + 3 * stride, *__restrict a4 = acc + 4 * stride, *__restrict a5 = acc + 5 * stride;
-  // The rolling torques (read only with rolling resistance).
-  const real *__restrict a6 = acc + 6 * stride, *__restrict a7 = acc + 7 * stride, *__restrict a8 = acc + 8 * stride;
+  const real* a[9];
+  for (std::size_t c = 0; c < 9; ++c) a[c] = sums + c * span - i0;  // indexed by grain
   const auto fixed = static_cast<std::uint8_t>(Kind::fixed);
-#pragma omp parallel for simd schedule(static) num_threads(threads())
-  for (std::size_t i = 0; i < n; ++i) {
+#pragma omp simd
+  for (std::size_t i = i0; i < i1; ++i) {
     const real* r = R[i].v;
     const real m = mass[i], ri = r[3];
     const bool mobile = kind[i] != fixed;
-    const real Fx = mobile ? a0[i] + m * gx + fex[i] : 0;
-    const real Fy = mobile ? a1[i] + m * gy + fey[i] : 0;
-    const real Fz = mobile ? a2[i] + m * gz + fez[i] : 0;
-    real Tx = -ri * a3[i] + tex[i], Ty = -ri * a4[i] + tey[i], Tz = -ri * a5[i] + tez[i];
-    if constexpr (Rolling) { Tx += a6[i]; Ty += a7[i]; Tz += a8[i]; }
+    const real Fx = mobile ? a[0][i] + m * gx + fex[i] : 0;
+    const real Fy = mobile ? a[1][i] + m * gy + fey[i] : 0;
+    const real Fz = mobile ? a[2][i] + m * gz + fez[i] : 0;
+    real Tx = -ri * a[3][i] + tex[i], Ty = -ri * a[4][i] + tey[i], Tz = -ri * a[5][i] + tez[i];
+    if constexpr (Rolling) { Tx += a[6][i]; Ty += a[7][i]; Tz += a[8][i]; }
     Tx = mobile ? Tx : 0;
     Ty = mobile ? Ty : 0;
     Tz = mobile ? Tz : 0;
     fx[i] = Fx; fy[i] = Fy; fz[i] = Fz;
     tx[i] = Tx; ty[i] = Ty; tz[i] = Tz;
-    const real a = hk * im[i], b = hk * ii[i];
+    const real ka = hk * im[i], kb = hk * ii[i];
     x[i] = r[0]; y[i] = r[1]; z[i] = r[2];
-    vx[i] = r[4] + a * Fx; vy[i] = r[5] + a * Fy; vz[i] = r[6] + a * Fz;
-    wx[i] = r[8] + b * Tx; wy[i] = r[9] + b * Ty; wz[i] = r[10] + b * Tz;
+    vx[i] = r[4] + ka * Fx; vy[i] = r[5] + ka * Fy; vz[i] = r[6] + ka * Fz;
+    wx[i] = r[8] + kb * Tx; wy[i] = r[9] + kb * Ty; wz[i] = r[10] + kb * Tz;
   }
+}
+
+template <ContactModel M, bool Update, bool Rolling>
+real System::forces(Closing closing) {
+  const std::size_t n = p_.size();
+  const std::size_t lanes = nl_.lanes();
+  constexpr std::size_t na = Rolling ? 9 : 6;
+  // A call of the kernel takes chunk groups of rows. Its grains' sums stay in a buffer of the
+  // thread (span grains, component-major), where the walls add to them and the step is closed
+  // while they are in cache: they never travel to memory.
+  constexpr std::size_t chunk = 64;
+  const std::size_t span = chunk * lanes;
+  const int nt = threads();
+  sums_.resize(static_cast<std::size_t>(nt) * na * span);
+  const Vec3 L = dom_.length();
+  const PairPass pass{rec_.data()->v, nl_.length.data(), nl_.group_length.data(),
+                      nl_.group_start.data(), nl_.nbr.data(),
+                      mat_.size() > 1 ? ptype_.data() : nullptr, pair_kn_.data(), pair_kt_.data(),
+                      pair_mu_.data(), pair_td_.data(), pair_g2_.data(),
+                      pair_eta_mobile_.empty() ? nullptr : pair_eta_mobile_.data(),
+                      pair_eta_fixed_.empty() ? nullptr : pair_eta_fixed_.data(),
+                      Rolling ? pair_mur_.data() : nullptr, Rolling ? pair_etar_.data() : nullptr,
+                      hist_.data(), row_springs_.data(), nl_.slots(), nullptr, 0, span, n,
+                      dom_.periodic_x ? L.x : 0, dom_.periodic_x ? 1 / L.x : 0,
+                      dom_.periodic_z ? L.z : 0, dom_.periodic_z ? 1 / L.z : 0, prm_.dt, Update, M};
+  const Particles& p = p_;
+  const RecordMotion motion{{}, 0, p.fex.data(), p.fey.data(), p.fez.data(), p.tex.data(), p.tey.data(),
+                            p.tez.data(), inv_m_.data(), inv_i_.data(), rx_.data(), ry_.data(),
+                            rz_.data(), prm_.gravity.x, prm_.gravity.y, prm_.gravity.z, prm_.dt};
+  const real* now = rec_.data()->v;
+  real* next = rec_next_.data()->v;
+  const std::size_t ng = nl_.groups();
+  const std::size_t nchunks = (ng + chunk - 1) / chunk;
+  real nc = 0, maxov = 0, maxd2 = 0;
+#pragma omp parallel num_threads(nt) reduction(+ : nc) reduction(max : maxov, maxd2)
+  {
+    real* sums = sums_.data() + static_cast<std::size_t>(omp_get_thread_num()) * na * span;
+    PairPass mine = pass;
+    mine.force = sums;
+    RecordMotion mo = motion;
+    for (std::size_t c = 0; c < na; ++c) mo.sum[c] = sums + c * span;
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < nchunks; ++c) {
+      // Pass 1, grain-grain: each grain's sum in its row order. Pass 2, the walls. Then the
+      // closing half kick, into the next step's records or into p_.
+      const std::size_t g0 = c * chunk, g1 = std::min(ng, g0 + chunk);
+      const std::size_t i0 = g0 * lanes, i1 = std::min(n, g1 * lanes);
+      mine.first = mo.first = i0;
+      const PairTally t = pair_pass(mine, g0, g1);
+      nc += t.contacts;
+      maxov = std::max(maxov, t.worst_overlap);
+      wall_forces<M, Update, Rolling>(i0, i1, sums, span, nc, maxov);
+      if (closing == Closing::into_next_step)
+        maxd2 = std::max(maxd2, advance_records(mo, i0, i1, now, next));
+      else
+        close<Rolling>(i0, i1, sums, span, closing == Closing::kick);
+    }
+  }
+  contacts_ = nc;
+  max_overlap_ = maxov;
+  if (closing == Closing::into_next_step) rec_.swap(rec_next_);
+  return maxd2;
+}
+
+real System::compute_forces(bool update, Closing closing) {
+  // The law and the rolling resistance are template parameters of the force pass: no dispatch
+  // per contact. (read_dem_setup refuses rolling resistance with the LAMMPS law.)
+  const bool r = rolling();
+  switch (prm_.contact_model) {
+    case ContactModel::clamped:
+      if (r) return update ? forces<ContactModel::clamped, true, true>(closing) : forces<ContactModel::clamped, false, true>(closing);
+      return update ? forces<ContactModel::clamped, true, false>(closing) : forces<ContactModel::clamped, false, false>(closing);
+    case ContactModel::lammps_hooke_history:
+      return update ? forces<ContactModel::lammps_hooke_history, true, false>(closing)
+                    : forces<ContactModel::lammps_hooke_history, false, false>(closing);
+    case ContactModel::hertz_mindlin:
+      if (r) return update ? forces<ContactModel::hertz_mindlin, true, true>(closing)
+                           : forces<ContactModel::hertz_mindlin, false, true>(closing);
+      return update ? forces<ContactModel::hertz_mindlin, true, false>(closing)
+                    : forces<ContactModel::hertz_mindlin, false, false>(closing);
+  }
+  return 0;
 }
 
 bool System::kick_drift() {
@@ -283,22 +307,6 @@ void System::shift_external(real sign) {
   }
 }
 
-bool System::close_kick_drift() {
-  const std::size_t n = p_.size(), stride = nl_.groups() * nl_.lanes();
-  const Particles& p = p_;
-  const real* acc = acc_.data();
-  RecordMotion m{{}, p.fex.data(), p.fey.data(), p.fez.data(), p.tex.data(), p.tey.data(), p.tez.data(),
-                 inv_m_.data(), inv_i_.data(), rx_.data(), ry_.data(), rz_.data(),
-                 prm_.gravity.x, prm_.gravity.y, prm_.gravity.z, prm_.dt};
-  for (std::size_t c = 0; c < (rolling() ? 9u : 6u); ++c) m.sum[c] = acc + c * stride;
-  real* R = reinterpret_cast<real*>(rec_.data());
-  real maxd2 = 0;
-  constexpr std::size_t block = 1024;  // grains per call, the pack's blocks
-#pragma omp parallel for schedule(static) num_threads(threads()) reduction(max : maxd2)
-  for (std::size_t b = 0; b < n; b += block) maxd2 = std::max(maxd2, advance_records(m, b, std::min(n, b + block), R));
-  return 4 * maxd2 > skin_ * skin_;
-}
-
 void System::run(long steps) {
   // Velocity Verlet (paper eq. 1): each step a half kick and the drift, the list rebuilt when a
   // grain has moved more than half the skin, the forces, the closing half kick. The first step
@@ -317,14 +325,15 @@ void System::run(long steps) {
       if (!stale) refresh_ghosts();
       pack_ghosts();
     }
-    compute_forces(true);
+    // The step's closing half kick, and (but after the last step) the next step's opening half
+    // kick and drift, in the records.
+    const bool last = ++s == steps;
+    const real moved2 = compute_forces(true, last ? Closing::kick : Closing::into_next_step);
     ++step_;
     time_ += prm_.dt;
-    if (++s == steps) break;
-    stale = close_kick_drift();
+    if (last) break;
+    stale = 4 * moved2 > skin_ * skin_;
   }
-  if (rolling()) close<true>(true);
-  else close<false>(true);
 }
 
 Diagnostics System::diagnostics() const {

@@ -190,22 +190,26 @@ class System {
   void pack_ghosts();
   /// p_'s positions and velocities from the records (before a rebuild reads and reorders them).
   void unpack_motion();
+  /// How a force pass ends: with the closing half kick and the next step's opening half kick and
+  /// drift in the records (between the steps of a run), with the closing half kick into p_ (the
+  /// last step of a run), or with the totals F, T into p_ alone (init).
+  enum class Closing { into_next_step, kick, no_kick };
+  /// The grain-grain and wall forces at the records' state, and the closing; update advances
+  /// the springs by one step. Returns the largest squared distance of a grain from its position
+  /// at the last rebuild after the next drift (into_next_step), else 0.
+  real compute_forces(bool update, Closing closing);
   template <ContactModel M, bool Update, bool Rolling>
-  void contact_forces();
+  real forces(Closing closing);
+  template <ContactModel M, bool Update, bool Rolling>
+  void wall_forces(std::size_t i0, std::size_t i1, real* sums, std::size_t span, real& nc, real& maxov);
+  /// Grains [i0, i1): their totals F, T into p_ (with gravity and the external force) and, with
+  /// kick, the closing half kick; p_'s positions and velocities from the records.
+  template <bool Rolling>
+  void close(std::size_t i0, std::size_t i1, const real* sums, std::size_t span, bool kick);
   Spring spring(std::size_t slot) const;
   void set_spring(std::size_t slot, const Spring& h);
-  /// The grain-grain and wall forces at the records' state, summed in acc_; update advances the
-  /// springs by one step.
-  void compute_forces(bool update);
-  /// The step's totals F, T into p_ (with gravity and the external force) and, with kick, its
-  /// closing half kick; p_'s positions and velocities from the records.
-  template <bool Rolling>
-  void close(bool kick);
   /// Opening half kick and drift of p_; true when the list must be rebuilt.
   bool kick_drift();
-  /// The closing half kick of a step, the opening one of the next and its drift, on the
-  /// records (advance_records); true when the list must be rebuilt.
-  bool close_kick_drift();
   /// fx..tz += sign (fex..tez) on the mobile grains.
   void shift_external(real sign);
   int threads() const;
@@ -247,8 +251,8 @@ class System {
   std::vector<real> inv_m_, inv_i_;
   // What the pair loop reads of a grain (grain_records.hpp): x, y, z, r, v, mass (-1: fixed), w.
   struct alignas(32) GrainRecord { real v[record_reals]; };
-  std::vector<GrainRecord> rec_;
-  std::vector<real> acc_;     // per grain: force, sum n x F_t, rolling torque (component-major, padded)
+  std::vector<GrainRecord> rec_, rec_next_;  // this step's, and the next step's written by the force pass
+  std::vector<real> sums_;  // per thread, for one call of the kernel: force, sum n x F_t, rolling torque
   real contacts_ = 0;  // sum of the weights of the touching slots, and the wall contacts
   real max_overlap_ = 0;
 
