@@ -91,6 +91,35 @@ TEST(DemDeterminism, OneAndTwoThreadsGiveIdenticalResults) {
   expect_identical(a.particles(), b.particles());
 }
 
+TEST(DemDeterminism, RunOfNStepsIsNCallsOfStep) {
+  // Inside run() the grains advance in the kernel's records, the closing half kick of one step
+  // fused with the opening one of the next, chunk by chunk after the forces; step() is run(1),
+  // which kicks, drifts and closes in the structure of arrays. Same operations, same order:
+  // the two must agree to the bit, with rebuilds, re-sorts, walls and rolling springs, on one
+  // thread and on two (1200 grains: several kernel chunks per step).
+  for (const bool rolling : {false, true})
+    for (const int threads : {1, 2}) {
+      SCOPED_TRACE(::testing::Message() << "rolling " << rolling << ", threads " << threads);
+      std::string text = falling_bed_config;
+      if (rolling) text.replace(text.find("k_n = 200.0"), 11, "k_n = 200.0\nrolling_friction = 0.2");
+      System together, apart;
+      for (System* s : {&together, &apart}) {
+        Config c = Config::from_string(text, "case.toml");
+        falling_bed(*s, c);
+        s->set_skin(0.02);
+        s->set_threads(threads);
+        s->init();
+      }
+      const long N = 300;
+      together.run(N);
+      for (long n = 0; n < N; ++n) apart.step();
+      EXPECT_GT(together.rebuilds(), 2);
+      EXPECT_EQ(together.rebuilds(), apart.rebuilds());
+      EXPECT_EQ(together.contacts(), apart.contacts());
+      expect_identical(together.particles(), apart.particles());
+    }
+}
+
 TEST(DemDeterminism, RestartIsBitForBit) {
   // 2N steps in one go versus N steps, save, load into a fresh System, N steps: identical. The
   // fresh System is set up as `sandflow restart` sets it up: from the resolved config that the
