@@ -252,8 +252,10 @@ real System::compute_forces(bool update, Closing closing) {
   const bool r = rolling();
   switch (prm_.contact_model) {
     case ContactModel::clamped:
-      if (r) return update ? forces<ContactModel::clamped, true, true>(closing) : forces<ContactModel::clamped, false, true>(closing);
-      return update ? forces<ContactModel::clamped, true, false>(closing) : forces<ContactModel::clamped, false, false>(closing);
+      if (r) return update ? forces<ContactModel::clamped, true, true>(closing)
+                           : forces<ContactModel::clamped, false, true>(closing);
+      return update ? forces<ContactModel::clamped, true, false>(closing)
+                    : forces<ContactModel::clamped, false, false>(closing);
     case ContactModel::lammps_hooke_history:
       return update ? forces<ContactModel::lammps_hooke_history, true, false>(closing)
                     : forces<ContactModel::lammps_hooke_history, false, false>(closing);
