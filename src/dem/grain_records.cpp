@@ -25,68 +25,41 @@ inline void pack_one(const RecordSource& s, std::size_t i, real* r) {
 }
 
 constexpr std::size_t R = record_reals;
+namespace hn = hwy::HWY_NAMESPACE;
 
-#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
-// c[0..8) hold one component each of eight grains; grain k's eight go to out + R k.
-inline void store_transposed(const __m512d (&c)[8], real* out) {
-  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
-  const __m512i hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-  __m512d u[8];  // u[2p]: [c2p_k c2p+1_k] of even grains k, u[2p+1] of odd ones
-  for (int p = 0; p < 4; ++p) {
-    u[2 * p] = _mm512_unpacklo_pd(c[2 * p], c[2 * p + 1]);
-    u[2 * p + 1] = _mm512_unpackhi_pd(c[2 * p], c[2 * p + 1]);
-  }
-  // w[0..4): components 0-3 of grains (0, 4), (1, 5), (2, 6), (3, 7); w[4..8) components 4-7.
-  __m512d w[8];
-  for (int h = 0; h < 2; ++h) {
-    __m512d* q = w + 4 * h;
-    const __m512d* t = u + 4 * h;
-    q[0] = _mm512_permutex2var_pd(t[0], lo, t[2]);
-    q[1] = _mm512_permutex2var_pd(t[1], lo, t[3]);
-    q[2] = _mm512_permutex2var_pd(t[0], hi, t[2]);
-    q[3] = _mm512_permutex2var_pd(t[1], hi, t[3]);
-  }
-  for (int k = 0; k < 4; ++k) {  // an odd grain's 64 bytes straddle two lines
-    _mm512_storeu_pd(out + R * k, _mm512_shuffle_f64x2(w[k], w[4 + k], 0x44));
-    _mm512_storeu_pd(out + R * (k + 4), _mm512_shuffle_f64x2(w[k], w[4 + k], 0xEE));
-  }
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL || HWY_TARGET == HWY_AVX2
+#if HWY_TARGET == HWY_AVX2
+// The masses of grains i..i+4, -1 where the kind byte says fixed.
+inline __m256d mass_or_fixed(const RecordSource& s, std::size_t i) {
+  int k4;
+  std::memcpy(&k4, s.kind + i, sizeof k4);
+  const __m256i k = _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(k4));
+  const __m256d f = _mm256_castsi256_pd(_mm256_cmpeq_epi64(k, _mm256_set1_epi64x(1)));
+  return _mm256_blendv_pd(_mm256_loadu_pd(s.mass + i), _mm256_set1_pd(-1), f);
 }
+#else
+// The masses of grains i..i+8, -1 where the kind byte says fixed.
+inline __m512d mass_or_fixed(const RecordSource& s, std::size_t i) {
+  const __mmask8 f = static_cast<__mmask8>(_mm_cmpeq_epi8_mask(
+      _mm_loadl_epi64(reinterpret_cast<const __m128i*>(s.kind + i)), _mm_set1_epi8(1)));
+  return _mm512_mask_blend_pd(f, _mm512_loadu_pd(s.mass + i), _mm512_set1_pd(-1));
+}
+#endif
 
+// Each component loaded as a vector of eight (AVX-512) or four (AVX2) grains, and the vectors
+// transposed into the records' quarters.
 void PackImpl(const RecordSource& s, std::size_t i0, std::size_t i1, real* rec) {
+  const hn::ScalableTag<real> d;
+  const std::size_t N = hn::Lanes(d);
+  const auto zero = hn::Zero(d).raw;
   std::size_t i = i0;
-  const __m512d minus_one = _mm512_set1_pd(-1), zero = _mm512_setzero_pd();
-  const __m128i fixed = _mm_set1_epi8(1);
-  for (; i + 8 <= i1; i += 8) {
-    const __mmask8 f = static_cast<__mmask8>(
-        _mm_cmpeq_epi8_mask(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(s.kind + i)), fixed));
-    const __m512d m = _mm512_mask_blend_pd(f, _mm512_loadu_pd(s.mass + i), minus_one);
-    const __m512d first[8] = {_mm512_loadu_pd(s.x + i),  _mm512_loadu_pd(s.y + i),  _mm512_loadu_pd(s.z + i),
-                              _mm512_loadu_pd(s.radius + i), _mm512_loadu_pd(s.vx + i),
-                              _mm512_loadu_pd(s.vy + i), _mm512_loadu_pd(s.vz + i), m};
-    const __m512d last[4] = {_mm512_loadu_pd(s.wx + i), _mm512_loadu_pd(s.wy + i), _mm512_loadu_pd(s.wz + i), zero};
-    store_transposed(first, rec + R * i);
-    real* w = rec + R * i + 8;
-    store_quarters(last[0], last[1], last[2], last[3], [&](int k) { return w + R * k; });
-  }
-  for (; i < i1; ++i) pack_one(s, i, rec + R * i);
-}
-#elif HWY_TARGET == HWY_AVX2
-void PackImpl(const RecordSource& s, std::size_t i0, std::size_t i1, real* rec) {
-  std::size_t i = i0;
-  const __m256d minus_one = _mm256_set1_pd(-1), zero = _mm256_setzero_pd();
-  for (; i + 4 <= i1; i += 4) {
-    // The four kind bytes widened to a lane mask (all ones where fixed).
-    int k4;
-    std::memcpy(&k4, s.kind + i, sizeof k4);
-    const __m256i k = _mm256_cvtepu8_epi64(_mm_cvtsi32_si128(k4));
-    const __m256d f = _mm256_castsi256_pd(_mm256_cmpeq_epi64(k, _mm256_set1_epi64x(1)));
-    const __m256d m = _mm256_blendv_pd(_mm256_loadu_pd(s.mass + i), minus_one, f);
+  for (; i + N <= i1; i += N) {
+    const auto ld = [&](const real* c) { return hn::LoadU(d, c + i).raw; };
     real* out = rec + R * i;
     const auto at = [&](std::size_t off) { return [=](int k) { return out + off + R * k; }; };
-    store_quarters(_mm256_loadu_pd(s.x + i), _mm256_loadu_pd(s.y + i), _mm256_loadu_pd(s.z + i),
-                   _mm256_loadu_pd(s.radius + i), at(0));
-    store_quarters(_mm256_loadu_pd(s.vx + i), _mm256_loadu_pd(s.vy + i), _mm256_loadu_pd(s.vz + i), m, at(4));
-    store_quarters(_mm256_loadu_pd(s.wx + i), _mm256_loadu_pd(s.wy + i), _mm256_loadu_pd(s.wz + i), zero, at(8));
+    store_quarters(ld(s.x), ld(s.y), ld(s.z), ld(s.radius), at(0));
+    store_quarters(ld(s.vx), ld(s.vy), ld(s.vz), mass_or_fixed(s, i), at(4));
+    store_quarters(ld(s.wx), ld(s.wy), ld(s.wz), zero, at(8));
   }
   for (; i < i1; ++i) pack_one(s, i, rec + R * i);
 }
@@ -95,8 +68,6 @@ void PackImpl(const RecordSource& s, std::size_t i0, std::size_t i1, real* rec) 
   for (std::size_t i = i0; i < i1; ++i) pack_one(s, i, rec + R * i);
 }
 #endif
-
-namespace hn = hwy::HWY_NAMESPACE;
 
 // One grain of advance_records, in the order of operations of System's close and kick_drift.
 template <bool Rolling>

@@ -68,7 +68,8 @@ void System::pack_owned() {
 }
 
 void System::pack_ghosts() {
-  pack_records(record_source(ghosts_), 0, ghosts_.size(), reinterpret_cast<real*>(rec_.data()) + record_reals * p_.size());
+  real* R = reinterpret_cast<real*>(rec_.data()) + record_reals * p_.size();
+  pack_records(record_source(ghosts_), 0, ghosts_.size(), R);
 }
 
 void System::unpack_motion() {

@@ -201,7 +201,8 @@ class System {
   template <ContactModel M, bool Update, bool Rolling>
   real forces(Closing closing);
   template <ContactModel M, bool Update, bool Rolling>
-  void wall_forces(std::size_t i0, std::size_t i1, real* sums, std::size_t span, real& nc, real& maxov);
+  void wall_forces(std::size_t i0, std::size_t i1, real* sums, std::size_t span, real& nc,
+                   real& maxov);
   /// Grains [i0, i1): their totals F, T into p_ (with gravity and the external force) and, with
   /// kick, the closing half kick; p_'s positions and velocities from the records.
   template <bool Rolling>
