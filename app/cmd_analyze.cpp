@@ -1,6 +1,7 @@
 // `sandflow analyze ...`: analyses of a finished (or running) run directory.
 //   analyze repose RUN_DIR     angle of repose of the heap in the last particle snapshot
 //   analyze bedforms RUN_DIR   bedforms, grain statistics and transport (docs/analysis.md)
+//   analyze modes RUN_DIR      each bed mode's growth rate and celerity (docs/analysis.md)
 #include <fmt/format.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/bed_modes.hpp"
 #include "analysis/bedform_analysis.hpp"
 #include "analysis/repose.hpp"
 #include "analyze.hpp"
@@ -143,7 +145,8 @@ struct BedformCli {
 };
 
 /// "a:b" -> (a, b) with a < b; InputError naming the option otherwise.
-std::pair<real, real> parse_range(const std::string& s, const char* option) {
+std::pair<real, real> parse_range(const std::string& s, const char* option,
+                                  const char* form = "t*_start:t*_end") {
   const auto colon = s.find(':');
   char* end = nullptr;
   const std::string a = s.substr(0, colon);
@@ -153,17 +156,16 @@ std::pair<real, real> parse_range(const std::string& s, const char* option) {
   const double hi = std::strtod(b.c_str(), &end);
   const bool ok_b = !b.empty() && *end == '\0';
   if (!ok_a || !ok_b || !(lo < hi))
-    throw InputError(fmt::format("{} {}: expected t*_start:t*_end with start < end", option, s));
+    throw InputError(fmt::format("{} {}: expected {} with start < end", option, s, form));
   return {lo, hi};
 }
 
-/// The plotting script: --plot-script; else $SANDFLOW_SCRIPTS/plot_bedforms.py; else
+/// The plotting script `name`: --plot-script; else $SANDFLOW_SCRIPTS/name; else
 /// share/sandflow/scripts beside the binary's bin/ (an installed sandflow, `cmake --install`);
 /// else the scripts/ of the source tree it was built from (a build in place or in a folder of
 /// its own). The first that exists; empty when none does.
-std::filesystem::path plot_script(const std::string& given) {
+std::filesystem::path plot_script(const std::string& given, const std::string& name) {
   if (!given.empty()) return given;
-  const std::string name = "plot_bedforms.py";
   std::vector<std::filesystem::path> where;
   if (const char* env = std::getenv("SANDFLOW_SCRIPTS")) where.push_back(std::filesystem::path(env) / name);
   std::error_code ec;
@@ -173,6 +175,26 @@ std::filesystem::path plot_script(const std::string& given) {
   for (const auto& p : where)
     if (std::filesystem::exists(p)) return p;
   return {};
+}
+
+/// Runs `script` on the analysis folder `out` (figures next to its tables), or says why not.
+void run_plot_script(const std::filesystem::path& script, const std::filesystem::path& out) {
+  std::fflush(stdout);  // before the script's own output
+  const bool have_mpl =
+      std::system("/usr/bin/python3 -c 'import matplotlib, numpy' > /dev/null 2>&1") == 0;
+  if (script.empty() || !std::filesystem::exists(script) || !have_mpl) {
+    fmt::print("figures skipped: {}\n",
+               !have_mpl ? "/usr/bin/python3 with matplotlib and numpy not found "
+                           "(apt-get install python3-matplotlib python3-numpy)"
+                         : "the plotting script not found (pass --plot-script, or set "
+                           "SANDFLOW_SCRIPTS to the folder that holds it)");
+    return;
+  }
+  fmt::print("figures by {}\n", script.string());
+  std::fflush(stdout);
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}'", script.string(), out.string());
+  if (std::system(cmd.c_str()) != 0)
+    throw RunError(fmt::format("the plotting script failed: {}", cmd));
 }
 
 void run_bedforms(BedformCli& cli) {
@@ -195,24 +217,7 @@ void run_bedforms(BedformCli& cli) {
              s.q_t / qs, s.q_b / qs, s.q_s / qs, s.alpha_s, s.q_bf / qs, s.grain_source,
              s.grain_samples, s.jumps);
   fmt::print("wrote {}/summary.{{csv,json,md}} and the figure data\n", out.string());
-  std::fflush(stdout);  // before the script's own output
-  if (cli.no_plots) return;
-  const auto script = plot_script(cli.plot_script);
-  const bool have_mpl =
-      std::system("/usr/bin/python3 -c 'import matplotlib, numpy' > /dev/null 2>&1") == 0;
-  if (script.empty() || !std::filesystem::exists(script) || !have_mpl) {
-    fmt::print("figures skipped: {}\n",
-               !have_mpl ? "/usr/bin/python3 with matplotlib and numpy not found "
-                           "(apt-get install python3-matplotlib python3-numpy)"
-                         : "plot_bedforms.py not found (pass --plot-script, or set "
-                           "SANDFLOW_SCRIPTS to the folder that holds it)");
-    return;
-  }
-  fmt::print("figures by {}\n", script.string());
-  std::fflush(stdout);
-  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}'", script.string(), out.string());
-  if (std::system(cmd.c_str()) != 0)
-    throw RunError(fmt::format("the plotting script failed: {}", cmd));
+  if (!cli.no_plots) run_plot_script(plot_script(cli.plot_script, "plot_bedforms.py"), out);
 }
 
 void add_bedforms(CLI::App& root, int& exit_code) {
@@ -272,6 +277,64 @@ void add_bedforms(CLI::App& root, int& exit_code) {
 }
 
 RegisterCommand reg_bedforms(add_bedforms);
+
+// --- analyze modes ---
+
+struct ModesCli {
+  analysis::ModeOptions o;
+  std::string window, plot_script;
+  bool no_plots = false;
+};
+
+void run_modes(ModesCli& cli) {
+  if (!cli.window.empty()) cli.o.window = parse_range(cli.window, "--window", "T0:T1 [s after the release]");
+  const auto a = analysis::analyze_modes(cli.o);
+  fmt::print("modes of {} over t = {:.4g} to {:.4g} s after the release at {:.6g} s ({} bed rows); "
+             "L_x = {:.4g} d_p, U_b/H_b = {:.4g} 1/s\n",
+             (cli.o.run_dir / "bed_surface.csv").string(), a.t0, a.t1, a.t_release, a.rows,
+             a.length / a.d_p, a.u_bulk / a.h_b);
+  fmt::print("{:>5} {:>9} {:>9} {:>9} {:>18} {:>18}\n", "k", "lambda/dp", "a0/dp", "a1/dp",
+             "sigma [1/s]", "c [m/s]");
+  for (const auto& m : a.modes) {
+    if (m.mode > 12) break;  // the table on the console: the longest waves (all in modes.csv)
+    fmt::print("{:>5} {:>9.4g} {:>9.3g} {:>9.3g} {:>9.3g} +- {:<6.2g} {:>9.3g} +- {:<6.2g}\n",
+               m.mode, m.wavelength / a.d_p, m.amplitude_start / a.d_p, m.amplitude_end / a.d_p,
+               m.growth_rate, m.growth_rate_se, m.celerity, m.celerity_se);
+  }
+  const auto out = cli.o.run_dir / "analysis";
+  fmt::print("wrote {}/modes.csv and {}/mode_amplitudes.csv\n", out.string(), out.string());
+  if (!cli.no_plots) run_plot_script(plot_script(cli.plot_script, "plot_modes.py"), out);
+}
+
+void add_modes(CLI::App& root, int& exit_code) {
+  auto& parent = analyze_command(root);
+  auto cli = std::make_shared<ModesCli>();
+  auto& o = cli->o;
+  auto* c = parent.add_subcommand(
+      "modes", "The bed's Fourier modes from RUN_DIR/bed_surface.csv: each mode's growth rate "
+               "(a fit of ln|h_k|) and celerity (its phase's drift); writes "
+               "RUN_DIR/analysis/modes.csv and a figure (docs/analysis.md)");
+  c->add_option("run_dir", o.run_dir, "run directory")->required();
+  c->add_option("--window", cli->window,
+                "T0:T1, seconds after the release, of the fit (default: the whole release)");
+  auto real_opt = [&](const char* name, std::optional<real>& v, const char* what) {
+    c->add_option_function<double>(name, [&v](const double& x) { v = x; }, what)
+        ->check(CLI::PositiveNumber);
+  };
+  real_opt("--dp", o.d_p, "grain diameter [m] (default: [bed.mobile] diameter)");
+  real_opt("--u-bulk", o.u_bulk, "bulk velocity U_b [m/s] (default: [fluid] u_bulk)");
+  real_opt("--hb", o.h_b, "flow depth H_b [m] (default: [coupling] flow_depth)");
+  c->add_option("--plot-script", cli->plot_script, "the plotting script (default: "
+                "plot_modes.py, found as analyze bedforms finds its script)");
+  c->add_flag("--no-plots", cli->no_plots, "write the tables only");
+  c->callback([cli, &exit_code] {
+    require_one_rank("sandflow analyze");
+    run_modes(*cli);
+    exit_code = 0;
+  });
+}
+
+RegisterCommand reg_modes(add_modes);
 
 }  // namespace
 }  // namespace sandflow::app

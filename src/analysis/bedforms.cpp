@@ -10,11 +10,12 @@ namespace sandflow::analysis {
 
 namespace {
 
-using cplx = std::complex<real>;
+/// Weight of mode m in a real signal's power: 2 for 0 < m < n/2 (the conjugate mode), else 1.
+real mode_weight(std::size_t m, std::size_t n) { return (m == 0 || 2 * m == n) ? 1.0 : 2.0; }
 
-/// Coefficients A_m = (1/n) sum_i a_i exp(-2 pi i m i / n), m = 0..n/2 (a direct transform:
-/// profiles hold ~100 points and the analysis calls it once per row).
-std::vector<cplx> modes(const std::vector<real>& a) {
+}  // namespace
+
+std::vector<cplx> fourier_modes(const std::vector<real>& a) {
   const std::size_t n = a.size();
   std::vector<cplx> out(n / 2 + 1);
   for (std::size_t m = 0; m <= n / 2; ++m) {
@@ -28,15 +29,10 @@ std::vector<cplx> modes(const std::vector<real>& a) {
   return out;
 }
 
-/// Weight of mode m in a real signal's power: 2 for 0 < m < n/2 (the conjugate mode), else 1.
-real mode_weight(std::size_t m, std::size_t n) { return (m == 0 || 2 * m == n) ? 1.0 : 2.0; }
-
-}  // namespace
-
 real periodic_lag(const std::vector<real>& a, const std::vector<real>& b, real length, real centre,
                   real half_width) {
   const std::size_t n = a.size();
-  const auto A = modes(a), B = modes(b);
+  const auto A = fourier_modes(a), B = fourier_modes(b);
   std::vector<cplx> c(A.size());
   for (std::size_t m = 1; m < A.size(); ++m) c[m] = mode_weight(m, n) * std::conj(A[m]) * B[m];
   // R(s) = sum_m Re(c_m e^{i k_m s}), the cross-correlation of a(x - s) with b(x), and its
@@ -80,7 +76,7 @@ real periodic_lag(const std::vector<real>& a, const std::vector<real>& b, real l
 
 std::vector<real> periodic_shift(const std::vector<real>& a, real s, real length) {
   const std::size_t n = a.size();
-  const auto A = modes(a);
+  const auto A = fourier_modes(a);
   std::vector<real> out(n, A[0].real());
   for (std::size_t m = 1; m < A.size(); ++m) {
     // The Nyquist mode of an even n is real on the samples: shift its cosine only.
@@ -107,7 +103,7 @@ BedformGeometry bedform_geometry(const BedSurfaceSeries& s, std::size_t first, s
   const std::size_t rows = last - first;
   g.power.assign(n / 2 + 1, 0.0);
   for (std::size_t r = first; r < last; ++r) {
-    const auto A = modes(s.eta[r]);
+    const auto A = fourier_modes(s.eta[r]);
     for (std::size_t m = 0; m < A.size(); ++m)
       g.power[m] += mode_weight(m, n) * std::norm(A[m]) / static_cast<real>(rows);
   }

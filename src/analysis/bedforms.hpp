@@ -8,6 +8,7 @@
 //        wavelengths only);
 //   H_d  crest minus trough of the moving-frame averaged profile (X = x - U_d (t - t_0)),
 //        averaged over its m windows of one wavelength.
+#include <complex>
 #include <cstddef>
 #include <vector>
 
@@ -15,6 +16,12 @@
 #include "core/types.hpp"
 
 namespace sandflow::analysis {
+
+using cplx = std::complex<real>;
+
+/// Coefficients A_m = (1/n) sum_i a_i exp(-2 pi i m i / n), m = 0..n/2 (a direct transform:
+/// profiles hold ~100 points and the analyses call it once per row).
+std::vector<cplx> fourier_modes(const std::vector<real>& a);
 
 /// The displacement s within [centre - half_width, centre + half_width] for which b(x) is
 /// closest to a(x - s) (the maximum of their periodic cross-correlation), for profiles sampled

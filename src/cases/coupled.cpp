@@ -27,6 +27,7 @@ CoupledSimulation::CoupledSimulation(Config& cfg, const Comm& comm) : comm_(comm
   sys_.configure(dem);
   plan_ = prepare_bed(sys_, cfg, false);
   bed_.settle = read_settle(cfg.section("bed").sub("settle"));
+  seed_ = read_bed_seed(cfg.section("bed"));
   spec_ = read_coupled_spec(cfg, dem, plan_.mobile_diameter);
   grid_ = std::make_unique<grid::Grid>(spec_.fluid.grid.make());
   // On several ranks the grains take the fluid's z slabs (the same planes), so that each grain
@@ -118,6 +119,7 @@ void CoupledSimulation::begin_stage(int k) {
     return;
   }
   release_bed(sys_, bed_);
+  if (!seed_.empty()) seed_bed(sys_, seed_, comm_);
   check_grains_in_domain();
   dem::Particles& p = sys_.particles();
   if (ph == Phase::frozen)  // frozen: the grains rest where they settled

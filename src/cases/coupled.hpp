@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "cases/bed_preparation.hpp"
+#include "cases/bed_seed.hpp"
 #include "cases/coupled_config.hpp"
 #include "cases/coupled_step.hpp"
 #include "cases/flow_development.hpp"
@@ -82,6 +83,7 @@ class CoupledSimulation final : public Simulation {
   std::unique_ptr<fluid::FlowSolver> flow_;
   std::unique_ptr<CoupledStep> step_;
   BedBuild bed_;
+  BedSeed seed_;  // [bed.seed]: carved into the bed as the water starts
   SettleMonitor monitor_;
   std::vector<Phase> phases_;
   int stage_ = 0;
