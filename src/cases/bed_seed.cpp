@@ -41,6 +41,9 @@ BedSeed read_bed_seed(Section bed) {
     s.fail("phases", fmt::format("gives {} values for {} modes (one phase [deg] per mode)",
                                  phases.size(), modes.size()));
   for (double p : phases) seed.phase.push_back(p * pi / 180);
+  // A deeper crest keeps the mean bed where another seed of a higher crest put it (a mode
+  // alone against the same mode among others, at the same flow depth).
+  if (s.has("crest_depth")) seed.crest_depth = s.real("crest_depth", 0, non_negative());
   return seed;
 }
 
@@ -88,19 +91,19 @@ SeedReport seed_bed(dem::System& sys, const BedSeed& seed, const Comm& comm) {
     hmax = std::max(hmax, h);
     hmin = std::min(hmin, h);
   }
-  rep.level = rep.settled_top - d - hmax;
+  rep.level = rep.settled_top - (seed.crest_depth >= 0 ? seed.crest_depth : d) - hmax;
   rep.crest = rep.level + hmax;
   rep.trough = rep.level + hmin;
   const real floor_level = fixed_top + d / 2;
   if (rep.trough < floor_level)
     throw InputError(fmt::format(
         "[bed.seed] amplitudes: the relief spans {:.3g} m ({:.3g} d_p) crest to trough, deeper "
-        "than the mobile layer allows: the crest lies one grain below the settled top at y = "
-        "{:.4g} m and the trough may reach down to y = {:.4g} m (the fixed grains' top plus half "
+        "than the mobile layer allows: the crest lies {:.3g} m below the settled top at y = "
+        "{:.4g} m (crest_depth) and the trough may reach down to y = {:.4g} m (the fixed grains' top plus half "
         "a mobile diameter), {:.3g} m ({:.3g} d_p) of relief at most. Lower the amplitudes, "
         "choose phases that spread the crests, or settle a thicker [bed.mobile]",
-        hmax - hmin, (hmax - hmin) / d, rep.settled_top, floor_level,
-        rep.settled_top - d - floor_level, (rep.settled_top - d - floor_level) / d));
+        hmax - hmin, (hmax - hmin) / d, rep.settled_top - rep.crest, rep.settled_top, floor_level,
+        rep.crest - floor_level, (rep.crest - floor_level) / d));
   std::vector<std::uint32_t> keep;
   keep.reserve(p.size());
   for (std::size_t i = 0; i < p.size(); ++i)

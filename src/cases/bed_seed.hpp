@@ -6,8 +6,8 @@
 // below keep the packing and the contacts they settled into (no second settling, no shaped
 // floor), the shape is exact in x at any wavelength the box holds, and it applies as well to a
 // bed read from [bed.initial] from. The level y_0 puts the highest crest one grain diameter
-// below the settled bed's top (the mean over cells of 2 x 2 grain diameters of the highest
-// mobile grain centre), where the settled packing is whole.
+// (or crest_depth) below the settled bed's top (the mean over cells of 2 x 2 grain diameters of
+// the highest mobile grain centre), where the settled packing is whole.
 #include <vector>
 
 #include "config/config.hpp"
@@ -21,13 +21,15 @@ struct BedSeed {
   std::vector<long> modes;      // m_k: the wavelength is L_x / m_k
   std::vector<real> amplitude;  // a_k, half the crest-to-trough height [m]
   std::vector<real> phase;      // phi_k [rad] (the key is in degrees)
+  real crest_depth = -1;        // the highest crest below the settled top [m]; < 0: one diameter
   bool empty() const { return modes.empty(); }
   /// sum_k a_k cos(2 pi m_k s / length + phi_k) at s = x - lo_x.
   real relief(real s, real length) const;
 };
 
 /// [bed.seed] modes, amplitudes [m], phases [deg] (default 0): lists of one length, modes >= 1
-/// and distinct, amplitudes > 0. Empty when the section is absent.
+/// and distinct, amplitudes > 0; crest_depth [m] (default one mobile diameter). Empty when the
+/// section is absent.
 BedSeed read_bed_seed(Section bed);
 
 struct SeedReport {

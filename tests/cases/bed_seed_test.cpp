@@ -179,6 +179,19 @@ TEST(BedSeed, ATroughDeeperThanTheMobileLayerNamesTheKeyAndTheLimit) {
   EXPECT_NE(msg.find("of relief at most"), std::string::npos) << msg;
 }
 
+TEST(BedSeed, ADeeperCrestLowersTheMeanBedByTheDifference) {
+  auto mean_bed = [](const std::string& depth) {
+    io::test::ScratchDir dir;
+    const auto s = run_seeded(dir.path(), "modes = [2]\namplitudes = [0.4e-3]\n" + depth);
+    real m = 0;
+    for (real e : s.bed.eta[0]) m += e / static_cast<real>(s.bed.eta[0].size());
+    return m;
+  };
+  // 1.5 d_p deeper than the default one diameter; the surface is a grain-scale-rough carving, so
+  // its mean follows within a tenth of a grain.
+  EXPECT_NEAR(mean_bed("") - mean_bed("crest_depth = 1.25e-3"), 1.5 * d, 0.1 * d);
+}
+
 TEST(BedSeed, MalformedSeedsNameTheirKey) {
   auto error = [](const std::string& body) {
     return test::input_error_of([&] {
@@ -192,4 +205,5 @@ TEST(BedSeed, MalformedSeedsNameTheirKey) {
   EXPECT_NE(error("modes = [0]\namplitudes = [1e-3]").find("modes"), std::string::npos);
   EXPECT_NE(error("modes = [1]\namplitudes = [-1e-3]").find("amplitudes"), std::string::npos);
   EXPECT_NE(error("modes = [1, 2]\namplitudes = [1e-3, 1e-3]\nphases = [0]").find("phases"), std::string::npos);
+  EXPECT_NE(error("modes = [1]\namplitudes = [1e-3]\ncrest_depth = -1e-3").find("crest_depth"), std::string::npos);
 }
