@@ -197,6 +197,12 @@ void run_plot_script(const std::filesystem::path& script, const std::filesystem:
     throw RunError(fmt::format("the plotting script failed: {}", cmd));
 }
 
+/// An optional positive number that overrides what the run's config gives.
+void positive_option(CLI::App* c, const char* name, std::optional<real>& v, const char* what) {
+  c->add_option_function<double>(name, [&v](const double& x) { v = x; }, what)
+      ->check(CLI::PositiveNumber);
+}
+
 void run_bedforms(BedformCli& cli) {
   if (!cli.window.empty()) cli.o.window = parse_range(cli.window, "--window");
   if (!cli.skin_window.empty()) cli.o.skin_window = parse_range(cli.skin_window, "--skin-window");
@@ -232,20 +238,16 @@ void add_bedforms(CLI::App& root, int& exit_code) {
   c->add_option("--skin-window", cli->skin_window,
                 "t*_start:t*_end of the frozen-bed stage for u*' (default: the first 10 % of "
                 "diagnostics.csv)");
-  auto real_opt = [&](const char* name, std::optional<real>& v, const char* what) {
-    c->add_option_function<double>(name, [&v](const double& x) { v = x; }, what)
-        ->check(CLI::PositiveNumber);
-  };
-  real_opt("--dp", o.d_p, "grain diameter [m] (default: [bed.mobile] diameter)");
-  real_opt("--rho-s", o.rho_s, "grain density [kg/m^3] (default: [material] density)");
-  real_opt("--rho-f", o.rho_f, "fluid density [kg/m^3] (default: [fluid] rho)");
-  real_opt("--nu", o.nu, "kinematic viscosity [m^2/s] (default: [fluid] nu)");
-  real_opt("--u-bulk", o.u_bulk, "bulk velocity U_b [m/s] (default: [fluid] u_bulk)");
-  real_opt("--hb", o.h_b, "flow depth H_b [m] (default: domain top - initial bed surface)");
-  real_opt("--top", o.top, "top of the domain [m] (default: [domain] hi[1])");
-  real_opt("--width", o.width, "lateral extent L_z [m] (default: [domain] hi[2] - lo[2])");
-  real_opt("--ws", o.w_s, "settling velocity [m/s] (default: Dallavalle drag balance)");
-  real_opt("--u-star-skin", o.u_star_skin, "skin-friction shear velocity u*' [m/s]");
+  positive_option(c, "--dp", o.d_p, "grain diameter [m] (default: [bed.mobile] diameter)");
+  positive_option(c, "--rho-s", o.rho_s, "grain density [kg/m^3] (default: [material] density)");
+  positive_option(c, "--rho-f", o.rho_f, "fluid density [kg/m^3] (default: [fluid] rho)");
+  positive_option(c, "--nu", o.nu, "kinematic viscosity [m^2/s] (default: [fluid] nu)");
+  positive_option(c, "--u-bulk", o.u_bulk, "bulk velocity U_b [m/s] (default: [fluid] u_bulk)");
+  positive_option(c, "--hb", o.h_b, "flow depth H_b [m] (default: domain top - initial bed surface)");
+  positive_option(c, "--top", o.top, "top of the domain [m] (default: [domain] hi[1])");
+  positive_option(c, "--width", o.width, "lateral extent L_z [m] (default: [domain] hi[2] - lo[2])");
+  positive_option(c, "--ws", o.w_s, "settling velocity [m/s] (default: Dallavalle drag balance)");
+  positive_option(c, "--u-star-skin", o.u_star_skin, "skin-friction shear velocity u*' [m/s]");
   c->add_option("--ks", o.roughness,
                 "bed roughness k_s [d_p], the floor of van Rijn's reference level of eps_s,cr "
                 "(0: eq. 11 as printed, a = H_d / 2)")
@@ -283,23 +285,28 @@ RegisterCommand reg_bedforms(add_bedforms);
 struct ModesCli {
   analysis::ModeOptions o;
   std::string window, plot_script;
+  std::optional<real> floor;  // [d_p]
   bool no_plots = false;
 };
 
 void run_modes(ModesCli& cli) {
   if (!cli.window.empty()) cli.o.window = parse_range(cli.window, "--window", "T0:T1 [s after the release]");
+  if (cli.floor) {
+    if (!(*cli.floor > 0)) throw InputError(fmt::format("--floor {}: expected a positive number of d_p", *cli.floor));
+    cli.o.floor = *cli.floor;
+  }
   const auto a = analysis::analyze_modes(cli.o);
   fmt::print("modes of {} over t = {:.4g} to {:.4g} s after the release at {:.6g} s ({} bed rows); "
              "L_x = {:.4g} d_p, U_b/H_b = {:.4g} 1/s\n",
              (cli.o.run_dir / "bed_surface.csv").string(), a.t0, a.t1, a.t_release, a.rows,
              a.length / a.d_p, a.u_bulk / a.h_b);
-  fmt::print("{:>5} {:>9} {:>9} {:>9} {:>18} {:>18}\n", "k", "lambda/dp", "a0/dp", "a1/dp",
-             "sigma [1/s]", "c [m/s]");
+  fmt::print("{:>5} {:>9} {:>9} {:>9} {:>8} {:>18} {:>18}\n", "k", "lambda/dp", "a0/dp", "a1/dp",
+             "to [s]", "sigma [1/s]", "c [m/s]");
   for (const auto& m : a.modes) {
     if (m.mode > 12) break;  // the table on the console: the longest waves (all in modes.csv)
-    fmt::print("{:>5} {:>9.4g} {:>9.3g} {:>9.3g} {:>9.3g} +- {:<6.2g} {:>9.3g} +- {:<6.2g}\n",
+    fmt::print("{:>5} {:>9.4g} {:>9.3g} {:>9.3g} {:>8.3g} {:>9.3g} +- {:<6.2g} {:>9.3g} +- {:<6.2g}\n",
                m.mode, m.wavelength / a.d_p, m.amplitude_start / a.d_p, m.amplitude_end / a.d_p,
-               m.growth_rate, m.growth_rate_se, m.celerity, m.celerity_se);
+               m.fit_end, m.growth_rate, m.growth_rate_se, m.celerity, m.celerity_se);
   }
   const auto out = cli.o.run_dir / "analysis";
   fmt::print("wrote {}/modes.csv and {}/mode_amplitudes.csv\n", out.string(), out.string());
@@ -317,13 +324,11 @@ void add_modes(CLI::App& root, int& exit_code) {
   c->add_option("run_dir", o.run_dir, "run directory")->required();
   c->add_option("--window", cli->window,
                 "T0:T1, seconds after the release, of the fit (default: the whole release)");
-  auto real_opt = [&](const char* name, std::optional<real>& v, const char* what) {
-    c->add_option_function<double>(name, [&v](const double& x) { v = x; }, what)
-        ->check(CLI::PositiveNumber);
-  };
-  real_opt("--dp", o.d_p, "grain diameter [m] (default: [bed.mobile] diameter)");
-  real_opt("--u-bulk", o.u_bulk, "bulk velocity U_b [m/s] (default: [fluid] u_bulk)");
-  real_opt("--hb", o.h_b, "flow depth H_b [m] (default: [coupling] flow_depth)");
+  positive_option(c, "--dp", o.d_p, "grain diameter [m] (default: [bed.mobile] diameter)");
+  positive_option(c, "--u-bulk", o.u_bulk, "bulk velocity U_b [m/s] (default: [fluid] u_bulk)");
+  positive_option(c, "--hb", o.h_b, "flow depth H_b [m] (default: [coupling] flow_depth)");
+  c->add_option("--floor", cli->floor,
+                "noise floor [d_p]: a mode seeded above it is fitted until it first falls below");
   c->add_option("--plot-script", cli->plot_script, "the plotting script (default: "
                 "plot_modes.py, found as analyze bedforms finds its script)");
   c->add_flag("--no-plots", cli->no_plots, "write the tables only");

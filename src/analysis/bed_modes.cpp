@@ -45,7 +45,14 @@ LineFit fit_line(const std::vector<double>& t, const std::vector<double>& y) {
   return f;
 }
 
-ModeFit fit_mode(int k, real length, const std::vector<double>& t, const std::vector<cplx>& h) {
+ModeFit fit_mode(int k, real length, std::vector<double> t, std::vector<cplx> h, real floor) {
+  if (floor > 0 && !h.empty() && std::abs(h[0]) >= floor) {
+    std::size_t n = 0;
+    while (n < h.size() && std::abs(h[n]) >= floor) ++n;
+    n = std::max<std::size_t>(n, 3);  // a fit needs three samples
+    t.resize(std::min(n, t.size()));
+    h.resize(t.size());
+  }
   std::vector<double> ln(h.size()), phase(h.size());
   double turn = 0;
   for (std::size_t i = 0; i < h.size(); ++i) {
@@ -62,6 +69,7 @@ ModeFit fit_mode(int k, real length, const std::vector<double>& t, const std::ve
   ModeFit m;
   m.mode = k;
   m.wavelength = length / static_cast<real>(k);
+  m.fit_end = t.back();
   m.amplitude_start = std::exp(g.at(t.front()));
   m.amplitude_end = std::exp(g.at(t.back()));
   m.growth_rate = g.slope;
@@ -136,7 +144,7 @@ ModeAnalysis analyze_modes(const ModeOptions& o) {
   for (std::size_t k = 1; k + 1 < n / 2 + 1; ++k) {
     std::vector<cplx> series(t.size());
     for (std::size_t r = 0; r < t.size(); ++r) series[r] = h[r][k];
-    a.modes.push_back(fit_mode(static_cast<int>(k), a.length, t, series));
+    a.modes.push_back(fit_mode(static_cast<int>(k), a.length, t, series, o.floor ? *o.floor * a.d_p : 0));
     names.push_back(fmt::format("k{}", k));
   }
   const fs::path out = run / "analysis";
@@ -147,12 +155,12 @@ ModeAnalysis analyze_modes(const ModeOptions& o) {
     rows.push_back({static_cast<double>(m.mode), m.wavelength / dp, m.amplitude_start / dp,
                     m.amplitude_end / dp, m.growth_rate, m.growth_rate_se, m.celerity,
                     m.celerity_se, m.growth_rate * rate, m.growth_rate_se * rate,
-                    m.celerity / a.u_bulk, m.celerity_se / a.u_bulk, a.t0, a.t1});
+                    m.celerity / a.u_bulk, m.celerity_se / a.u_bulk, a.t0, a.t1, m.fit_end});
   write_csv(out / "modes.csv",
             {"mode", "wavelength_dp", "amplitude_start_dp", "amplitude_end_dp", "growth_rate_per_s",
              "growth_rate_se_per_s", "celerity_m_s", "celerity_se_m_s", "growth_rate_hb_ub",
              "growth_rate_se_hb_ub", "celerity_ub", "celerity_se_ub", "window_start_s",
-             "window_end_s"},
+             "window_end_s", "fit_end_s"},
             rows);
   write_csv(out / "mode_amplitudes.csv", names, amp_rows);
   return a;

@@ -34,7 +34,8 @@ LineFit fit_line(const std::vector<double>& t, const std::vector<double>& y);
 struct ModeFit {
   int mode = 0;                 // k
   real wavelength = 0;          // L_x / k [m]
-  real amplitude_start = 0;     // |h_k| of the fit at the window's start and end [m]
+  double fit_end = 0;           // the last sample fitted [s after the release]
+  real amplitude_start = 0;     // |h_k| of the fit at the window's start and at fit_end [m]
   real amplitude_end = 0;
   real growth_rate = 0;         // sigma_k [1/s]
   real growth_rate_se = 0;
@@ -42,12 +43,17 @@ struct ModeFit {
   real celerity_se = 0;
 };
 
-/// The fit of one mode over samples h at times t (at least three).
-ModeFit fit_mode(int k, real length, const std::vector<double>& t, const std::vector<cplx>& h);
+/// The fit of one mode over samples h at times t (at least three), cut at `floor` [m] as
+/// ModeOptions::floor says (0: no floor).
+ModeFit fit_mode(int k, real length, std::vector<double> t, std::vector<cplx> h, real floor = 0);
 
 struct ModeOptions {
   std::filesystem::path run_dir;
   std::optional<std::pair<real, real>> window;  // [s] after the release (default: all of it)
+  /// The noise floor [d_p]: a mode that starts above it is fitted only up to the sample before
+  /// it first falls below (a decayed mode's samples measure the transport's noise, not its
+  /// decay); a mode that starts below it, over the whole window. Default: no floor.
+  std::optional<real> floor;
   std::optional<real> d_p, u_bulk, h_b;         // default: the run's config
 };
 

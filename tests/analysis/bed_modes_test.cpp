@@ -98,6 +98,27 @@ TEST(BedModes, GrowingAndDecayingModesGiveTheirRatesAndCelerities) {
   EXPECT_EQ(amp.rows.size(), 316u);  // every row from the release on, 0 to 3.15 s
 }
 
+TEST(BedModes, ANoiseFloorEndsTheFitOfADecayedMode) {
+  io::test::ScratchDir dir;
+  write_run(dir.path());
+  ModeOptions o;
+  o.run_dir = dir.path();
+  // Over 3.15 s mode 5 decays from 2 d_p to 1.6e-4 d_p, far below the noise of 0.009 d_p per
+  // mode: fitted over all of it, its rate is the noise's. With a floor of 0.1 d_p the fit ends
+  // where 2 e^(-3 t) = 0.1, t = 1.0 s, and the rate is the mode's again.
+  const auto all = analyze_modes(o);
+  const real sigma = decaying.sigma;
+  EXPECT_GT(std::abs(all.modes[4].growth_rate - sigma), 0.2 * std::abs(sigma));
+  o.floor = 0.1;
+  const auto cut = analyze_modes(o);
+  const ModeFit& m = cut.modes[4];
+  EXPECT_NEAR(m.growth_rate, sigma, 0.05 * std::abs(sigma));
+  EXPECT_NEAR(m.fit_end, std::log(20.0) / 3.0, 0.03);
+  // The growing mode never falls below it: its fit covers the whole table.
+  EXPECT_NEAR(cut.modes[1].fit_end, 3.15, 1e-9);
+  EXPECT_NEAR(cut.modes[1].growth_rate, growing.sigma, 0.05 * growing.sigma);
+}
+
 TEST(BedModes, AWindowOutsideTheReleaseNamesTheOption) {
   io::test::ScratchDir dir;
   write_run(dir.path());
