@@ -39,13 +39,13 @@ for k in range(1, min(shown, len(modes["mode"])) + 1):
     lam = modes["wavelength_dp"][i]
     ax.semilogy(amp["t_s"], amp[f"k{k}"], color=colours[i], lw=0.8,
                 label=f"{lam:.0f} $d_p$: $\\sigma$ = {modes['growth_rate_per_s'][i]:.2g} /s")
-    ts = np.array([t0, t1])
+    ts = np.array([t0, modes["fit_end_s"][i]])
     a0, a1 = modes["amplitude_start_dp"][i], modes["amplitude_end_dp"][i]
     ax.semilogy(ts, [a0, a1], color=colours[i], ls="--", lw=1.5)
 ax.axvspan(t0, t1, color="0.92", zorder=0)
 ax.set_xlabel("t after the release [s]")
 ax.set_ylabel("mode amplitude $|h_k|$ / $d_p$")
-ax.set_title("bed modes (dashed: the fit over the shaded window)")
+ax.set_title("bed modes (dashed: each fit; shaded: the window)")
 ax.legend(fontsize=7, loc="best")
 
 lam = modes["wavelength_dp"]

@@ -18,7 +18,7 @@ For each run it reads u_b ([fluid] u_bulk of RUN/config.toml) and u* over the se
 (the log's release line), and writes TABLE.csv, one row per (run, mode): case, u_b,
 u_star_seeded, u_star_flat, theta (= u_star_flat^2 / ((rho_s / rho_f - 1) g d)), wavelength_dp, sigma_per_s,
 sigma_se_per_s, sigma_hb_ub, celerity_m_s, celerity_ub, amplitude_start_dp, amplitude_end_dp,
-window_s, command. The figure draws sigma H_b / U_b against lambda / d_p with its standard
+window_s, fit_end_s (where the fit of a mode that fell into the noise ended), command. The figure draws sigma H_b / U_b against lambda / d_p with its standard
 errors, one series per case.
 """
 import csv
@@ -72,7 +72,8 @@ def main(runs_csv, table, figure):
                     "celerity_ub": f"{float(m['celerity_ub']):.3g}",
                     "amplitude_start_dp": f"{float(m['amplitude_start_dp']):.3g}",
                     "amplitude_end_dp": f"{float(m['amplitude_end_dp']):.3g}",
-                    "window_s": spec["window"], "command": spec["command"],
+                    "window_s": spec["window"], "fit_end_s": f"{float(m['fit_end_s']):.3g}",
+                    "command": spec["command"],
                     "_hb_ub": h_b / u_b, "_se": float(m["growth_rate_se_hb_ub"])})
     with open(table, "w", newline="") as f:
         names = [n for n in rows[0] if not n.startswith("_")]
@@ -90,6 +91,9 @@ def main(runs_csv, table, figure):
     ax.axhline(0, color="k", lw=0.6)
     ax.axvspan(75, 100, color="0.9", zorder=0, label="cut-off of K&U (75-100 $d_p$)")
     ax.set_xscale("log")
+    ticks = sorted({round(float(r["wavelength_dp"])) for r in rows})
+    ax.set_xticks(ticks, [str(t) for t in ticks])
+    ax.minorticks_off()
     ax.set_xlabel("wavelength $\\lambda$ / $d_p$")
     ax.set_ylabel("growth rate $\\sigma H_b / U_b$")
     ax.set_title("the bed's growth rate from seeded beds")
