@@ -30,7 +30,10 @@ LineFit fit_line(const std::vector<double>& t, const std::vector<double>& y) {
   tm /= static_cast<double>(n);
   ym /= static_cast<double>(n);
   double stt = 0, sty = 0;
-  for (std::size_t i = 0; i < n; ++i) stt += (t[i] - tm) * (t[i] - tm), sty += (t[i] - tm) * (y[i] - ym);
+  for (std::size_t i = 0; i < n; ++i) {
+    stt += (t[i] - tm) * (t[i] - tm);
+    sty += (t[i] - tm) * (y[i] - ym);
+  }
   if (!(stt > 0)) throw InputError("a line fit needs samples at two times or more");
   LineFit f;
   f.slope = sty / stt;
@@ -98,7 +101,8 @@ real from_config(const std::optional<real>& given, const fs::path& file, const c
 
 ModeAnalysis analyze_modes(const ModeOptions& o) {
   const fs::path& run = o.run_dir;
-  if (!fs::is_directory(run)) throw InputError(fmt::format("{} is not a run directory", run.string()));
+  if (!fs::is_directory(run))
+    throw InputError(fmt::format("{} is not a run directory", run.string()));
   const fs::path cfg = run / "config.toml";
   ModeAnalysis a;
   a.d_p = from_config(o.d_p, cfg, "bed.mobile", "diameter", "--dp");
@@ -144,7 +148,8 @@ ModeAnalysis analyze_modes(const ModeOptions& o) {
   for (std::size_t k = 1; k + 1 < n / 2 + 1; ++k) {
     std::vector<cplx> series(t.size());
     for (std::size_t r = 0; r < t.size(); ++r) series[r] = h[r][k];
-    a.modes.push_back(fit_mode(static_cast<int>(k), a.length, t, series, o.floor ? *o.floor * a.d_p : 0));
+    const real floor = o.floor ? *o.floor * a.d_p : 0;
+    a.modes.push_back(fit_mode(static_cast<int>(k), a.length, t, series, floor));
     names.push_back(fmt::format("k{}", k));
   }
   const fs::path out = run / "analysis";

@@ -29,7 +29,9 @@ BedSeed read_bed_seed(Section bed) {
   if (modes.empty()) s.fail("modes", "give at least one mode m (wavelength L_x / m)");
   std::set<long> seen;
   for (double m : modes) {
-    if (m != std::floor(m)) s.fail("modes", fmt::format("{} is not a whole number: the box holds wavelengths L_x / m for whole m", m));
+    if (m != std::floor(m))
+      s.fail("modes", fmt::format("{} is not a whole number: the box holds the wavelengths L_x / m "
+                                  "of whole m", m));
     if (!seen.insert(static_cast<long>(m)).second)
       s.fail("modes", fmt::format("mode {} is given twice", m));
     seed.modes.push_back(static_cast<long>(m));
@@ -62,17 +64,21 @@ SeedReport seed_bed(dem::System& sys, const BedSeed& seed, const Comm& comm) {
   }
   d = comm.max(d);
   fixed_top = comm.max(fixed_top);
-  if (!(d > 0)) throw InputError("[bed.seed] needs a mobile bed to carve: the bed has no mobile grains");
+  if (!(d > 0))
+    throw InputError("[bed.seed] needs a mobile bed to carve: the bed has no mobile grains");
   if (!std::isfinite(fixed_top)) fixed_top = dom.lo.y;
   // The settled top: the highest mobile centre in each cell of about 2 d x 2 d, averaged.
-  const int nx = std::max(1, static_cast<int>(lx / (2 * d))), nz = std::max(1, static_cast<int>(lz / (2 * d)));
+  const int nx = std::max(1, static_cast<int>(lx / (2 * d)));
+  const int nz = std::max(1, static_cast<int>(lz / (2 * d)));
   std::vector<real> top(static_cast<std::size_t>(nx) * nz, -std::numeric_limits<real>::infinity());
   auto cell = [&](real v, real lo, real len, int n) {
     return std::clamp(static_cast<int>((v - lo) / len * n), 0, n - 1);
   };
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.is_fixed(i)) continue;
-    real& t = top[static_cast<std::size_t>(cell(p.x[i], dom.lo.x, lx, nx)) * nz + cell(p.z[i], dom.lo.z, lz, nz)];
+    const auto c = static_cast<std::size_t>(cell(p.x[i], dom.lo.x, lx, nx)) * nz +
+                   static_cast<std::size_t>(cell(p.z[i], dom.lo.z, lz, nz));
+    real& t = top[c];
     t = std::max(t, p.y[i]);
   }
   double sum = 0;
