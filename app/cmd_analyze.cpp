@@ -197,6 +197,23 @@ void run_plot_script(const std::filesystem::path& script, const std::filesystem:
     throw RunError(fmt::format("the plotting script failed: {}", cmd));
 }
 
+/// The options of an analysis with figures (--plot-script, --no-plots) and its callback: `run`
+/// on one rank, then exit code 0.
+template <class Cli>
+void plots_and_callback(CLI::App* c, const std::shared_ptr<Cli>& cli, const char* script,
+                        void (*run)(Cli&), int& exit_code) {
+  c->add_option("--plot-script", cli->plot_script,
+                fmt::format("the plotting script (default: $SANDFLOW_SCRIPTS/{}, else "
+                            "share/sandflow/scripts of an installed sandflow, else scripts/ of "
+                            "the source tree it was built from)", script));
+  c->add_flag("--no-plots", cli->no_plots, "write the tables only");
+  c->callback([cli, run, &exit_code] {
+    require_one_rank("sandflow analyze");
+    run(*cli);
+    exit_code = 0;
+  });
+}
+
 /// An optional positive number that overrides what the run's config gives.
 void positive_option(CLI::App* c, const char* name, std::optional<real>& v, const char* what) {
   c->add_option_function<double>(name, [&v](const double& x) { v = x; }, what)
@@ -267,15 +284,7 @@ void add_bedforms(CLI::App& root, int& exit_code) {
       ->capture_default_str();
   c->add_option("--track-surface", o.trajectories.surface_count, "surface grains tracked")
       ->capture_default_str();
-  c->add_option("--plot-script", cli->plot_script, "the plotting script (default: "
-                "$SANDFLOW_SCRIPTS/plot_bedforms.py, else share/sandflow/scripts of an installed "
-                "sandflow, else scripts/ of the source tree it was built from)");
-  c->add_flag("--no-plots", cli->no_plots, "write the tables only");
-  c->callback([cli, &exit_code] {
-    require_one_rank("sandflow analyze");
-    run_bedforms(*cli);
-    exit_code = 0;
-  });
+  plots_and_callback(c, cli, "plot_bedforms.py", run_bedforms, exit_code);
 }
 
 RegisterCommand reg_bedforms(add_bedforms);
@@ -329,14 +338,7 @@ void add_modes(CLI::App& root, int& exit_code) {
   positive_option(c, "--hb", o.h_b, "flow depth H_b [m] (default: [coupling] flow_depth)");
   c->add_option("--floor", cli->floor,
                 "noise floor [d_p]: a mode seeded above it is fitted until it first falls below");
-  c->add_option("--plot-script", cli->plot_script, "the plotting script (default: "
-                "plot_modes.py, found as analyze bedforms finds its script)");
-  c->add_flag("--no-plots", cli->no_plots, "write the tables only");
-  c->callback([cli, &exit_code] {
-    require_one_rank("sandflow analyze");
-    run_modes(*cli);
-    exit_code = 0;
-  });
+  plots_and_callback(c, cli, "plot_modes.py", run_modes, exit_code);
 }
 
 RegisterCommand reg_modes(add_modes);
