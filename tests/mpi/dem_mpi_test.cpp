@@ -17,6 +17,7 @@
 #include <string>
 
 #include "../dem/dem_fixtures.hpp"
+#include "cases/bed_seed.hpp"
 #include "core/comm.hpp"
 #include "core/error.hpp"
 #include "dem/system.hpp"
@@ -102,6 +103,33 @@ void expect_every_grain_once(const System& s, std::size_t n, long step) {
 // at exactly the same gap would be ordered by index, which the decomposition changes: a tie
 // would show as a round-off difference, 1e-16 relative, amplified by the collisions.)
 constexpr real tolerance = 0;
+
+TEST(DecomposedGrains, SeededBedKeepsTheGrainsOfOneRank) {
+  // [bed.seed]'s carving (cases/bed_seed.hpp) on the slabs: the cells of the settled top straddle
+  // the slab ends, and the top, the fixed grains' height and the count removed are reductions
+  // over the ranks, so N ranks must keep exactly the grains that one rank keeps. A reduction
+  // left local moves the level (another top) or keeps grains one rank removes.
+  cases::BedSeed seed;
+  seed.modes = {1, 2};
+  seed.amplitude = {1.0 * d_p, 0.5 * d_p};
+  seed.phase = {0.3, -1.0};
+  System one, many;
+  falling_bed(one);
+  falling_bed(many);
+  one.init();
+  many.set_decomposition(slabs());
+  many.init();
+  const auto r1 = cases::seed_bed(one, seed, Comm::self());
+  const auto rn = cases::seed_bed(many, seed, world());
+  EXPECT_GT(r1.removed, 100);
+  EXPECT_EQ(rn.removed, r1.removed);
+  EXPECT_EQ(rn.level, r1.level);
+  const Particles kept = many.gathered();
+  if (!world().is_root()) return;
+  std::set<std::int64_t> a(one.particles().id.begin(), one.particles().id.end());
+  std::set<std::int64_t> b(kept.id.begin(), kept.id.end());
+  EXPECT_EQ(a, b);
+}
 
 TEST(DecomposedGrains, FallingBedMatchesOneRankAndKeepsEveryGrain) {
   for (const bool rolling : {false, true}) {
