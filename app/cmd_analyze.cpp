@@ -294,16 +294,12 @@ RegisterCommand reg_bedforms(add_bedforms);
 struct ModesCli {
   analysis::ModeOptions o;
   std::string window, plot_script;
-  std::optional<real> floor;  // [d_p]
   bool no_plots = false;
 };
 
 void run_modes(ModesCli& cli) {
-  if (!cli.window.empty()) cli.o.window = parse_range(cli.window, "--window", "T0:T1 [s after the release]");
-  if (cli.floor) {
-    if (!(*cli.floor > 0)) throw InputError(fmt::format("--floor {}: expected a positive number of d_p", *cli.floor));
-    cli.o.floor = *cli.floor;
-  }
+  if (!cli.window.empty())
+    cli.o.window = parse_range(cli.window, "--window", "T0:T1 [s after the release]");
   const auto a = analysis::analyze_modes(cli.o);
   fmt::print("modes of {} over t = {:.4g} to {:.4g} s after the release at {:.6g} s ({} bed rows); "
              "L_x = {:.4g} d_p, U_b/H_b = {:.4g} 1/s\n",
@@ -336,8 +332,8 @@ void add_modes(CLI::App& root, int& exit_code) {
   positive_option(c, "--dp", o.d_p, "grain diameter [m] (default: [bed.mobile] diameter)");
   positive_option(c, "--u-bulk", o.u_bulk, "bulk velocity U_b [m/s] (default: [fluid] u_bulk)");
   positive_option(c, "--hb", o.h_b, "flow depth H_b [m] (default: [coupling] flow_depth)");
-  c->add_option("--floor", cli->floor,
-                "noise floor [d_p]: a mode seeded above it is fitted until it first falls below");
+  positive_option(c, "--floor", o.floor,
+                  "noise floor [d_p]: a mode seeded above it is fitted until it first falls below");
   plots_and_callback(c, cli, "plot_modes.py", run_modes, exit_code);
 }
 

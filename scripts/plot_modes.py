@@ -22,13 +22,13 @@ def table(path):
     with open(path) as f:
         names = f.readline().strip().split(",")
     data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    return {n: data[:, i] for i, n in enumerate(names)}, names
+    return {n: data[:, i] for i, n in enumerate(names)}
 
 
 folder = sys.argv[1]
 shown = int(sys.argv[2]) if len(sys.argv) > 2 else 8
-modes, _ = table(os.path.join(folder, "modes.csv"))
-amp, amp_names = table(os.path.join(folder, "mode_amplitudes.csv"))
+modes = table(os.path.join(folder, "modes.csv"))
+amp = table(os.path.join(folder, "mode_amplitudes.csv"))
 t0, t1 = modes["window_start_s"][0], modes["window_end_s"][0]
 os.makedirs(os.path.join(folder, "figures"), exist_ok=True)
 

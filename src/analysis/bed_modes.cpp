@@ -84,14 +84,15 @@ ModeFit fit_mode(int k, real length, std::vector<double> t, std::vector<cplx> h,
 
 namespace {
 
-real from_config(const std::optional<real>& given, const fs::path& file, const char* section,
-                 const char* key, const char* flag) {
+/// A given value, else [section] key of the run's config (read once, when a value is missing).
+real from_config(const std::optional<real>& given, std::optional<Config>& cfg, const fs::path& file,
+                 const char* section, const char* key, const char* flag) {
   if (given) return *given;
   if (!fs::exists(file))
     throw InputError(fmt::format("{} does not exist: pass {} (or provide the run's config)",
                                  file.string(), flag));
-  Config cfg = Config::from_file(file);
-  Section s = cfg.section(section);
+  if (!cfg) cfg.emplace(Config::from_file(file));
+  Section s = cfg->section(section);
   if (!s.has(key))
     throw InputError(fmt::format("{}: no [{}] {}; pass {}", file.string(), section, key, flag));
   return s.require_real(key, positive());
@@ -103,11 +104,12 @@ ModeAnalysis analyze_modes(const ModeOptions& o) {
   const fs::path& run = o.run_dir;
   if (!fs::is_directory(run))
     throw InputError(fmt::format("{} is not a run directory", run.string()));
-  const fs::path cfg = run / "config.toml";
+  const fs::path file = run / "config.toml";
+  std::optional<Config> cfg;
   ModeAnalysis a;
-  a.d_p = from_config(o.d_p, cfg, "bed.mobile", "diameter", "--dp");
-  a.u_bulk = from_config(o.u_bulk, cfg, "fluid", "u_bulk", "--u-bulk");
-  a.h_b = from_config(o.h_b, cfg, "coupling", "flow_depth", "--hb");
+  a.d_p = from_config(o.d_p, cfg, file, "bed.mobile", "diameter", "--dp");
+  a.u_bulk = from_config(o.u_bulk, cfg, file, "fluid", "u_bulk", "--u-bulk");
+  a.h_b = from_config(o.h_b, cfg, file, "coupling", "flow_depth", "--hb");
   const BedSurfaceSeries bed = read_bed_surface(run / "bed_surface.csv");
   a.length = bed.length();
   // The release: the last stage's start (RUN/stages.csv), or the first row without stages.
@@ -145,10 +147,10 @@ ModeAnalysis analyze_modes(const ModeOptions& o) {
                                  (run / "bed_surface.csv").string(), a.rows, a.t0, a.t1));
   const std::size_t n = bed.x.size();
   std::vector<std::string> names{"t_s"};
+  const real floor = o.floor ? *o.floor * a.d_p : 0;
   for (std::size_t k = 1; k + 1 < n / 2 + 1; ++k) {
     std::vector<cplx> series(t.size());
     for (std::size_t r = 0; r < t.size(); ++r) series[r] = h[r][k];
-    const real floor = o.floor ? *o.floor * a.d_p : 0;
     a.modes.push_back(fit_mode(static_cast<int>(k), a.length, t, series, floor));
     names.push_back(fmt::format("k{}", k));
   }

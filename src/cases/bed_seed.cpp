@@ -81,12 +81,11 @@ SeedReport seed_bed(dem::System& sys, const BedSeed& seed, const Comm& comm) {
     real& t = top[c];
     t = std::max(t, p.y[i]);
   }
+  comm.max(top);  // a cell may straddle the ranks' slabs
   double sum = 0;
   long cells = 0;
-  for (real& t : top) {
-    t = comm.max(t);  // a cell may straddle the ranks' slabs
+  for (real t : top)
     if (std::isfinite(t)) sum += t, ++cells;
-  }
   rep.settled_top = static_cast<real>(sum / static_cast<double>(cells));
   // The relief's extremes, sampled far finer than the shortest wavelength.
   const long m_max = *std::max_element(seed.modes.begin(), seed.modes.end());
@@ -104,9 +103,9 @@ SeedReport seed_bed(dem::System& sys, const BedSeed& seed, const Comm& comm) {
   if (rep.trough < floor_level)
     throw InputError(fmt::format(
         "[bed.seed] amplitudes: the relief spans {:.3g} m ({:.3g} d_p) crest to trough, deeper "
-        "than the mobile layer allows: the crest lies {:.3g} m below the settled top at y = "
-        "{:.4g} m (crest_depth) and the trough may reach down to y = {:.4g} m (the fixed grains' top plus half "
-        "a mobile diameter), {:.3g} m ({:.3g} d_p) of relief at most. Lower the amplitudes, "
+        "than the mobile layer allows: the crest lies {:.3g} m (crest_depth) below the settled "
+        "top at y = {:.4g} m and the trough may reach down to y = {:.4g} m (the fixed grains' top "
+        "plus half a mobile diameter), {:.3g} m ({:.3g} d_p) of relief at most. Lower the amplitudes, "
         "choose phases that spread the crests, or settle a thicker [bed.mobile]",
         hmax - hmin, (hmax - hmin) / d, rep.settled_top - rep.crest, rep.settled_top, floor_level,
         rep.crest - floor_level, (rep.crest - floor_level) / d));

@@ -120,6 +120,14 @@ double Comm::max(double local) const {
   return m;
 }
 
+void Comm::max(std::vector<double>& values) const {
+  if (size_ == 1 || values.empty()) return;
+  CommTimer t(*this);
+  std::vector<double> local = values;
+  MPI_Allreduce(local.data(), values.data(), static_cast<int>(values.size()), MPI_DOUBLE, MPI_MAX,
+                handle(kind_ == Kind::world));
+}
+
 double Comm::min(double local) const {
   if (size_ == 1) return local;
   CommTimer t(*this);
@@ -227,6 +235,7 @@ double Comm::sum(double local) const { return local; }
 std::int64_t Comm::sum(std::int64_t local) const { return local; }
 void Comm::sum(std::vector<double>&) const {}
 double Comm::max(double local) const { return local; }
+void Comm::max(std::vector<double>&) const {}
 double Comm::min(double local) const { return local; }
 bool Comm::any(bool local) const { return local; }
 std::uint32_t Comm::any_bits(std::uint32_t local) const { return local; }

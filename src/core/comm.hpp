@@ -30,6 +30,8 @@ class Comm {
   /// Element-wise sum over the ranks, in place.
   void sum(std::vector<double>& values) const;
   double max(double local) const;
+  /// Element-wise maximum over the ranks, in place (exact: no order to depend on).
+  void max(std::vector<double>& values) const;
   double min(double local) const;
   /// True on every rank when it is true on any.
   bool any(bool local) const;
