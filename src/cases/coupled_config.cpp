@@ -50,7 +50,7 @@ CoupledSpec read_coupled_spec(Config& cfg, const dem::DemSetup& dem, real d_p) {
   // Averaging (Sun & Xiao 2015): bandwidths in grain diameters.
   k.bandwidth_h = d_p * s.real("bandwidth", 3.0, positive());
   k.bandwidth_v = d_p * s.real("bandwidth_vertical", 2.0, positive());
-  k.smoothing_steps = static_cast<int>(s.integer("smoothing_steps", 8, between(1, 1000)));
+  k.smoothing_steps = static_cast<int>(s.integer("smoothing_steps", 4, between(1, 1000)));
   // The cap: the densest packing of equal spheres (the fixed fcc layers reach it), so only the
   // averaging's artefacts are cut.
   k.eps_s_max = s.real("eps_s_max", 0.74, {0.0, 1.0, true, true});

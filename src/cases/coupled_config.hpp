@@ -13,7 +13,7 @@ namespace sandflow::cases {
 struct CouplingParams {
   coupling::FluidForceSwitches forces;  // drag law and the force terms (model A: see coupled_step)
   real bandwidth_h = 0, bandwidth_v = 0;  // averaging kernel bandwidths b [m]
-  int smoothing_steps = 8;                // backward-Euler steps of the averaging diffusion
+  int smoothing_steps = 4;                // backward-Euler steps in y of the averaging diffusion
   real eps_s_max = 0.74;                  // cap of the solid fraction the fluid sees
   bool implicit_drag = true;              // drag implicit in the fluid momentum
   long substeps = 1;                      // DEM steps per fluid step, dt_f / dt_p

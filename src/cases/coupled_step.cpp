@@ -78,7 +78,14 @@ void CoupledStep::step(bool grains_move) {
   if (grains_move) dem_.run(prm_.substeps);  // 6
 }
 
+StepTimes CoupledStep::times() const {
+  StepTimes t = times_;
+  t.smoothing = smoother_.seconds();
+  return t;
+}
+
 void CoupledStep::grains_to_grid() {
+  Timer t(times_.averaging);
   const dem::Particles& p = dem_.particles();
   const std::size_t n = p.size();
   sort_.build(g_, p.x, p.y, p.z);
@@ -129,6 +136,7 @@ void CoupledStep::fluid_to_grains() {
 
 void CoupledStep::reaction_on_fluid() {
   // f = F / rho_f on the faces: minus the averaged grain forces without the buoyancy.
+  Timer t(times_.averaging);
   const std::size_t n = dem_.particles().size();
   Field* target[3] = {&flow_.fx, &flow_.fy, &flow_.fz};
   for (int a = 0; a < 3; ++a) {
@@ -176,6 +184,7 @@ void CoupledStep::advance_fluid() {
 
 void CoupledStep::implicit_correction() {
   if (!prm_.implicit_drag) return;
+  Timer t(times_.averaging);
   // The grains take +K A^T(U^{n+1} - U^n): by the adjoint identity the sum over the grains
   // equals minus what the fluid received, sum_faces V rho_f B (U^n - U^{n+1}).
   dem::Particles& p = dem_.particles();

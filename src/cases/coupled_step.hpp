@@ -40,9 +40,11 @@
 
 namespace sandflow::cases {
 
-/// Wall-clock seconds spent in each part of the coupled step (for `bench coupled`).
+/// Wall-clock seconds spent in each part of the coupled step (for `bench coupled`). Of the
+/// coupling, `averaging` is the grain <-> grid chains (steps 1, 3, 5: deposit, smoothing, faces and
+/// their adjoint) and `smoothing` the diffusion solves inside them.
 struct StepTimes {
-  double dem = 0, fluid = 0, coupling = 0;
+  double dem = 0, fluid = 0, coupling = 0, averaging = 0, smoothing = 0;
 };
 
 class CoupledStep {
@@ -66,7 +68,7 @@ class CoupledStep {
   /// round-off. Valid until the grains move on (ask before their next step).
   Vec3 force_on_grains() const;
   Vec3 force_on_fluid() const;
-  const StepTimes& times() const { return times_; }
+  StepTimes times() const;
 
  private:
   void fluid_to_grains();

@@ -1,5 +1,7 @@
 #include "coupling/averaging.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -116,14 +118,22 @@ Smoother::Smoother(const grid::Grid& g, SmoothingParams p, field::DecompositionP
                      ")");
   if (p.n_steps < 1)
     throw InputError("averaging n_steps must be >= 1 (got " + std::to_string(p.n_steps) + ")");
-  // Pseudo-time T = 1 in n steps; D = b^2 / 4 gives the heat kernel exp(-r^2 / (4 D T)).
+  // Pseudo-time T = 1; D = b^2 / 4 gives the heat kernel exp(-r^2 / (4 D T)). In x and z the
+  // FFT diagonalises the diffusion, so its exact semigroup costs one multiplication per mode;
+  // in y (stretched, walls) n backward-Euler steps, one tridiagonal solve each, shared by all
+  // modes.
   const real dtau = 1.0 / p.n_steps;
   const real dh = 0.25 * p.bandwidth_h * p.bandwidth_h, dv = 0.25 * p.bandwidth_v * p.bandwidth_v;
   solver_ = std::make_unique<fluid::SpectralSolver>(
-      g, fluid::HelmholtzCoeffs{1, -dtau * dh, -dtau * dv, -dtau * dh}, std::move(decomposition));
+      g, fluid::HelmholtzCoeffs{1, 0, -dtau * dv, 0}, std::move(decomposition));
+  solver_->set_xz_heat(dh, dh);
 }
 
-void Smoother::smooth(field::Field& c) { solver_->solve(c, p_.n_steps); }
+void Smoother::smooth(field::Field& c) {
+  const double t0 = omp_get_wtime();
+  solver_->solve(c, p_.n_steps);
+  seconds_ += omp_get_wtime() - t0;
+}
 
 real face_volume(const grid::Grid& g, field::Loc loc, int j) {
   if (loc != field::Loc::face_y) return g.dx * g.dyf(j) * g.dz;

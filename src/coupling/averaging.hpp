@@ -2,9 +2,10 @@
 // Grain -> grid averaging by diffusion (Sun & Xiao 2015; DESIGN.md section 2), in three linear
 // steps whose composition A carries a per-grain quantity to the staggered faces:
 //   D  deposit: each grain's value into the cell of its centre, divided by the cell volume;
-//   S  smooth: n backward-Euler steps of the diffusion equation in pseudo-time to T = 1 with
-//      direction-wise diffusivities D_dir = b_dir^2 / 4, i.e. a kernel exp(-r^2 / b^2) of
-//      bandwidth b (b_h in x and z, b_v in y); zero flux through the y walls, periodic in x, z;
+//   S  smooth: the diffusion equation in pseudo-time to T = 1 with direction-wise diffusivities
+//      D_dir = b_dir^2 / 4, i.e. a kernel exp(-r^2 / b^2) of bandwidth b (b_h in x and z, b_v in
+//      y): exactly in x and z (periodic; the discrete Laplacian's semigroup, mode by mode after
+//      the FFT), by n backward-Euler steps in y (zero flux through the walls);
 //   P  cells -> faces, conserving the integral exactly (x, z faces: the mean of the two cells;
 //      y faces: volume-weighted, the wall-adjacent half cells given to the interior face).
 // Each step conserves the volume integral to round-off, so A does. The exact adjoint
@@ -67,10 +68,11 @@ void gather(const grid::Grid& g, const CellSort& s, const field::Field& c, std::
 
 struct SmoothingParams {
   real bandwidth_h = 0, bandwidth_v = 0;  // b in x, z and in y [m], > 0
-  int n_steps = 8;  // backward-Euler steps: kernel shape error measured in docs/coupling.md
+  int n_steps = 4;  // backward-Euler steps in y: kernel shape error measured in docs/coupling.md
 };
 
-/// S: the implicit diffusion, n_steps solves of (I - dtau D_dir Laplacian) c' = c, dtau = 1/n.
+/// S: the diffusion to T = 1, exp(D_h T L_xz) exactly and n_steps solves of
+/// (I - dtau D_v L_y) c' = c, dtau = 1/n (L the discrete Laplacians, which commute).
 /// Keeps a reference to the grid (through its spectral solver): the grid must outlive it. On a
 /// slab, `decomposition` is the one `g` belongs to (the distributed spectral solver; collective).
 class Smoother {
@@ -80,9 +82,11 @@ class Smoother {
            field::DecompositionPtr decomposition = nullptr);
   void smooth(field::Field& c);  // in place, interior
   const SmoothingParams& params() const { return p_; }
+  double seconds() const { return seconds_; }  // wall time spent in smooth() so far
 
  private:
   SmoothingParams p_;
+  double seconds_ = 0;
   std::unique_ptr<fluid::SpectralSolver> solver_;
 };
 

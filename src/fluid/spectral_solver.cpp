@@ -64,7 +64,15 @@ SpectralSolver::SpectralSolver(const grid::Grid& g, HelmholtzCoeffs c,
         }
     return;
   }
-  // Modes q = k nh + m.
+  // Modes q = k nh + m; one system for all of them when only y couples the cells.
+  uniform_ = c.cx == 0 && c.cz == 0 && c.c0 != 0;
+  if (uniform_) {
+    factorise(1, [&](std::size_t, bool& pin) {
+      pin = false;
+      return c.c0;
+    });
+    return;
+  }
   factorise(static_cast<std::size_t>(nh_) * nz, [&](std::size_t q, bool& pin) {
     const int k = static_cast<int>(q / nh_), m = static_cast<int>(q % nh_);
     pin = (m == 0 && k == 0 && c.c0 == 0);  // singular mean mode
@@ -182,6 +190,14 @@ void SpectralSolver::plan_distributed() {
       }
     return;
   }
+  uniform_ = sx == 0 && sz == 0 && c0 != 0;
+  if (uniform_) {
+    factorise(1, [&](std::size_t, bool& pin) {
+      pin = false;
+      return c0;
+    });
+    return;
+  }
   factorise(nq, [&](std::size_t q, bool& pin) {
     const int m = m0_ + static_cast<int>(q / nzg), k = static_cast<int>(q % nzg);
     pin = (m == 0 && k == 0 && c0 == 0);
@@ -198,6 +214,30 @@ SpectralSolver::~SpectralSolver() {
   fftw_free(buf_);
   fftw_free(spec_);
   fftw_free(tr_);
+}
+
+void SpectralSolver::set_xz_heat(real tx, real tz) {
+  if (!(tx >= 0) || !(tz >= 0))
+    throw RunError("spectral solver: the x-z heat times must be >= 0");
+  const bool slab = distributed();
+  const int nzg = slab ? g_.nz_global : g_.nz;
+  const std::size_t nq = static_cast<std::size_t>(slab ? nm_ : nh_) * nzg;
+  xz_factor_.resize(nq);
+  for (std::size_t q = 0; q < nq; ++q) {
+    // The modes' order: serial q = k nh + m, decomposed q = local m * nzg + k.
+    const int m = slab ? m0_ + static_cast<int>(q / nzg) : static_cast<int>(q % nh_);
+    const int k = slab ? static_cast<int>(q % nzg) : static_cast<int>(q / nh_);
+    xz_factor_[q] = std::exp(tx * eig(m, g_.nx, g_.dx) + tz * eig(k, nzg, g_.dz));
+  }
+}
+
+void SpectralSolver::scale_plane(std::complex<real>* d, std::size_t nm, real norm) const {
+  if (xz_factor_.empty()) {
+    if (norm != 1)
+      for (std::size_t q = 0; q < nm; ++q) d[q] *= norm;
+    return;
+  }
+  for (std::size_t q = 0; q < nm; ++q) d[q] *= norm * xz_factor_[q];
 }
 
 void SpectralSolver::solve(field::Field& f, int repeats) {
@@ -220,9 +260,10 @@ void SpectralSolver::solve(field::Field& f, int repeats) {
     fftw_execute_dft_r2c(pf, buf_, sp);
     const std::size_t n = inv_eig_.size();
 #pragma omp parallel for schedule(static)
-    for (std::size_t q = 0; q < n; ++q) {
+    for (std::size_t q = 0; q < n; ++q) {  // q = (k ny + j) nh + m
       real m = norm;
       for (int r = 0; r < repeats; ++r) m *= inv_eig_[q];
+      if (!xz_factor_.empty()) m *= xz_factor_[(q / (static_cast<std::size_t>(nh) * ny)) * nh + q % nh];
       spec_[q] *= m;
     }
     fftw_execute_dft_c2r(pb, sp, buf_);
@@ -240,6 +281,7 @@ void SpectralSolver::solve(field::Field& f, int repeats) {
     real* b = buf_ + j * plane;
     for (int k = 0; k < nz; ++k) std::copy_n(&f(0, j, k), nx, b + static_cast<std::size_t>(k) * nx);
     fftw_execute_dft_r2c(pf, b, sp + j * nm);
+    scale_plane(spec_ + j * nm, nm, 1);
   }
   if (c_.c0 == 0) spec_[0] = 0;  // pinned row of the mean mode
   thomas(spec_, nm, repeats);
@@ -256,27 +298,35 @@ void SpectralSolver::solve(field::Field& f, int repeats) {
 }
 
 void SpectralSolver::thomas(std::complex<real>* d0, std::size_t nm, int repeats) const {
-  // Thomas algorithm across all modes at once (inner loop contiguous in the mode index).
+  if (uniform_) thomas_kernel<true>(d0, nm, repeats);
+  else thomas_kernel<false>(d0, nm, repeats);
+}
+
+template <bool Uniform>
+void SpectralSolver::thomas_kernel(std::complex<real>* d0, std::size_t nm, int repeats) const {
+  // Thomas algorithm across all modes at once (inner loop contiguous in the mode index); a
+  // uniform system has one factor per row j for every mode.
   const int ny = g_.ny;
+  const std::size_t stride = Uniform ? 1 : nm;
   constexpr std::size_t chunk = 64;
   const std::size_t nchunks = (nm + chunk - 1) / chunk;
 #pragma omp parallel for schedule(static)
   for (std::size_t ch = 0; ch < nchunks; ++ch) {
     const std::size_t q0 = ch * chunk, q1 = std::min(nm, q0 + chunk);
     for (int r = 0; r < repeats; ++r) {
-      for (std::size_t q = q0; q < q1; ++q) d0[q] *= inv_[q];
+      for (std::size_t q = q0; q < q1; ++q) d0[q] *= inv_[Uniform ? 0 : q];
       for (int j = 1; j < ny; ++j) {
         const real a = a_[j];
         std::complex<real>* d = d0 + j * nm;
         const std::complex<real>* dm = d - nm;
-        const real* iv = inv_.data() + j * nm;
-        for (std::size_t q = q0; q < q1; ++q) d[q] = (d[q] - a * dm[q]) * iv[q];
+        const real* iv = inv_.data() + j * stride;
+        for (std::size_t q = q0; q < q1; ++q) d[q] = (d[q] - a * dm[q]) * iv[Uniform ? 0 : q];
       }
       for (int j = ny - 2; j >= 0; --j) {
         std::complex<real>* d = d0 + j * nm;
         const std::complex<real>* dp = d + nm;
-        const real* c = cp_.data() + j * nm;
-        for (std::size_t q = q0; q < q1; ++q) d[q] -= c[q] * dp[q];
+        const real* c = cp_.data() + j * stride;
+        for (std::size_t q = q0; q < q1; ++q) d[q] -= c[Uniform ? 0 : q] * dp[q];
       }
     }
   }
@@ -362,15 +412,19 @@ void SpectralSolver::solve_distributed(field::Field& f, int repeats) {
       fftw_execute_dft(zf, tp, tp);
       const std::size_t n = inv_eig_.size();
 #pragma omp parallel for schedule(static)
-      for (std::size_t q = 0; q < n; ++q) {
+      for (std::size_t q = 0; q < n; ++q) {  // q = j nq + mode
         real m = norm;
         for (int r = 0; r < repeats; ++r) m *= inv_eig_[q];
+        if (!xz_factor_.empty()) m *= xz_factor_[q % nq];
         tr_[q] *= m;
       }
       fftw_execute_dft(zb, tp, tp);
     } else {
 #pragma omp parallel for schedule(static)
-      for (int j = 0; j < ny; ++j) fftw_execute_dft(zf, tp + j * nq, tp + j * nq);
+      for (int j = 0; j < ny; ++j) {
+        fftw_execute_dft(zf, tp + j * nq, tp + j * nq);
+        scale_plane(tr_ + j * nq, nq, 1);
+      }
       if (c_.c0 == 0 && m0_ == 0) tr_[0] = 0;  // pinned row of the mean mode
       thomas(tr_, nq, repeats);
 #pragma omp parallel for schedule(static)

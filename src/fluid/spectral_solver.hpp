@@ -51,6 +51,12 @@ class SpectralSolver {
   void solve(field::Field& f, int repeats = 1);
   /// out = operator applied to x (x's ghosts filled: zero-gradient or periodic in y).
   void apply(const field::Field& x, field::Field& out) const;
+  /// From now on solve() also multiplies each x-z mode, between the FFTs, by
+  /// exp(tx lam_x + tz lam_z), lam the second difference's eigenvalue (<= 0): the exact heat
+  /// semigroup of the discrete x-z Laplacian over diffusivity x time tx, tz >= 0 (the averaging's
+  /// Gaussian in x and z; apply() does not include it). It conserves the mean (lam = 0) and is
+  /// symmetric, like the solves.
+  void set_xz_heat(real tx, real tz);
 
  private:
   const grid::Grid& g_;
@@ -64,6 +70,10 @@ class SpectralSolver {
   std::vector<real> a_, inv_, cp_;
   // Periodic: inverse eigenvalues per mode.
   std::vector<real> inv_eig_;
+  // set_xz_heat's factor per x-z mode, in the order of the y solves' modes (empty: none).
+  std::vector<real> xz_factor_;
+  // The y systems are the same for every mode (cx = cz = 0, c0 != 0): factors per j only.
+  bool uniform_ = false;
 
   // Decomposed: this rank's x modes m0_ .. m0_ + nm_ - 1 of every rank's split, the spectrum
   // after the transpose [j][local mode][z mode], the all-to-all buffers and their layouts.
@@ -86,6 +96,10 @@ class SpectralSolver {
   void factorise(std::size_t nm, Lambda lam);
   /// Thomas solves of the nm mode columns in d ([j][mode]), `repeats` times.
   void thomas(std::complex<real>* d, std::size_t nm, int repeats) const;
+  template <bool Uniform>
+  void thomas_kernel(std::complex<real>* d, std::size_t nm, int repeats) const;
+  /// One j plane's nm modes times the x-z factor and `norm`.
+  void scale_plane(std::complex<real>* d, std::size_t nm, real norm) const;
 };
 
 }  // namespace sandflow::fluid

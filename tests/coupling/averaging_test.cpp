@@ -224,17 +224,18 @@ ShapeError gaussian_shape_error(int n_steps, real b_over_h) {
 
 }  // namespace
 
-// The kernel's shape against the Gaussian of bandwidth b = 4 h. Backward Euler approaches the
-// Gaussian as 1/n_steps (one step is the 3-D Yukawa kernel, singular at the source); measured
-// (printed here, tabulated in docs/coupling.md):
+// The kernel's shape against the Gaussian of bandwidth b = 4 h. In x and z the smoothing is the
+// discrete Laplacian's exact semigroup (next test), so what departs from the Gaussian is the grid
+// and the backward-Euler steps in y, which approach it as 1/n_steps; measured (printed here,
+// tabulated in docs/coupling.md):
 //   n_steps               1      2      4      8      16     32
-//   peak error          17.8   4.20   1.07   0.416  0.217  0.137   (of the Gaussian's peak)
-//   mass misplaced       0.535  0.339  0.208  0.125  0.079  0.054
-// The default n_steps = 8 is asserted at its measured error plus 2 % (0.44 of the peak, 0.13 of
+//   peak error          0.794  0.373  0.196  0.125  0.095  0.081   (of the Gaussian's peak)
+//   mass misplaced       0.303  0.179  0.104  0.066  0.047  0.038
+// The default n_steps = 4 is asserted at its measured error plus 2 % (0.20 of the peak, 0.106 of
 // the mass), and the error must fall as the steps double.
 TEST(Averaging, KernelMatchesGaussian) {
   real prev_peak = 1e30, prev_mass = 1e30;
-  for (int n : {4, 8, 16}) {
+  for (int n : {2, 4, 8}) {
     const ShapeError e = gaussian_shape_error(n, 4);
     std::printf("b = 4 h, n_steps %2d: peak error %.4f, mass misplaced %.4f\n", n, e.peak, e.mass);
     EXPECT_LT(e.peak, 0.8 * prev_peak);
@@ -242,8 +243,38 @@ TEST(Averaging, KernelMatchesGaussian) {
     prev_peak = e.peak, prev_mass = e.mass;
   }
   const ShapeError e = gaussian_shape_error(SmoothingParams{}.n_steps, 4);
-  EXPECT_LT(e.peak, 0.44);
-  EXPECT_LT(e.mass, 0.13);
+  EXPECT_LT(e.peak, 0.20);
+  EXPECT_LT(e.mass, 0.106);
+}
+
+// In x and z the smoothing is exp(D T L) of the discrete Laplacian L, whose kernel on the
+// lattice is e^{-2 tau} I_n(2 tau) per direction, tau = D T / h^2 (I_n the modified Bessel
+// function): a point source on a grid with walls in y, smoothed with a vertical bandwidth so
+// small that y is left alone (its spread is below 1e-12 of the source), against that product
+// to 1e-12 of the peak. Bandwidth 2.3 dx and 3 dz, the ripple case's ratios (b_h = 3 d_p).
+TEST(Averaging, HorizontalKernelIsTheExactHeatSemigroup) {
+  const int nx = 48, ny = 4, nz = 40;
+  const real dx = 0.65e-3, dz = 0.5e-3, bh = 1.5e-3;
+  grid::Grid g(nx, ny, nz, nx * dx, 4e-3, nz * dz, grid::Stretch::uniform, 0, false);
+  Smoother sm(g, {bh, 1e-12, 4});
+  Field c(nx, ny, nz, Loc::cell);
+  const int mi = nx / 2, mj = 1, mk = nz / 2;
+  c(mi, mj, mk) = 1;
+  sm.smooth(c);
+  const real d = 0.25 * bh * bh;  // D T with T = 1
+  const auto lattice = [](int n, real tau) { return std::exp(-2 * tau) * std::cyl_bessel_i(n, 2 * tau); };
+  const real tx = d / (dx * dx), tz = d / (dz * dz);
+  real worst = 0, total = 0;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const real want = j == mj ? lattice(std::abs(i - mi), tx) * lattice(std::abs(k - mk), tz) : 0;
+        worst = std::max(worst, std::abs(c(i, j, k) - want));
+        total += c(i, j, k);
+      }
+  const real peak = lattice(0, tx) * lattice(0, tz);
+  EXPECT_LT(worst, 1e-12 * peak);
+  EXPECT_NEAR(total, 1, 1e-12);
 }
 
 namespace {
