@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "core/error.hpp"
 
@@ -151,27 +152,51 @@ void cells_to_faces(const grid::Grid& g, const field::Field& c, field::Field& f)
   const field::Loc loc = f.loc();
   if (loc == field::Loc::cell) throw RunError("cells_to_faces: the target must be a face field");
   const bool slab = slab_of(c) != nullptr;
+  // Each face between its cell and the next one up (field/layout.hpp). y faces with walls: face j
+  // between cells j and j+1 takes the half cells beside it, and the whole of a wall cell, over
+  // the face's control volume: weights per row, the same for every (i, k).
+  std::vector<real> wlo(ny, 0.0), whi(ny, 0.0);
+  if (loc == field::Loc::face_y && !g.periodic_y)
+    for (int j = 0; j + 1 < ny; ++j) {
+      const real s = g.dx * g.dz / face_volume(g, loc, j);
+      wlo[j] = (j == 0 ? 1.0 : 0.5) * g.dyf(j) * s;
+      whi[j] = (j + 1 == ny - 1 ? 1.0 : 0.5) * g.dyf(j + 1) * s;
+    }
 #pragma omp parallel for schedule(static)
-  for (int k = 0; k < nz; ++k)
-    for (int j = -1; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        // Each face between its cell and the next one up (field/layout.hpp).
-        if (loc == field::Loc::face_x) {
-          if (j >= 0) f(i, j, k) = 0.5 * (c(i, j, k) + c(i + 1 == nx ? 0 : i + 1, j, k));
-        } else if (loc == field::Loc::face_z) {
-          if (j >= 0) f(i, j, k) = 0.5 * (c(i, j, k) + c(i, j, k + 1 == nz && !slab ? 0 : k + 1));
-        } else if (g.periodic_y) {
-          if (j >= 0) f(i, j, k) = 0.5 * (c(i, j, k) + c(i, j + 1 == ny ? 0 : j + 1, k));
-        } else if (j < 0 || j == ny - 1) {
-          f(i, j, k) = 0;  // wall faces
-        } else {
-          // Face j between cells j and j+1: the half cells beside it, and the whole of a wall
-          // cell, over the face's control volume.
-          const real lo = (j == 0 ? 1.0 : 0.5) * g.dyf(j) * c(i, j, k);
-          const real hi = (j + 1 == ny - 1 ? 1.0 : 0.5) * g.dyf(j + 1) * c(i, j + 1, k);
-          f(i, j, k) = (lo + hi) * g.dx * g.dz / face_volume(g, loc, j);
-        }
+  for (int k = 0; k < nz; ++k) {
+    if (loc == field::Loc::face_x) {
+      for (int j = 0; j < ny; ++j) {
+        const real* r = &c(0, j, k);
+        real* o = &f(0, j, k);
+        for (int i = 0; i + 1 < nx; ++i) o[i] = 0.5 * (r[i] + r[i + 1]);
+        o[nx - 1] = 0.5 * (r[nx - 1] + r[0]);
       }
+    } else if (loc == field::Loc::face_z) {
+      const int kp = k + 1 == nz && !slab ? 0 : k + 1;
+      for (int j = 0; j < ny; ++j) {
+        const real* r = &c(0, j, k);
+        const real* u = &c(0, j, kp);
+        real* o = &f(0, j, k);
+        for (int i = 0; i < nx; ++i) o[i] = 0.5 * (r[i] + u[i]);
+      }
+    } else if (g.periodic_y) {
+      for (int j = 0; j < ny; ++j) {
+        const real* r = &c(0, j, k);
+        const real* u = &c(0, j + 1 == ny ? 0 : j + 1, k);
+        real* o = &f(0, j, k);
+        for (int i = 0; i < nx; ++i) o[i] = 0.5 * (r[i] + u[i]);
+      }
+    } else {
+      for (int j : {-1, ny - 1}) std::fill_n(&f(0, j, k), nx, 0.0);  // wall faces
+      for (int j = 0; j + 1 < ny; ++j) {
+        const real* r = &c(0, j, k);
+        const real* u = &c(0, j + 1, k);
+        real* o = &f(0, j, k);
+        const real a = wlo[j], b = whi[j];
+        for (int i = 0; i < nx; ++i) o[i] = a * r[i] + b * u[i];
+      }
+    }
+  }
 }
 
 void faces_to_cells(const grid::Grid& g, const field::Field& f, field::Field& c) {
