@@ -181,3 +181,47 @@ TEST(DemCollision, ObliqueSlidingImpactObeysCoulomb) {
   // being sampled at step ends while the normal direction turns slightly.
   EXPECT_NEAR(Jt / Jn, mu, 1e-6 * mu);
 }
+
+TEST(DemCollision, ObliqueSlidingImpactOnEachWallObeysCoulomb) {
+  // The same impact against each of the six walls (x, y and z, lower and upper): the grain slides
+  // through the whole contact, so the tangential force is mu times the normal force every step
+  // (1e-12 relative) and the tangential impulse mu times the normal one. The wall's normal does
+  // not turn, so the impulses' ratio holds to 1e-9.
+  const real mu = 0.4, vn = 0.1, vt = 0.5, L = 10 * d_p;
+  for (int axis = 0; axis < 3; ++axis)
+    for (real normal : {1.0, -1.0}) {
+      System s;
+      setup(s, paper_material(0.3, mu), {0, 0, 0}, {L, L, L}, axis != 0, axis != 2,
+            axis == 1 && normal > 0, axis == 1 && normal < 0);
+      const real m = 2500 * 4.0 / 3.0 * pi * r_p * r_p * r_p;
+      const real dt = contact_time(s.materials()[0], m) / 2000;
+      s.set_dt(dt);
+      const int ta = (axis + 1) % 3;  // the sliding direction
+      real x[3] = {0.5 * L, 0.5 * L, 0.5 * L}, v[3] = {0, 0, 0};
+      x[axis] = normal > 0 ? r_p + 1e-7 : L - r_p - 1e-7;
+      v[axis] = -normal * vn;
+      v[ta] = vt;
+      s.particles().add(1, Kind::mobile, 0, r_p, 2500, {x[0], x[1], x[2]}, {v[0], v[1], v[2]});
+      s.init();
+      real Jn = 0, Jt = 0;
+      bool touched = false;
+      for (long n = 0; n < 20000; ++n) {
+        s.step();
+        const Particles& q = s.particles();
+        if (s.contacts() == 0) {
+          if (touched) break;
+          continue;
+        }
+        touched = true;
+        const real f[3] = {q.fx[0], q.fy[0], q.fz[0]};
+        const real fn = normal * f[axis];  // along the normal into the box
+        const real ft = std::hypot(f[ta], f[(axis + 2) % 3]);
+        ASSERT_GE(fn, 0) << "axis " << axis << ", normal " << normal;
+        EXPECT_LE(ft, mu * fn * (1 + 1e-12) + 1e-300) << "axis " << axis << ", normal " << normal;
+        Jn += fn * dt;
+        Jt += ft * dt;
+      }
+      ASSERT_TRUE(touched) << "axis " << axis << ", normal " << normal;
+      EXPECT_NEAR(Jt / Jn, mu, 1e-9 * mu) << "axis " << axis << ", normal " << normal;
+    }
+}
