@@ -21,11 +21,41 @@ real eig(int m, int n, real h) {
   const real s = std::sin(pi * m / n);
   return -4 * s * s / (h * h);
 }
+// Eigenvalue of the cell-centred second difference with zero-flux ends, for cosine mode m.
+real eig_walls(int m, int n, real h) {
+  const real s = std::sin(0.5 * pi * m / n);
+  return -4 * s * s / (h * h);
+}
 }  // namespace
 
 SpectralSolver::SpectralSolver(const grid::Grid& g, HelmholtzCoeffs c,
-                               field::DecompositionPtr decomposition)
-    : g_(g), c_(c), nh_(g.nx / 2 + 1), dec_(std::move(decomposition)) {
+                               field::DecompositionPtr decomposition, XZBoundary xz)
+    : g_(g), c_(c), walls_xz_(xz == XZBoundary::walls), nh_(g.nx / 2 + 1),
+      dec_(std::move(decomposition)) {
+  if (walls_xz_) {
+    if (distributed() || g.periodic_y)
+      throw RunError("spectral solver: walls in x and z need one rank and walls in y");
+    const std::size_t nreal = static_cast<std::size_t>(g.nx) * g.ny * g.nz;
+    buf_ = static_cast<real*>(fftw_malloc(sizeof(real) * nreal));
+    if (!buf_) throw RunError("cannot allocate the FFT buffers");
+    {
+      std::lock_guard<std::mutex> lock(planner_mutex());
+      const unsigned flags = FFTW_ESTIMATE | FFTW_UNALIGNED;
+      // One x-z plane in place; executed plane by plane.
+      plan_f_ = fftw_plan_r2r_2d(g.nz, g.nx, buf_, buf_, FFTW_REDFT10, FFTW_REDFT10, flags);
+      plan_b_ = fftw_plan_r2r_2d(g.nz, g.nx, buf_, buf_, FFTW_REDFT01, FFTW_REDFT01, flags);
+    }
+    if (!plan_f_ || !plan_b_) throw RunError("FFTW could not plan the cosine transforms");
+    uniform_ = c.cx == 0 && c.cz == 0 && c.c0 != 0;
+    const int nx = g.nx;
+    // Modes q = k nx + m, the r2r plane's layout.
+    factorise(uniform_ ? 1 : static_cast<std::size_t>(nx) * g.nz, [&](std::size_t q, bool& pin) {
+      const int k = static_cast<int>(q / nx), m = static_cast<int>(q % nx);
+      pin = (m == 0 && k == 0 && c.c0 == 0);
+      return c.c0 + c.cx * eig_walls(m, nx, g.dx) + c.cz * eig_walls(k, g.nz, g.dz);
+    });
+    return;
+  }
   if (distributed()) {
     plan_distributed();
     return;
@@ -221,6 +251,13 @@ void SpectralSolver::set_xz_heat(real tx, real tz) {
     throw RunError("spectral solver: the x-z heat times must be >= 0");
   const bool slab = distributed();
   const int nzg = slab ? g_.nz_global : g_.nz;
+  if (walls_xz_) {  // cosine modes q = k nx + m
+    xz_factor_.resize(static_cast<std::size_t>(g_.nx) * nzg);
+    for (std::size_t q = 0; q < xz_factor_.size(); ++q)
+      xz_factor_[q] = std::exp(tx * eig_walls(static_cast<int>(q % g_.nx), g_.nx, g_.dx) +
+                               tz * eig_walls(static_cast<int>(q / g_.nx), nzg, g_.dz));
+    return;
+  }
   const std::size_t nq = static_cast<std::size_t>(slab ? nm_ : nh_) * nzg;
   xz_factor_.resize(nq);
   for (std::size_t q = 0; q < nq; ++q) {
@@ -231,7 +268,8 @@ void SpectralSolver::set_xz_heat(real tx, real tz) {
   }
 }
 
-void SpectralSolver::scale_plane(std::complex<real>* d, std::size_t nm, real norm) const {
+template <class T>
+void SpectralSolver::scale_plane(T* d, std::size_t nm, real norm) const {
   if (xz_factor_.empty()) {
     if (norm != 1)
       for (std::size_t q = 0; q < nm; ++q) d[q] *= norm;
@@ -245,6 +283,10 @@ void SpectralSolver::solve(field::Field& f, int repeats) {
     throw RunError("spectral solver: repeated solves need c0 != 0 and repeats >= 1");
   if (distributed()) {
     solve_distributed(f, repeats);
+    return;
+  }
+  if (walls_xz_) {
+    solve_walls_xz(f, repeats);
     return;
   }
   const int nx = g_.nx, ny = g_.ny, nz = g_.nz, nh = nh_;
@@ -297,13 +339,38 @@ void SpectralSolver::solve(field::Field& f, int repeats) {
   }
 }
 
-void SpectralSolver::thomas(std::complex<real>* d0, std::size_t nm, int repeats) const {
+void SpectralSolver::solve_walls_xz(field::Field& f, int repeats) {
+  const int nx = g_.nx, ny = g_.ny, nz = g_.nz;
+  const auto pf = static_cast<fftw_plan>(plan_f_);
+  const auto pb = static_cast<fftw_plan>(plan_b_);
+  const std::size_t plane = static_cast<std::size_t>(nx) * nz;
+  // REDFT10 then REDFT01 multiply by 2n in each direction.
+  const real norm = 1.0 / (4.0 * nx * nz);
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j < ny; ++j) {
+    real* b = buf_ + j * plane;
+    for (int k = 0; k < nz; ++k) std::copy_n(&f(0, j, k), nx, b + static_cast<std::size_t>(k) * nx);
+    fftw_execute_r2r(pf, b, b);
+    scale_plane(b, plane, norm);
+  }
+  if (c_.c0 == 0) buf_[0] = 0;  // pinned row of the mean mode
+  thomas(buf_, plane, repeats);
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j < ny; ++j) {
+    real* b = buf_ + j * plane;
+    fftw_execute_r2r(pb, b, b);
+    for (int k = 0; k < nz; ++k) std::copy_n(b + static_cast<std::size_t>(k) * nx, nx, &f(0, j, k));
+  }
+}
+
+template <class T>
+void SpectralSolver::thomas(T* d0, std::size_t nm, int repeats) const {
   if (uniform_) thomas_kernel<true>(d0, nm, repeats);
   else thomas_kernel<false>(d0, nm, repeats);
 }
 
-template <bool Uniform>
-void SpectralSolver::thomas_kernel(std::complex<real>* d0, std::size_t nm, int repeats) const {
+template <bool Uniform, class T>
+void SpectralSolver::thomas_kernel(T* d0, std::size_t nm, int repeats) const {
   // Thomas algorithm across all modes at once (inner loop contiguous in the mode index); a
   // uniform system has one factor per row j for every mode.
   const int ny = g_.ny;
@@ -317,14 +384,14 @@ void SpectralSolver::thomas_kernel(std::complex<real>* d0, std::size_t nm, int r
       for (std::size_t q = q0; q < q1; ++q) d0[q] *= inv_[Uniform ? 0 : q];
       for (int j = 1; j < ny; ++j) {
         const real a = a_[j];
-        std::complex<real>* d = d0 + j * nm;
-        const std::complex<real>* dm = d - nm;
+        T* d = d0 + j * nm;
+        const T* dm = d - nm;
         const real* iv = inv_.data() + j * stride;
         for (std::size_t q = q0; q < q1; ++q) d[q] = (d[q] - a * dm[q]) * iv[Uniform ? 0 : q];
       }
       for (int j = ny - 2; j >= 0; --j) {
-        std::complex<real>* d = d0 + j * nm;
-        const std::complex<real>* dp = d + nm;
+        T* d = d0 + j * nm;
+        const T* dp = d + nm;
         const real* c = cp_.data() + j * stride;
         for (std::size_t q = q0; q < q1; ++q) d[q] -= c[Uniform ? 0 : q] * dp[q];
       }

@@ -34,11 +34,17 @@ struct HelmholtzCoeffs {
   real c0 = 0, cx = 1, cy = 1, cz = 1;
 };
 
+/// The x and z boundaries: periodic, or zero normal flux through walls at both ends of both
+/// directions (a closed box; cosine transforms, DCT-II forward and DCT-III back, diagonalise the
+/// cell-centred Neumann operator). Walls: one rank and walls in y for now.
+enum class XZBoundary { periodic, walls };
+
 class SpectralSolver {
  public:
   /// `g` is this rank's slab of `decomposition` (the whole grid when it is null or one rank).
   SpectralSolver(const grid::Grid& g, HelmholtzCoeffs c,
-                 field::DecompositionPtr decomposition = nullptr);
+                 field::DecompositionPtr decomposition = nullptr,
+                 XZBoundary xz = XZBoundary::periodic);
   ~SpectralSolver();
   SpectralSolver(const SpectralSolver&) = delete;
   SpectralSolver& operator=(const SpectralSolver&) = delete;
@@ -49,7 +55,8 @@ class SpectralSolver {
   /// `repeats` > 1 applies the inverse that many times between one pair of FFTs (the implicit
   /// diffusion steps of the averaging: the modes are independent, so this is n solves in one).
   void solve(field::Field& f, int repeats = 1);
-  /// out = operator applied to x (x's ghosts filled: zero-gradient or periodic in y).
+  /// out = operator applied to x (x's ghosts filled: zero-gradient or periodic in y; with walls
+  /// in x and z, zero-gradient there too).
   void apply(const field::Field& x, field::Field& out) const;
   /// From now on solve() also multiplies each x-z mode, between the FFTs, by
   /// exp(tx lam_x + tz lam_z), lam the second difference's eigenvalue (<= 0): the exact heat
@@ -61,6 +68,7 @@ class SpectralSolver {
  private:
   const grid::Grid& g_;
   HelmholtzCoeffs c_;
+  bool walls_xz_ = false;  // XZBoundary::walls: real cosine spectra, buf_ transformed in place
   int nh_;                // nx/2 + 1 complex modes in x
   real* buf_ = nullptr;   // real values, walls: [j][k][i]; periodic: [k][j][i]
   std::complex<real>* spec_ = nullptr;
@@ -95,11 +103,14 @@ class SpectralSolver {
   template <class Lambda>
   void factorise(std::size_t nm, Lambda lam);
   /// Thomas solves of the nm mode columns in d ([j][mode]), `repeats` times.
-  void thomas(std::complex<real>* d, std::size_t nm, int repeats) const;
-  template <bool Uniform>
-  void thomas_kernel(std::complex<real>* d, std::size_t nm, int repeats) const;
+  template <class T>
+  void thomas(T* d, std::size_t nm, int repeats) const;
+  template <bool Uniform, class T>
+  void thomas_kernel(T* d, std::size_t nm, int repeats) const;
   /// One j plane's nm modes times the x-z factor and `norm`.
-  void scale_plane(std::complex<real>* d, std::size_t nm, real norm) const;
+  template <class T>
+  void scale_plane(T* d, std::size_t nm, real norm) const;
+  void solve_walls_xz(field::Field& f, int repeats);
 };
 
 }  // namespace sandflow::fluid

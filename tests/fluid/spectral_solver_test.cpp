@@ -18,8 +18,23 @@ using field::Loc;
 
 namespace {
 
+// Zero-gradient ghosts in x and z: the walls of a closed box (XZBoundary::walls).
+void mirror_xz(const grid::Grid& g, Field& x) {
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j) {
+      x(-1, j, k) = x(0, j, k);
+      x(g.nx, j, k) = x(g.nx - 1, j, k);
+    }
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      x(i, j, -1) = x(i, j, 0);
+      x(i, j, g.nz) = x(i, j, g.nz - 1);
+    }
+}
+
 // Random x -> apply operator -> solve -> compare with x (up to a constant for Poisson).
-real roundtrip_error(const grid::Grid& g, fluid::HelmholtzCoeffs c) {
+real roundtrip_error(const grid::Grid& g, fluid::HelmholtzCoeffs c,
+                     fluid::XZBoundary xz = fluid::XZBoundary::periodic) {
   fluid::Walls walls{g.periodic_y ? fluid::Wall::periodic : fluid::Wall::no_slip,
                      g.periodic_y ? fluid::Wall::periodic : fluid::Wall::no_slip};
   Field x(g.nx, g.ny, g.nz, Loc::cell), b(g.nx, g.ny, g.nz, Loc::cell);
@@ -29,7 +44,8 @@ real roundtrip_error(const grid::Grid& g, fluid::HelmholtzCoeffs c) {
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) x(i, j, k) = U(rng);
   fluid::fill_scalar_halo(x, walls, false);
-  fluid::SpectralSolver s(g, c);
+  if (xz == fluid::XZBoundary::walls) mirror_xz(g, x);
+  fluid::SpectralSolver s(g, c, nullptr, xz);
   s.apply(x, b);
   s.solve(b);
   const real shift = (c.c0 == 0) ? test::volume_mean(b, g) - test::volume_mean(x, g) : 0.0;
@@ -147,4 +163,80 @@ TEST(SpectralSolver, RepeatedSolveEqualsRepeatedSolves) {
   fluid::SpectralSolver poisson(g, {0, 1, 1, 1});
   Field f(g.nx, g.ny, g.nz, Loc::cell);
   EXPECT_THROW(poisson.solve(f, 2), sandflow::RunError);
+}
+
+// Walls in x and z (a closed box, cosine transforms): the inverse of the Neumann operator to
+// round-off, Poisson and Helmholtz, on a stretched grid (error observed ~1e-13).
+TEST(SpectralSolver, InvertsClosedBoxOperatorToRoundOff) {
+  grid::Grid g(20, 18, 12, 2.0, 1.0, 1.5, grid::Stretch::tanh_bottom, 2.0);
+  EXPECT_LT(roundtrip_error(g, {0, 1, 1, 1}, fluid::XZBoundary::walls), 1e-10);
+  EXPECT_LT(roundtrip_error(g, {1.0, -0.01, -0.002, -0.01}, fluid::XZBoundary::walls), 1e-12);
+  // The periodic solver on the same operator is not its inverse: the test can fail.
+  grid::Grid h(20, 18, 12, 2.0, 1.0, 1.5, grid::Stretch::tanh_bottom, 2.0);
+  Field x(h.nx, h.ny, h.nz, Loc::cell), b(h.nx, h.ny, h.nz, Loc::cell);
+  for (int k = 0; k < h.nz; ++k)
+    for (int j = 0; j < h.ny; ++j)
+      for (int i = 0; i < h.nx; ++i) x(i, j, k) = std::cos(0.3 * i + 0.2 * k) + 0.1 * j;
+  fluid::fill_scalar_halo(x, {fluid::Wall::no_slip, fluid::Wall::no_slip}, false);
+  mirror_xz(h, x);
+  fluid::SpectralSolver walled(h, {1.0, -0.01, -0.002, -0.01}, nullptr, fluid::XZBoundary::walls);
+  walled.apply(x, b);
+  fluid::SpectralSolver(h, {1.0, -0.01, -0.002, -0.01}).solve(b);
+  real err = 0;
+  for (int k = 0; k < h.nz; ++k)
+    for (int j = 0; j < h.ny; ++j)
+      for (int i = 0; i < h.nx; ++i) err = std::max(err, std::abs(b(i, j, k) - x(i, j, k)));
+  EXPECT_GT(err, 1e-4);
+}
+
+// Manufactured solution with zero normal gradient on all six faces of a closed box,
+// p = cos(pi x/lx) cos(2 pi z/lz) cos(pi y/ly) + cos(2 pi y/ly), on a tanh-stretched grid:
+// second order, observed order in [1.9, 2.1] over two refinements.
+TEST(SpectralSolver, ClosedBoxPoissonSecondOrder) {
+  const real lx = 2, ly = 1, lz = 1;
+  const real ax = pi / lx, ay = pi / ly, az = 2 * pi / lz;
+  std::vector<real> errs;
+  for (int n : {16, 32, 64}) {
+    grid::Grid g(n, n, n / 2, lx, ly, lz, grid::Stretch::tanh_bottom, 1.5);
+    Field f(g.nx, g.ny, g.nz, Loc::cell), ex(g.nx, g.ny, g.nz, Loc::cell);
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          const real x = g.xc(i), y = g.yc(j), z = g.zc(k);
+          const real c3 = std::cos(ax * x) * std::cos(ay * y) * std::cos(az * z);
+          ex(i, j, k) = c3 + std::cos(2 * ay * y);
+          f(i, j, k) = -(ax * ax + ay * ay + az * az) * c3 - 4 * ay * ay * std::cos(2 * ay * y);
+        }
+    fluid::SpectralSolver s(g, {0, 1, 1, 1}, nullptr, fluid::XZBoundary::walls);
+    s.solve(f);
+    const real shift = test::volume_mean(f, g) - test::volume_mean(ex, g);
+    real err = 0;
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i)
+          err = std::max(err, std::abs(f(i, j, k) - shift - ex(i, j, k)));
+    errs.push_back(err);
+  }
+  test::expect_order(errs, 1.9, 2.1);
+}
+
+// The averaging's smoothing in a closed box: diffusion steps with the exact x-z semigroup keep
+// a deposit's integral to round-off (1e-13) next to every wall (the kernel reflected, nothing
+// leaves), and stay non-negative; a deposit in a corner cell spreads into the box.
+TEST(SpectralSolver, ClosedBoxSmoothingConservesNextToTheWalls) {
+  grid::Grid g(12, 16, 10, 1.0, 0.5, 0.8, grid::Stretch::tanh_bottom, 2.0);
+  Field f(g.nx, g.ny, g.nz, Loc::cell);
+  f(0, 0, 0) = 1, f(g.nx - 1, 3, g.nz - 1) = 2, f(5, g.ny - 1, 0) = 1;
+  const real before = test::volume_mean(f, g);
+  fluid::SpectralSolver s(g, {1.0, 0, -0.01, 0}, nullptr, fluid::XZBoundary::walls);
+  s.set_xz_heat(0.01, 0.01);
+  s.solve(f, 4);
+  EXPECT_NEAR(test::volume_mean(f, g), before, 1e-13 * before);
+  real lo = 1;
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) lo = std::min(lo, f(i, j, k));
+  EXPECT_GT(lo, -1e-12);
+  EXPECT_LT(f(0, 0, 0), 0.5);  // it did spread
+  EXPECT_GT(f(1, 0, 0), 1e-3);
 }
