@@ -4,7 +4,8 @@
     validation/plot_ripples.py BED.csv FIGURE.png [RUN_DIR]
 
 With RUN_DIR it first writes BED.csv from RUN_DIR/bed_surface.csv: the rows of the release stage
-(the last row of stages.csv) every EVERY = 0.05 s, t* = (t - t_release) U_b / H_b, and the bed
+(the last row of stages.csv) every EVERY = 0.05 s, t* = (t - t_release) U_b / H_b (U_b the run's
+[fluid] u_bulk, H_b its [coupling] flow_depth), and the bed
 height eta - <eta> of each column in d_p to two decimals (the bed's mean rises as it dilates at
 the release; the diagram shows the relief). Then it draws FIGURE.png from BED.csv: the diagram,
 and the bed's rms relief and crest-to-trough height against t*.
@@ -12,11 +13,15 @@ and the bed's rms relief and crest-to-trough height against t*.
 import csv
 import math
 import sys
+import tomllib
 
-D_P, U_B, H_B, EVERY = 0.5e-3, 0.5217, 0.0115, 0.05
+D_P, EVERY = 0.5e-3, 0.05
 
 
 def write_table(run, out):
+    with open(f"{run}/config.toml", "rb") as f:
+        cfg = tomllib.load(f)
+    u_b, h_b = cfg["fluid"]["u_bulk"], cfg["coupling"]["flow_depth"]
     with open(f"{run}/stages.csv") as f:
         t_rel = float(list(csv.DictReader(f))[-1]["time"])
     with open(f"{run}/bed_surface.csv") as f:
@@ -33,7 +38,7 @@ def write_table(run, out):
             next_t += EVERY
             eta = [float(v) for v in r[1:]]
             m = sum(eta) / len(eta)
-            w.writerow([f"{(t - t_rel) * U_B / H_B:.2f}"] + [f"{(e - m) / D_P:.2f}" for e in eta])
+            w.writerow([f"{(t - t_rel) * u_b / h_b:.2f}"] + [f"{(e - m) / D_P:.2f}" for e in eta])
 
 
 def plot(table, figure):
