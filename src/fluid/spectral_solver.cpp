@@ -48,7 +48,7 @@ SpectralSolver::SpectralSolver(const grid::Grid& g, HelmholtzCoeffs c,
     if (!plan_f_ || !plan_b_) throw RunError("FFTW could not plan the cosine transforms");
     uniform_ = c.cx == 0 && c.cz == 0 && c.c0 != 0;
     const int nx = g.nx;
-    // Modes q = k nx + m, the r2r plane's layout.
+    // Modes q = k nx + m, the r2r plane's layout; uniform: mode 0's system for all.
     factorise(uniform_ ? 1 : static_cast<std::size_t>(nx) * g.nz, [&](std::size_t q, bool& pin) {
       const int k = static_cast<int>(q / nx), m = static_cast<int>(q % nx);
       pin = (m == 0 && k == 0 && c.c0 == 0);
@@ -94,16 +94,9 @@ SpectralSolver::SpectralSolver(const grid::Grid& g, HelmholtzCoeffs c,
         }
     return;
   }
-  // Modes q = k nh + m; one system for all of them when only y couples the cells.
+  // Modes q = k nh + m; one system for all of them when only y couples the cells (mode 0's).
   uniform_ = c.cx == 0 && c.cz == 0 && c.c0 != 0;
-  if (uniform_) {
-    factorise(1, [&](std::size_t, bool& pin) {
-      pin = false;
-      return c.c0;
-    });
-    return;
-  }
-  factorise(static_cast<std::size_t>(nh_) * nz, [&](std::size_t q, bool& pin) {
+  factorise(uniform_ ? 1 : static_cast<std::size_t>(nh_) * nz, [&](std::size_t q, bool& pin) {
     const int k = static_cast<int>(q / nh_), m = static_cast<int>(q % nh_);
     pin = (m == 0 && k == 0 && c.c0 == 0);  // singular mean mode
     return c.c0 + sx * eig(m, nx, g.dx) + sz * eig(k, nz, g.dz);
@@ -221,14 +214,7 @@ void SpectralSolver::plan_distributed() {
     return;
   }
   uniform_ = sx == 0 && sz == 0 && c0 != 0;
-  if (uniform_) {
-    factorise(1, [&](std::size_t, bool& pin) {
-      pin = false;
-      return c0;
-    });
-    return;
-  }
-  factorise(nq, [&](std::size_t q, bool& pin) {
+  factorise(uniform_ ? 1 : nq, [&](std::size_t q, bool& pin) {
     const int m = m0_ + static_cast<int>(q / nzg), k = static_cast<int>(q % nzg);
     pin = (m == 0 && k == 0 && c0 == 0);
     return c0 + sx * eig(m, nx, g_.dx) + sz * eig(k, nzg, g_.dz);

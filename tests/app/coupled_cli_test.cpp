@@ -194,3 +194,39 @@ TEST(CoupledCli, CheckPrintsTheCostFromAShortTiming) {
       << r.output;
   EXPECT_GT(std::stod(m[1]), 0);
 }
+
+// `bench coupled --from RUN` times a run's own steps from its newest checkpoint (here the tiny
+// case's, in its release): one JSON line with the run's grains, the parts of the step nested as
+// they are measured (smoothing within averaging within coupling), no Case 1 projection, and
+// the run directory left as it was. --skin goes with --from only; a directory that is not a run
+// is refused by name.
+TEST(CoupledCli, BenchFromARunTimesItsOwnSteps) {
+  const auto dir = scratch("coupled_bench_from");
+  const std::string c = write_case(dir, coupled_case).string();
+  const auto run = dir / "run";
+  ASSERT_EQ(sandflow("run " + c + " --threads 1 --out " + run.string()).code, 0);
+  const std::string before = slurp(run / "checkpoints/checkpoint_000005040.bin");
+  const std::string cache = " --cache " + (dir / "cache").string();
+  const Result r = sandflow("bench coupled --from " + run.string() + " --steps 2 --threads 1 --skin 0.2" + cache);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto num = [&](const std::string& key) {
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(r.output, m, std::regex("\"" + key + "\":([0-9.e+-]+)"))) << key << "\n" << r.output;
+    return m.size() > 1 ? std::stod(m[1]) : -1.0;
+  };
+  EXPECT_EQ(num("grains"), 545);
+  const double coupling = num("coupling_s"), averaging = num("averaging_s"), smoothing = num("smoothing_s");
+  EXPECT_GT(smoothing, 0);
+  EXPECT_LE(smoothing, averaging);
+  EXPECT_LE(averaging, coupling);
+  EXPECT_LE(coupling, num("seconds_per_fluid_step"));
+  EXPECT_GE(num("list_builds_per_fluid_step"), 0);
+  EXPECT_NE(r.output.find("\"projected_case1_hours\":null"), std::string::npos) << r.output;
+  EXPECT_TRUE(slurp(run / "checkpoints/checkpoint_000005040.bin") == before);
+  const Result skin = sandflow("bench coupled --skin 0.2 --steps 1" + cache);
+  EXPECT_NE(skin.code, 0);
+  EXPECT_NE(skin.output.find("--skin"), std::string::npos) << skin.output;
+  const Result none = sandflow("bench coupled --from " + dir.string() + " --steps 1" + cache);
+  EXPECT_NE(none.code, 0);
+  EXPECT_NE(none.output.find("not a run directory"), std::string::npos) << none.output;
+}
