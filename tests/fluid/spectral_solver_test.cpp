@@ -76,13 +76,15 @@ TEST(SpectralSolver, InvertsPeriodicBoxOperatorToRoundOff) {
   EXPECT_LT(roundtrip_error(g, {1, -0.01, -0.01, -0.01}), 1e-12);
 }
 
-// Manufactured solution p = cos(2 pi x/lx) cos(2 pi z/lz) cos(pi y/ly) + cos(2 pi y/ly) (zero
-// wall-normal gradient at both walls, a non-zero mean profile) on a tanh-stretched grid. The
-// discrete solution converges at second order: observed order in [1.9, 2.1] over two
-// refinements (max-norm errors after removing the free constant).
-TEST(SpectralSolver, PoissonSecondOrderOnStretchedGrid) {
+namespace {
+
+// Max-norm errors (free constant removed) of the Poisson solve of the manufactured solution
+// p = cos(ax x) cos(pi y/ly) cos(2 pi z/lz) + cos(2 pi y/ly) (zero wall-normal gradient at the
+// y walls, a non-zero mean profile) on tanh-stretched grids of n = 16, 32, 64: ax = 2 pi/lx for
+// periodic x and z, pi/lx for the closed box (zero gradient on all six faces).
+std::vector<real> poisson_mms_errors(fluid::XZBoundary xz) {
   const real lx = 2, ly = 1, lz = 1;
-  const real ax = 2 * pi / lx, ay = pi / ly, az = 2 * pi / lz;
+  const real ax = (xz == fluid::XZBoundary::walls ? 1 : 2) * pi / lx, ay = pi / ly, az = 2 * pi / lz;
   std::vector<real> errs;
   for (int n : {16, 32, 64}) {
     grid::Grid g(n, n, n / 2, lx, ly, lz, grid::Stretch::tanh_bottom, 1.5);
@@ -95,7 +97,7 @@ TEST(SpectralSolver, PoissonSecondOrderOnStretchedGrid) {
           ex(i, j, k) = c3 + std::cos(2 * ay * y);
           f(i, j, k) = -(ax * ax + ay * ay + az * az) * c3 - 4 * ay * ay * std::cos(2 * ay * y);
         }
-    fluid::SpectralSolver s(g, {0, 1, 1, 1});
+    fluid::SpectralSolver s(g, {0, 1, 1, 1}, nullptr, xz);
     s.solve(f);
     const real shift = test::volume_mean(f, g) - test::volume_mean(ex, g);
     real err = 0;
@@ -105,7 +107,15 @@ TEST(SpectralSolver, PoissonSecondOrderOnStretchedGrid) {
           err = std::max(err, std::abs(f(i, j, k) - shift - ex(i, j, k)));
     errs.push_back(err);
   }
-  test::expect_order(errs, 1.9, 2.1);
+  return errs;
+}
+
+}  // namespace
+
+// The manufactured solution above, periodic in x and z: second order, observed order in
+// [1.9, 2.1] over two refinements.
+TEST(SpectralSolver, PoissonSecondOrderOnStretchedGrid) {
+  test::expect_order(poisson_mms_errors(fluid::XZBoundary::periodic), 1.9, 2.1);
 }
 
 // An implicit diffusion step (I - dt D Laplacian) x = f with zero-flux walls conserves the
@@ -172,52 +182,26 @@ TEST(SpectralSolver, InvertsClosedBoxOperatorToRoundOff) {
   EXPECT_LT(roundtrip_error(g, {0, 1, 1, 1}, fluid::XZBoundary::walls), 1e-10);
   EXPECT_LT(roundtrip_error(g, {1.0, -0.01, -0.002, -0.01}, fluid::XZBoundary::walls), 1e-12);
   // The periodic solver on the same operator is not its inverse: the test can fail.
-  grid::Grid h(20, 18, 12, 2.0, 1.0, 1.5, grid::Stretch::tanh_bottom, 2.0);
-  Field x(h.nx, h.ny, h.nz, Loc::cell), b(h.nx, h.ny, h.nz, Loc::cell);
-  for (int k = 0; k < h.nz; ++k)
-    for (int j = 0; j < h.ny; ++j)
-      for (int i = 0; i < h.nx; ++i) x(i, j, k) = std::cos(0.3 * i + 0.2 * k) + 0.1 * j;
+  Field x(g.nx, g.ny, g.nz, Loc::cell), b(g.nx, g.ny, g.nz, Loc::cell);
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) x(i, j, k) = std::cos(0.3 * i + 0.2 * k) + 0.1 * j;
   fluid::fill_scalar_halo(x, {fluid::Wall::no_slip, fluid::Wall::no_slip}, false);
-  mirror_xz(h, x);
-  fluid::SpectralSolver walled(h, {1.0, -0.01, -0.002, -0.01}, nullptr, fluid::XZBoundary::walls);
+  mirror_xz(g, x);
+  fluid::SpectralSolver walled(g, {1.0, -0.01, -0.002, -0.01}, nullptr, fluid::XZBoundary::walls);
   walled.apply(x, b);
-  fluid::SpectralSolver(h, {1.0, -0.01, -0.002, -0.01}).solve(b);
+  fluid::SpectralSolver(g, {1.0, -0.01, -0.002, -0.01}).solve(b);
   real err = 0;
-  for (int k = 0; k < h.nz; ++k)
-    for (int j = 0; j < h.ny; ++j)
-      for (int i = 0; i < h.nx; ++i) err = std::max(err, std::abs(b(i, j, k) - x(i, j, k)));
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) err = std::max(err, std::abs(b(i, j, k) - x(i, j, k)));
   EXPECT_GT(err, 1e-4);
 }
 
-// Manufactured solution with zero normal gradient on all six faces of a closed box,
-// p = cos(pi x/lx) cos(2 pi z/lz) cos(pi y/ly) + cos(2 pi y/ly), on a tanh-stretched grid:
+// The same manufactured solution in a closed box (zero normal gradient on all six faces):
 // second order, observed order in [1.9, 2.1] over two refinements.
 TEST(SpectralSolver, ClosedBoxPoissonSecondOrder) {
-  const real lx = 2, ly = 1, lz = 1;
-  const real ax = pi / lx, ay = pi / ly, az = 2 * pi / lz;
-  std::vector<real> errs;
-  for (int n : {16, 32, 64}) {
-    grid::Grid g(n, n, n / 2, lx, ly, lz, grid::Stretch::tanh_bottom, 1.5);
-    Field f(g.nx, g.ny, g.nz, Loc::cell), ex(g.nx, g.ny, g.nz, Loc::cell);
-    for (int k = 0; k < g.nz; ++k)
-      for (int j = 0; j < g.ny; ++j)
-        for (int i = 0; i < g.nx; ++i) {
-          const real x = g.xc(i), y = g.yc(j), z = g.zc(k);
-          const real c3 = std::cos(ax * x) * std::cos(ay * y) * std::cos(az * z);
-          ex(i, j, k) = c3 + std::cos(2 * ay * y);
-          f(i, j, k) = -(ax * ax + ay * ay + az * az) * c3 - 4 * ay * ay * std::cos(2 * ay * y);
-        }
-    fluid::SpectralSolver s(g, {0, 1, 1, 1}, nullptr, fluid::XZBoundary::walls);
-    s.solve(f);
-    const real shift = test::volume_mean(f, g) - test::volume_mean(ex, g);
-    real err = 0;
-    for (int k = 0; k < g.nz; ++k)
-      for (int j = 0; j < g.ny; ++j)
-        for (int i = 0; i < g.nx; ++i)
-          err = std::max(err, std::abs(f(i, j, k) - shift - ex(i, j, k)));
-    errs.push_back(err);
-  }
-  test::expect_order(errs, 1.9, 2.1);
+  test::expect_order(poisson_mms_errors(fluid::XZBoundary::walls), 1.9, 2.1);
 }
 
 // The averaging's smoothing in a closed box: diffusion steps with the exact x-z semigroup keep
