@@ -35,6 +35,8 @@ struct BenchCoupledOptions {
   std::string cache = "runs/bench_coupled_cache";
   std::string from;  // a run directory: time its steps from its newest checkpoint
   double skin = 0;   // with --from: the DEM's list skin relative to d_max (0: the run's)
+  std::vector<std::string> sets;  // KEY=VALUE over the case's (or the run's) config
+  int warmup = 2;                 // untimed fluid steps first
 };
 
 std::vector<std::string> scaled(const BenchCoupledOptions& o, Config& full) {
@@ -88,7 +90,9 @@ std::unique_ptr<cases::CoupledSimulation> simulation(const BenchCoupledOptions& 
                                                      const std::vector<std::string>& sets,
                                                      const Comm& comm) {
   if (o.from.empty()) {
-    Config cfg = Config::from_file(o.case_file, sets);
+    std::vector<std::string> all = sets;
+    all.insert(all.end(), o.sets.begin(), o.sets.end());
+    Config cfg = Config::from_file(o.case_file, all);
     auto sim = std::make_unique<cases::CoupledSimulation>(cfg, comm);
     sim->prepare();
     sim->begin_stage(0);  // the release: flow and grains together
@@ -97,7 +101,7 @@ std::unique_ptr<cases::CoupledSimulation> simulation(const BenchCoupledOptions& 
   const io::RunDir dir = io::RunDir::follow(o.from);
   if (!std::filesystem::exists(dir.config_file()))
     throw InputError(fmt::format("--from {}: no config.toml there (not a run directory)", o.from));
-  Config cfg = Config::from_file(dir.config_file());
+  Config cfg = Config::from_file(dir.config_file(), o.sets);
   if (cfg.section("case").string("type", "granular") != "coupled")
     throw InputError(fmt::format("--from {}: [case] type is not 'coupled'", o.from));
   const auto reader = dir.newest_checkpoint();
@@ -116,6 +120,7 @@ std::unique_ptr<cases::CoupledSimulation> simulation(const BenchCoupledOptions& 
 void run_bench_coupled(const BenchCoupledOptions& o) {
   if (!(o.scale > 0 && o.scale <= 1)) throw InputError("--scale must be in (0, 1]");
   if (o.steps < 1) throw InputError("--steps must be >= 1");
+  if (o.warmup < 0) throw InputError("--warmup must be >= 0");
   if (o.threads < 0) throw InputError("--threads must be >= 1");
   if (o.skin < 0 || (o.skin > 0 && o.from.empty()))
     throw InputError("--skin must be > 0 and goes with --from (got " + std::to_string(o.skin) + ")");
@@ -124,14 +129,14 @@ void run_bench_coupled(const BenchCoupledOptions& o) {
   const std::vector<std::string> sets = o.from.empty() ? settled_bed(o, world) : std::vector<std::string>{};
   struct Timing {
     double per_step, dem_s, fluid_s, coupling_s, averaging_s, smoothing_s, io_s, dem_alone, fluid_alone, comm_share;
-    double grains, cells, rebuilds;
+    double grains, cells, rebuilds, sleeping, skipped;
     long substeps;
     double dt_f, u_bulk, lx, lz;
   };
   auto measure = [&](const Comm& comm) {
     const auto owned = simulation(o, sets, comm);
     cases::CoupledSimulation& sim = *owned;
-    for (int n = 0; n < 2; ++n) sim.advance();  // the first steps: Euler start, pages touched
+    for (int n = 0; n < o.warmup; ++n) sim.advance();  // Euler start, pages touched (sleepers)
     comm.barrier();
     comm.reset_comm_seconds();
     const cases::StepTimes t0 = sim.coupler().times();
@@ -151,6 +156,12 @@ void run_bench_coupled(const BenchCoupledOptions& o) {
     t.averaging_s = comm.max(t1.averaging - t0.averaging) / steps;
     t.rebuilds = static_cast<double>(sim.system().rebuilds() - r0) / steps;
     t.smoothing_s = comm.max(t1.smoothing - t0.smoothing) / steps;
+    {  // what sleeping ([dem] sleep) spared at the end of the timed steps
+      const dem::Diagnostics d = sim.system().diagnostics();
+      t.sleeping = d.mobile ? static_cast<double>(d.sleeping) / static_cast<double>(d.mobile) : 0;
+      const double groups = comm.sum(static_cast<double>(sim.system().neighbours().groups()));
+      t.skipped = groups > 0 ? comm.sum(static_cast<double>(sim.system().skipped_groups())) / groups : 0;
+    }
     const double io0 = omp_get_wtime();
     sim.write_snapshot(std::filesystem::path(o.cache) / "snapshot", 0);
     t.io_s = comm.max(omp_get_wtime() - io0);
@@ -202,11 +213,12 @@ void run_bench_coupled(const BenchCoupledOptions& o) {
               "\"dem_s\":%.6g,\"fluid_s\":%.6g,\"coupling_s\":%.6g,\"averaging_s\":%.6g,"
               "\"smoothing_s\":%.6g,\"io_s\":%.6g,"
               "\"coupling_share\":%.4g,\"list_builds_per_fluid_step\":%.4g,\"dem_alone_s\":%.6g,\"dem_coupled_vs_alone\":%.4g,"
-              "\"fluid_alone_s\":%.6g,\"projected_case1_hours\":%s%s}\n",
+              "\"fluid_alone_s\":%.6g,\"sleeping_share\":%.4g,\"skipped_groups_share\":%.4g,"
+              "\"projected_case1_hours\":%s%s}\n",
               (o.from.empty() ? o.case_file : o.from).c_str(), o.from.empty() ? o.scale : 1.0, t.grains, t.cells, omp_get_max_threads(), o.steps,
               t.substeps, t.per_step, t.dem_s, t.fluid_s, t.coupling_s, t.averaging_s, t.smoothing_s, t.io_s,
               t.coupling_s / t.per_step, t.rebuilds, t.dem_alone, t.dem_s / t.dem_alone, t.fluid_alone,
-              projected.c_str(), scaling.c_str());
+              t.sleeping, t.skipped, projected.c_str(), scaling.c_str());
 }
 
 void add(CLI::App& root, int& exit_code) {
@@ -223,6 +235,10 @@ void add(CLI::App& root, int& exit_code) {
                 "--case and --scale are then not used");
   c->add_option("--skin", opts->skin,
                 "with --from: the DEM list's skin relative to the largest diameter instead of the run's");
+  c->add_option("--set", opts->sets,
+                "KEY=VALUE over the config (repeatable), e.g. dem.sleep=true");
+  c->add_option("--warmup", opts->warmup, "untimed fluid steps before the timed ones")
+      ->default_val(opts->warmup);
   c->callback([opts, &exit_code] {
     run_bench_coupled(*opts);
     exit_code = 0;

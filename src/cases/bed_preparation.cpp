@@ -146,8 +146,10 @@ void BedBuild::load(const ArchiveReader& r, const std::string& pre) {
   settle_domain.wall_bottom = f[2] != 0;
   settle_domain.wall_top = f[3] != 0;
   dem::Particles::for_each_array(outside, [&](const char* name, auto& a) {
-    r.get(pre + "outside/" + name, a);
+    const std::string key = pre + "outside/" + name;
+    if (r.has(key) || !dem::Particles::optional_array(name)) r.get(key, a);
   });
+  outside.rest.resize(outside.id.size());
 }
 
 BedBuild build_bed(dem::System& sys, Config& cfg) {

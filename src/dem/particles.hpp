@@ -3,6 +3,7 @@
 // are flat loops (vectorisable, GPU-portable) and grains can be re-sorted by cell for locality.
 // Ids are stable for the whole run; the array index is not (re-sorting permutes it).
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "core/types.hpp"
@@ -30,6 +31,9 @@ struct Particles {
   std::vector<real> x, y, z;     // position [m]
   std::vector<real> vx, vy, vz;  // velocity [m/s]
   std::vector<real> wx, wy, wz;  // angular velocity [rad/s]
+  // Consecutive DEM steps the grain has been at rest (docs/dem.md, "Sleeping grains"); it
+  // sleeps once this reaches [dem] sleep_steps. Always 0 with sleeping off.
+  std::vector<std::uint16_t> rest;
   // --- recomputed every step ---
   std::vector<real> fx, fy, fz;  // total force [N] (contacts + gravity + external)
   std::vector<real> tx, ty, tz;  // total torque [N m]
@@ -59,6 +63,7 @@ struct Particles {
     f(Component{"position", "m", true}, pos, p.x, p.y, p.z);
     f(Component{"velocity", "m/s", true}, vel, p.vx, p.vy, p.vz);
     f(Component{"angular_velocity", "rad/s", true}, ang, p.wx, p.wy, p.wz);
+    f(Component{"rest", "steps", false}, none, p.rest);
     f(Component{"force", "N", true}, frc, p.fx, p.fy, p.fz);
     f(Component{"torque", "N m", false}, trq, p.tx, p.ty, p.tz);
     f(Component{"fluid_force", "N", true}, ffl, p.fex, p.fey, p.fez);
@@ -76,6 +81,9 @@ struct Particles {
       }
     });
   }
+
+  /// Arrays that files written before they existed lack: read as zeros.
+  static bool optional_array(const char* name) { return std::string_view(name) == "rest"; }
 
   std::size_t size() const { return id.size(); }
   bool is_fixed(std::size_t i) const { return kind[i] == static_cast<std::uint8_t>(Kind::fixed); }

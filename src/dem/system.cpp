@@ -217,6 +217,24 @@ real System::forces(Closing closing) {
   const std::size_t ng = nl_.groups();
   const std::size_t nchunks = (ng + chunk - 1) / chunk;
   real nc = 0, maxov = 0, maxd2 = 0;
+  // Sleeping: a skipped group keeps its springs, its grains' records and totals, and the tally
+  // of its last pass; the others are passed one group at a time, to keep their tallies.
+  const bool sleeping = prm_.sleep.on && closing != Closing::no_kick;
+  if (sleeping) {
+    skip_.resize(ng, 0);
+    group_nc_.resize(ng, 0);
+    group_ov_.resize(ng, 0);
+  }
+  // f(i0, i1) on the maximal runs of evaluated groups of [g0, g1) (all of it without sleeping).
+  const auto evaluated = [&](std::size_t g0, std::size_t g1, auto&& f) {
+    for (std::size_t g = g0; g < g1;) {
+      std::size_t e = g;
+      while (e < g1 && !(sleeping && skip_[e])) ++e;
+      if (e > g) f(g * lanes, std::min(n, e * lanes));
+      g = e;
+      while (g < g1 && sleeping && skip_[g]) ++g;
+    }
+  };
 #pragma omp parallel num_threads(nt) reduction(+ : nc) reduction(max : maxov, maxd2)
   {
     real* sums = sums_.data() + static_cast<std::size_t>(omp_get_thread_num()) * na * span;
@@ -231,20 +249,138 @@ real System::forces(Closing closing) {
       const std::size_t g0 = c * chunk, g1 = std::min(ng, g0 + chunk);
       const std::size_t i0 = g0 * lanes, i1 = std::min(n, g1 * lanes);
       mine.first = mo.first = i0;
-      const PairTally t = pair_pass(mine, g0, g1);
-      nc += t.contacts;
-      maxov = std::max(maxov, t.worst_overlap);
+      if (!sleeping) {
+        const PairTally t = pair_pass(mine, g0, g1);
+        nc += t.contacts;
+        maxov = std::max(maxov, t.worst_overlap);
+      } else {
+        for (std::size_t g = g0; g < g1; ++g) {
+          if (skip_[g]) {
+            for (std::size_t k = 0; k < na; ++k) std::fill_n(sums + k * span + (g - g0) * lanes, lanes, 0.0);
+          } else {
+            const PairTally t = pair_pass(mine, g, g + 1);
+            group_nc_[g] = t.contacts;
+            group_ov_[g] = t.worst_overlap;
+          }
+          nc += group_nc_[g];
+          maxov = std::max(maxov, group_ov_[g]);
+        }
+      }
       wall_forces<M, Update, Rolling>(i0, i1, sums, span, nc, maxov);
-      if (closing == Closing::into_next_step)
-        maxd2 = std::max(maxd2, advance_records(mo, i0, i1, now, next));
-      else
-        close<Rolling>(i0, i1, sums, span, closing == Closing::kick);
+      evaluated(g0, g1, [&](std::size_t a, std::size_t b) {
+        if (closing == Closing::into_next_step)
+          maxd2 = std::max(maxd2, advance_records(mo, a, b, now, next));
+        else
+          close<Rolling>(a, b, sums + (a - i0), span, closing == Closing::kick);
+      });
+      if (sleeping)
+        sleep_pass<Rolling>(i0, i1, sums, span, closing == Closing::into_next_step, now, next);
     }
   }
   contacts_ = nc;
   max_overlap_ = maxov;
+  if (sleeping) tallies_valid_ = true;
   if (closing == Closing::into_next_step) rec_.swap(rec_next_);
   return maxd2;
+}
+
+template <bool Rolling>
+void System::sleep_pass(std::size_t i0, std::size_t i1, const real* sums, std::size_t span,
+                        bool into_next, const real* now, real* next) {
+  Particles& p = p_;
+  const SleepParams& sl = prm_.sleep;
+  const std::size_t lanes = nl_.lanes();
+  const Vec3 gv = prm_.gravity;
+  const real g = std::sqrt(gv.x * gv.x + gv.y * gv.y + gv.z * gv.z);
+  const real* a[9];
+  for (std::size_t c = 0; c < (Rolling ? 9 : 6); ++c) a[c] = sums + c * span - i0;
+  // Frozen where it is: the record carried over, or p_ taken from it, at rest.
+  const auto hold = [&](std::size_t i, const real* in) {
+    if (into_next) {
+      std::copy_n(in, record_reals, next + record_reals * i);
+    } else {
+      p.x[i] = in[0], p.y[i] = in[1], p.z[i] = in[2];
+      p.vx[i] = p.vy[i] = p.vz[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0;
+    }
+  };
+  for (std::size_t i = i0; i < i1; ++i) {
+    const real* in = now + record_reals * i;
+    if (skip_[i / lanes]) {  // nothing around it moves: its totals in p_ still hold
+      hold(i, in);
+      continue;
+    }
+    if (p.is_fixed(i)) continue;
+    // The net force and torque of the step, as close and advance_records sum them.
+    const real m = p.mass[i], r = in[3];
+    const real F[3] = {a[0][i] + m * gv.x + p.fex[i], a[1][i] + m * gv.y + p.fey[i],
+                       a[2][i] + m * gv.z + p.fez[i]};
+    real T[3] = {-r * a[3][i] + p.tex[i], -r * a[4][i] + p.tey[i], -r * a[5][i] + p.tez[i]};
+    if constexpr (Rolling) { T[0] += a[6][i]; T[1] += a[7][i]; T[2] += a[8][i]; }
+    const real F2 = F[0] * F[0] + F[1] * F[1] + F[2] * F[2], W2 = m * m * g * g;
+    const auto totals = [&] {
+      p.fx[i] = F[0], p.fy[i] = F[1], p.fz[i] = F[2];
+      p.tx[i] = T[0], p.ty[i] = T[1], p.tz[i] = T[2];
+    };
+    if (asleep(i)) {
+      if (F2 > sl.wake_force * sl.wake_force * W2) {
+        p.rest[i] = 0;  // woken: the step just taken from rest stands
+      } else {
+        hold(i, in);
+        totals();
+      }
+      continue;
+    }
+    // Awake: the motion the step left it with.
+    const real* o = next + record_reals * i;
+    const real v2 = into_next ? o[4] * o[4] + o[5] * o[5] + o[6] * o[6]
+                              : p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+    const real w2 = into_next ? o[8] * o[8] + o[9] * o[9] + o[10] * o[10]
+                              : p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
+    const real vs2 = sl.speed * sl.speed * g * 2 * r;  // (speed sqrt(g d))^2
+    const bool still = v2 < vs2 && r * r * w2 < vs2 && F2 < sl.force * sl.force * W2;
+    p.rest[i] = still ? static_cast<std::uint16_t>(p.rest[i] + 1) : 0;
+    if (!asleep(i)) continue;
+    // Falls asleep where the step's forces found it (before the next drift: as step() does).
+    if (into_next) {
+      real* out = next + record_reals * i;
+      std::copy_n(in, record_reals, out);
+      out[4] = out[5] = out[6] = out[8] = out[9] = out[10] = 0;
+    } else {
+      p.vx[i] = p.vy[i] = p.vz[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0;
+    }
+    totals();
+  }
+}
+
+void System::update_skip() {
+  const std::size_t n = p_.size(), lanes = nl_.lanes(), ng = nl_.groups();
+  still_.resize(n + ghosts_.size());
+  for (std::size_t i = 0; i < n; ++i) still_[i] = p_.is_fixed(i) || asleep(i);
+  // Another rank's grain counts as moving unless fixed: its sleep is not known here.
+  for (std::size_t j = 0; j < ghosts_.size(); ++j) still_[n + j] = ghosts_.is_fixed(j);
+  skip_.assign(ng, 0);
+  if (!tallies_valid_) return;  // a new list: every group is passed once first
+  const long G = static_cast<long>(ng);
+#pragma omp parallel for schedule(static) num_threads(threads())
+  for (long g = 0; g < G; ++g) {
+    const std::size_t i0 = static_cast<std::size_t>(g) * lanes, i1 = std::min(n, i0 + lanes);
+    bool quiet = true;
+    for (std::size_t i = i0; i < i1 && quiet; ++i) quiet = still_[i];
+    for (std::size_t i = i0; i < i1 && quiet; ++i)
+      for (std::size_t m = 0; m < nl_.length[i] && quiet; ++m) quiet = still_[nl_.nbr[nl_.slot(i, m)]];
+    skip_[static_cast<std::size_t>(g)] = quiet;
+  }
+}
+
+void System::wake_by_force() {
+  Particles& p = p_;
+  const Vec3 gv = prm_.gravity;
+  const real g2 = gv.x * gv.x + gv.y * gv.y + gv.z * gv.z, k2 = prm_.sleep.wake_force * prm_.sleep.wake_force;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.is_fixed(i) || !asleep(i)) continue;
+    const real F2 = p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i] + p.fz[i] * p.fz[i];
+    if (F2 > k2 * p.mass[i] * p.mass[i] * g2) p.rest[i] = 0;
+  }
 }
 
 real System::compute_forces(bool update, Closing closing) {
@@ -283,10 +419,15 @@ bool System::kick_drift() {
   real *__restrict wx = p.wx.data(), *__restrict wy = p.wy.data(), *__restrict wz = p.wz.data();
   real *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict z = p.z.data();
   const real *__restrict rx = rx_.data(), *__restrict ry = ry_.data(), *__restrict rz = rz_.data();
+  // A sleeper (v = w = 0) takes no kick, so it stays put; without sleeping rest is 0 and the
+  // factor exactly 1.
+  const std::uint16_t* __restrict rest = p.rest.data();
+  const std::uint16_t asleep_at = static_cast<std::uint16_t>(prm_.sleep.steps);
   real maxd2 = 0;
 #pragma omp parallel for simd schedule(static) num_threads(threads()) reduction(max : maxd2)
   for (std::size_t i = 0; i < n; ++i) {
-    const real a = h * im[i], b = h * ii[i];
+    const real on = rest[i] >= asleep_at ? 0 : 1;
+    const real a = h * im[i] * on, b = h * ii[i] * on;
     const real ux = vx[i] + a * fx[i], uy = vy[i] + a * fy[i], uz = vz[i] + a * fz[i];
     vx[i] = ux; vy[i] = uy; vz[i] = uz;
     wx[i] += b * tx[i]; wy[i] += b * ty[i]; wz[i] += b * tz[i];
@@ -316,6 +457,7 @@ void System::run(long steps) {
   // starts from p_ as the caller left it; the steps after it advance the records the kernel
   // reads, and p_ takes the motion back when a rebuild needs it and when the run ends.
   if (steps <= 0) return;
+  if (prm_.sleep.on) wake_by_force();  // the external force may have changed since the last run
   bool stale = kick_drift();
   for (long s = 0;;) {
     if (decomposed()) stale = comm().any(stale);  // every rank rebuilds at the same step
@@ -328,6 +470,7 @@ void System::run(long steps) {
       if (!stale) refresh_ghosts();
       pack_ghosts();
     }
+    if (prm_.sleep.on) update_skip();
     // The step's closing half kick, and (but after the last step) the next step's opening half
     // kick and drift, in the records.
     const bool last = ++s == steps;
@@ -350,6 +493,7 @@ Diagnostics System::diagnostics() const {
     d.potential_gravity -= p_.mass[i] * (prm_.gravity.x * p_.x[i] + prm_.gravity.y * p_.y[i] + prm_.gravity.z * p_.z[i]);
     d.max_speed = std::max(d.max_speed, std::sqrt(v2));
     ++d.mobile;
+    if (asleep(i)) ++d.sleeping;
   }
   const Vec3 L = dom_.length();
   const real Lx = dom_.periodic_x ? L.x : 0, iLx = dom_.periodic_x ? 1 / L.x : 0;
@@ -394,7 +538,7 @@ Diagnostics System::diagnostics() const {
   // The sums over the ranks (each pair across a boundary counted half on each side).
   std::vector<double> sums{d.kinetic_translational, d.kinetic_rotational, d.potential_gravity,
                            d.elastic, contacts_,
-                           static_cast<double>(d.mobile)};
+                           static_cast<double>(d.mobile), static_cast<double>(d.sleeping)};
   comm().sum(sums);
   d.kinetic_translational = sums[0];
   d.kinetic_rotational = sums[1];
@@ -402,6 +546,7 @@ Diagnostics System::diagnostics() const {
   d.elastic = sums[3];
   d.contacts = static_cast<std::size_t>(std::llround(sums[4]));
   d.mobile = static_cast<std::size_t>(sums[5]);
+  d.sleeping = static_cast<std::size_t>(sums[6]);
   d.max_overlap = comm().max(d.max_overlap);
   d.max_speed = comm().max(d.max_speed);
   return d;

@@ -39,6 +39,7 @@ struct Diagnostics {
   real max_overlap = 0;            // largest overlap / (r_i + r_j) (walls: / 2 r_i)
   real max_speed = 0;              // largest |v| of a mobile grain [m/s]
   std::size_t mobile = 0;
+  std::size_t sleeping = 0;        // mobile grains asleep ([dem] sleep)
 };
 
 class System {
@@ -110,6 +111,10 @@ class System {
   std::size_t contacts() const { return static_cast<std::size_t>(contacts_ + 0.5); }
   long rebuilds() const { return rebuilds_; }
   const NeighbourList& neighbours() const { return nl_; }
+  /// Groups of the list the last force pass skipped ([dem] sleep).
+  std::size_t skipped_groups() const {
+    return prm_.sleep.on ? static_cast<std::size_t>(std::count(skip_.begin(), skip_.end(), 1)) : 0;
+  }
   /// Distinct pairs in the list (a pair listed from both sides counts once).
   real listed_pairs() const { return listed_pairs_; }
   Diagnostics diagnostics() const;
@@ -213,6 +218,19 @@ class System {
   bool kick_drift();
   /// fx..tz += sign (fex..tez) on the mobile grains.
   void shift_external(real sign);
+  // Sleeping grains ([dem] sleep; docs/dem.md).
+  bool asleep(std::size_t i) const { return p_.rest[i] >= prm_.sleep.steps; }
+  /// Wakes the sleepers whose net force (a new external force included) exceeds the threshold.
+  void wake_by_force();
+  /// still_ per grain of the list (asleep or fixed) and skip_ per group: 1 where the group's
+  /// grains and every partner of theirs are still, so that nothing of the group changes.
+  void update_skip();
+  /// After the closing of grains [i0, i1): sleepers stay frozen (next record, or p_, from now),
+  /// a sleeper whose net force exceeds wake_force wakes (its step stands), an awake grain at
+  /// rest counts the step and falls asleep after sleep_steps of them.
+  template <bool Rolling>
+  void sleep_pass(std::size_t i0, std::size_t i1, const real* sums, std::size_t span,
+                  bool into_next, const real* now, real* next);
   int threads() const;
 
   Particles p_;
@@ -254,6 +272,9 @@ class System {
   struct alignas(32) GrainRecord { real v[record_reals]; };
   std::vector<GrainRecord> rec_, rec_next_;  // this step's, and the next step's written by the force pass
   std::vector<real> sums_;  // per thread, for one call of the kernel: force, sum n x F_t, rolling torque
+  std::vector<std::uint8_t> still_, skip_;   // sleeping: per grain of the list, per group
+  std::vector<real> group_nc_, group_ov_;     // sleeping: each group's tally at its last pass
+  bool tallies_valid_ = false;  // group_nc_, group_ov_ describe the current list
   real contacts_ = 0;  // sum of the weights of the touching slots, and the wall contacts
   real max_overlap_ = 0;
 

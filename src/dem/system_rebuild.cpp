@@ -89,6 +89,7 @@ void System::rebuild(bool allow_sort, bool dedupe) {
   build_from_reference();
   if (from_rows) restore_from_previous(span);
   else restore_springs();
+  tallies_valid_ = false;  // new groups
   ++rebuilds_;
 }
 

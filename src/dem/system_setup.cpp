@@ -35,6 +35,22 @@ DemSetup read_dem_setup(Config& cfg) {
     d.fail("impact_speed", "is read only with contact_model = \"hertz_mindlin\" (the linear "
                            "models' contact time does not depend on the impact speed)");
 
+  SleepParams& sl = prm.sleep;
+  sl.on = d.boolean("sleep", false);
+  const char* sleep_keys[] = {"sleep_speed", "sleep_force", "wake_force", "sleep_steps"};
+  if (sl.on) {
+    sl.speed = d.real("sleep_speed", sl.speed, positive());
+    sl.force = d.real("sleep_force", sl.force, positive());
+    sl.wake_force = d.real("wake_force", sl.wake_force, positive());
+    if (sl.wake_force < sl.force)
+      d.fail("wake_force", fmt::format("= {:g} must be at least sleep_force = {:g} (a grain put "
+                                       "to sleep would wake at once)", sl.wake_force, sl.force));
+    sl.steps = d.integer("sleep_steps", sl.steps, between(1, 65535));
+  } else {
+    for (const char* key : sleep_keys)
+      if (d.has(key)) d.fail(key, "is read only with sleep = true");
+  }
+
   Section m = cfg.section("material");
   Material& mat = out.material;
   mat.density = m.real("density", 2500.0, positive());
@@ -158,13 +174,22 @@ void System::save(ArchiveWriter& w) const {
   w.put("dem/entries", c.sum(static_cast<std::int64_t>(nl_.entries())));
   w.put("dem/walls", static_cast<std::uint64_t>(walls_.size()));
   w.put("dem/wall_history", gather_array(c, wall_hist_));
+  // Sleeping on one rank: the skipped groups' tallies, so that a restart skips what the run
+  // would have skipped (decomposed, the first step after a restart passes every group).
+  if (prm_.sleep.on && !decomposed() && tallies_valid_) {
+    std::vector<real> t = group_nc_;
+    t.insert(t.end(), group_ov_.begin(), group_ov_.end());
+    w.put("dem/sleep_tallies", t);
+  }
 }
 
 void System::load(const ArchiveReader& r) {
   Particles all;
   Particles::for_each_array(all, [&r](const char* name, auto& a) {
-    r.get(std::string("dem/p/") + name, a);
+    const std::string key = std::string("dem/p/") + name;
+    if (r.has(key) || !Particles::optional_array(name)) r.get(key, a);
   });
+  all.rest.resize(all.id.size());
   time_ = r.get<real>("dem/time");
   step_ = r.get<long>("dem/step");
   last_sort_ = r.get<long>("dem/last_sort");
@@ -223,6 +248,16 @@ void System::load(const ArchiveReader& r) {
   r.get("dem/wall_history", wh);
   wall_hist_ = select(wh, mine, hc_ * walls_.size());
   hist_walls_ = walls_;
+  tallies_valid_ = false;
+  if (prm_.sleep.on && !decomposed() && r.has("dem/sleep_tallies")) {
+    const std::vector<real> t = r.get_vector<real>("dem/sleep_tallies");
+    const std::size_t ng = nl_.groups();
+    if (t.size() == 2 * ng) {
+      group_nc_.assign(t.begin(), t.begin() + ng);
+      group_ov_.assign(t.begin() + ng, t.end());
+      tallies_valid_ = true;
+    }
+  }
 }
 
 void System::setup_derived() {
@@ -238,6 +273,7 @@ void System::setup_derived() {
       throw InputError(fmt::format("DEM: grain {} has material {} of {}", p_.id[i], p_.material[i],
                                    mat_.size()));
     rmax = std::max(rmax, p_.radius[i]);
+    if (!prm_.sleep.on) p_.rest[i] = 0;  // a run without sleeping wakes every grain
   }
   rmax = comm().max(rmax);  // the same skin and cut-off on every rank
   skin_ = prm_.skin * 2 * rmax;
