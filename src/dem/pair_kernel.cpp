@@ -70,6 +70,7 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
   const auto last = hn::Set(di, static_cast<std::int64_t>(a.grains) - 1);
 
   for (std::size_t g = g0; g < g1; ++g) {
+    if (a.skip && a.skip[g]) continue;
     const std::size_t i0 = g * N;
     // The grains of the group (the last group's missing lanes read the last grain, with no
     // neighbours); their records once, for every slot of the row.
@@ -84,7 +85,7 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
     columns<3>(d, a.rec, own, i_rec, 8, wxi, wyi, wzi, unused);
     const V oxi = hn::Mul(ri, wxi), oyi = hn::Mul(ri, wyi), ozi = hn::Mul(ri, wzi);  // r w
     V F0 = zero, F1 = zero, F2 = zero, C0 = zero, C1 = zero, C2 = zero, M0 = zero, M1 = zero, M2 = zero;
-    V worst_delta = zero, worst_rs = one;
+    V worst_delta = zero, worst_rs = one, touching = zero;
 
     const std::size_t rows = a.group_length[g];
     for (std::size_t m = 0; m < rows; ++m) {
@@ -338,14 +339,21 @@ PairTally run(const PairPass& a, std::size_t g0, std::size_t g1) {
       C0 = hn::Add(C0, hn::IfThenElseZero(touch, hn::Sub(hn::Mul(ny, ftz), hn::Mul(nz, fty))));
       C1 = hn::Add(C1, hn::IfThenElseZero(touch, hn::Sub(hn::Mul(nz, ftx), hn::Mul(nx, ftz))));
       C2 = hn::Add(C2, hn::IfThenElseZero(touch, hn::Sub(hn::Mul(nx, fty), hn::Mul(ny, ftx))));
-      contacts = hn::Add(contacts, hn::IfThenElseZero(touch, hn::IfThenElse(fixed_j, one, half)));
+      touching = hn::Add(touching, hn::IfThenElseZero(touch, hn::IfThenElse(fixed_j, one, half)));
       // The largest delta / rs per lane, compared by cross-multiplication (no division per
       // slot); the ratio itself once per group.
       const auto deeper = hn::And(hn::Gt(hn::Mul(delta, worst_rs), hn::Mul(worst_delta, rs)), touch);
       worst_delta = hn::IfThenElse(deeper, delta, worst_delta);
       worst_rs = hn::IfThenElse(deeper, rs, worst_rs);
     }
-    worst = hn::Max(worst, hn::Div(worst_delta, worst_rs));
+    // Sums of halves and ones: exact in any order, so the tally per group changes no bits.
+    const V group_worst = hn::Div(worst_delta, worst_rs);
+    worst = hn::Max(worst, group_worst);
+    contacts = hn::Add(contacts, touching);
+    if (a.group_contacts) {
+      a.group_contacts[g] = hn::GetLane(hn::SumOfLanes(d, touching));
+      a.group_overlap[g] = hn::GetLane(hn::MaxOfLanes(d, group_worst));
+    }
     real* f = a.force + (i0 - a.first);
     hn::StoreU(F0, d, f);
     hn::StoreU(F1, d, f + a.stride);

@@ -51,7 +51,11 @@ struct PairPass {
   // per grain (the rolling torque on the grain at 6..8).
   const real *rolling_friction, *rolling_damping;
   real* hist;
-  std::uint8_t* row_springs;  // per row of a group (slot / lanes): 0 only if its springs are all 0
+  std::uint8_t* row_springs;
+  // Sleeping ([dem] sleep), else nullptr: per group, 1 to skip it (nothing of it written), and
+  // each passed group's tally.
+  const std::uint8_t* skip;
+  real *group_contacts, *group_overlap;  // per row of a group (slot / lanes): 0 only if its springs are all 0
   std::size_t slots;
   real* force;
   std::size_t first;  // the grain whose sums start force

@@ -11,7 +11,8 @@ namespace sandflow::dem {
 /// Sleeping grains (docs/dem.md, "Sleeping grains"): a mobile grain that has been at rest for
 /// `steps` DEM steps is frozen (v = w = 0, its position held) and a group of the list whose
 /// grains and partners all sleep or are fixed skips the contact law; the grain wakes when the
-/// net force on it exceeds `wake_force`. Thresholds in the grain's own scales.
+/// net force on it exceeds `wake_force` or a grain touching it moves faster than `speed`.
+/// Thresholds in the grain's own scales.
 struct SleepParams {
   bool on = false;
   real speed = 0.01;      // at rest: |v| and r |w| below speed sqrt(|g| d) of the grain

@@ -198,33 +198,39 @@ real System::forces(Closing closing) {
   const int nt = threads();
   sums_.resize(static_cast<std::size_t>(nt) * na * span);
   const Vec3 L = dom_.length();
-  const PairPass pass{rec_.data()->v, nl_.length.data(), nl_.group_length.data(),
-                      nl_.group_start.data(), nl_.nbr.data(),
-                      mat_.size() > 1 ? ptype_.data() : nullptr, pair_kn_.data(), pair_kt_.data(),
-                      pair_mu_.data(), pair_td_.data(), pair_g2_.data(),
-                      pair_eta_mobile_.empty() ? nullptr : pair_eta_mobile_.data(),
-                      pair_eta_fixed_.empty() ? nullptr : pair_eta_fixed_.data(),
-                      Rolling ? pair_mur_.data() : nullptr, Rolling ? pair_etar_.data() : nullptr,
-                      hist_.data(), row_springs_.data(), nl_.slots(), nullptr, 0, span, n,
-                      dom_.periodic_x ? L.x : 0, dom_.periodic_x ? 1 / L.x : 0,
-                      dom_.periodic_z ? L.z : 0, dom_.periodic_z ? 1 / L.z : 0, prm_.dt, Update, M};
-  const Particles& p = p_;
-  const RecordMotion motion{{}, 0, p.fex.data(), p.fey.data(), p.fez.data(), p.tex.data(), p.tey.data(),
-                            p.tez.data(), inv_m_.data(), inv_i_.data(), rx_.data(), ry_.data(),
-                            rz_.data(), prm_.gravity.x, prm_.gravity.y, prm_.gravity.z, prm_.dt};
-  const real* now = rec_.data()->v;
-  real* next = rec_next_.data()->v;
   const std::size_t ng = nl_.groups();
-  const std::size_t nchunks = (ng + chunk - 1) / chunk;
-  real nc = 0, maxov = 0, maxd2 = 0;
   // Sleeping: a skipped group keeps its springs, its grains' records and totals, and the tally
-  // of its last pass; the others are passed one group at a time, to keep their tallies.
+  // of its last pass.
   const bool sleeping = prm_.sleep.on && closing != Closing::no_kick;
   if (sleeping) {
     skip_.resize(ng, 0);
     group_nc_.resize(ng, 0);
     group_ov_.resize(ng, 0);
   }
+  PairPass pass{rec_.data()->v, nl_.length.data(), nl_.group_length.data(),
+                nl_.group_start.data(), nl_.nbr.data(),
+                mat_.size() > 1 ? ptype_.data() : nullptr, pair_kn_.data(), pair_kt_.data(),
+                pair_mu_.data(), pair_td_.data(), pair_g2_.data(),
+                pair_eta_mobile_.empty() ? nullptr : pair_eta_mobile_.data(),
+                pair_eta_fixed_.empty() ? nullptr : pair_eta_fixed_.data(),
+                Rolling ? pair_mur_.data() : nullptr, Rolling ? pair_etar_.data() : nullptr,
+                hist_.data(), row_springs_.data(), nullptr, nullptr, nullptr, nl_.slots(),
+                nullptr, 0, span, n,
+                dom_.periodic_x ? L.x : 0, dom_.periodic_x ? 1 / L.x : 0,
+                dom_.periodic_z ? L.z : 0, dom_.periodic_z ? 1 / L.z : 0, prm_.dt, Update, M};
+  if (sleeping) {
+    pass.skip = skip_.data();
+    pass.group_contacts = group_nc_.data();
+    pass.group_overlap = group_ov_.data();
+  }
+  const Particles& p = p_;
+  const RecordMotion motion{{}, 0, p.fex.data(), p.fey.data(), p.fez.data(), p.tex.data(), p.tey.data(),
+                            p.tez.data(), inv_m_.data(), inv_i_.data(), rx_.data(), ry_.data(),
+                            rz_.data(), prm_.gravity.x, prm_.gravity.y, prm_.gravity.z, prm_.dt};
+  const real* now = rec_.data()->v;
+  real* next = rec_next_.data()->v;
+  const std::size_t nchunks = (ng + chunk - 1) / chunk;
+  real nc = 0, maxov = 0, maxd2 = 0;
   // f(i0, i1) on the maximal runs of evaluated groups of [g0, g1) (all of it without sleeping).
   const auto evaluated = [&](std::size_t g0, std::size_t g1, auto&& f) {
     for (std::size_t g = g0; g < g1;) {
@@ -249,23 +255,15 @@ real System::forces(Closing closing) {
       const std::size_t g0 = c * chunk, g1 = std::min(ng, g0 + chunk);
       const std::size_t i0 = g0 * lanes, i1 = std::min(n, g1 * lanes);
       mine.first = mo.first = i0;
-      if (!sleeping) {
-        const PairTally t = pair_pass(mine, g0, g1);
-        nc += t.contacts;
-        maxov = std::max(maxov, t.worst_overlap);
-      } else {
-        for (std::size_t g = g0; g < g1; ++g) {
+      const PairTally t = pair_pass(mine, g0, g1);
+      nc += t.contacts;
+      maxov = std::max(maxov, t.worst_overlap);
+      if (sleeping)
+        for (std::size_t g = g0; g < g1; ++g)
           if (skip_[g]) {
-            for (std::size_t k = 0; k < na; ++k) std::fill_n(sums + k * span + (g - g0) * lanes, lanes, 0.0);
-          } else {
-            const PairTally t = pair_pass(mine, g, g + 1);
-            group_nc_[g] = t.contacts;
-            group_ov_[g] = t.worst_overlap;
+            nc += group_nc_[g];
+            maxov = std::max(maxov, group_ov_[g]);
           }
-          nc += group_nc_[g];
-          maxov = std::max(maxov, group_ov_[g]);
-        }
-      }
       wall_forces<M, Update, Rolling>(i0, i1, sums, span, nc, maxov);
       evaluated(g0, g1, [&](std::size_t a, std::size_t b) {
         if (closing == Closing::into_next_step)
@@ -303,53 +301,80 @@ void System::sleep_pass(std::size_t i0, std::size_t i1, const real* sums, std::s
       p.vx[i] = p.vy[i] = p.vz[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0;
     }
   };
-  for (std::size_t i = i0; i < i1; ++i) {
-    const real* in = now + record_reals * i;
-    if (skip_[i / lanes]) {  // nothing around it moves: its totals in p_ still hold
-      hold(i, in);
-      continue;
+  // Whether a grain touching sleeper i moves faster than sleep_speed: a moving grain wakes
+  // what it touches, however gently it pushes.
+  const Vec3 L = dom_.length();
+  const real Lx = dom_.periodic_x ? L.x : 0, iLx = dom_.periodic_x ? 1 / L.x : 0;
+  const real Lz = dom_.periodic_z ? L.z : 0, iLz = dom_.periodic_z ? 1 / L.z : 0;
+  const auto moving_partner = [&](std::size_t i, const real* in) {
+    for (std::size_t m = 0; m < nl_.length[i]; ++m) {
+      const real* o = now + record_reals * nl_.nbr[nl_.slot(i, m)];
+      if (o[7] < 0) continue;  // fixed
+      const real v2 = o[4] * o[4] + o[5] * o[5] + o[6] * o[6];
+      if (!(v2 >= sl.speed * sl.speed * g * 2 * o[3])) continue;
+      real dx = in[0] - o[0], dy = in[1] - o[1], dz = in[2] - o[2];
+      dx -= Lx * std::nearbyint(dx * iLx);
+      dz -= Lz * std::nearbyint(dz * iLz);
+      const real reach = in[3] + o[3];
+      if (dx * dx + dy * dy + dz * dz < reach * reach) return true;
     }
-    if (p.is_fixed(i)) continue;
-    // The net force and torque of the step, as close and advance_records sum them.
-    const real m = p.mass[i], r = in[3];
-    const real F[3] = {a[0][i] + m * gv.x + p.fex[i], a[1][i] + m * gv.y + p.fey[i],
-                       a[2][i] + m * gv.z + p.fez[i]};
-    real T[3] = {-r * a[3][i] + p.tex[i], -r * a[4][i] + p.tey[i], -r * a[5][i] + p.tez[i]};
-    if constexpr (Rolling) { T[0] += a[6][i]; T[1] += a[7][i]; T[2] += a[8][i]; }
-    const real F2 = F[0] * F[0] + F[1] * F[1] + F[2] * F[2], W2 = m * m * g * g;
-    const auto totals = [&] {
-      p.fx[i] = F[0], p.fy[i] = F[1], p.fz[i] = F[2];
-      p.tx[i] = T[0], p.ty[i] = T[1], p.tz[i] = T[2];
-    };
-    if (asleep(i)) {
-      if (F2 > sl.wake_force * sl.wake_force * W2) {
-        p.rest[i] = 0;  // woken: the step just taken from rest stands
-      } else {
+    return false;
+  };
+  const auto fixed = static_cast<std::uint8_t>(Kind::fixed);
+  const std::uint16_t asleep_at = static_cast<std::uint16_t>(sl.steps);
+  for (std::size_t grp = i0 / lanes, b = i0; b < i1; ++grp, b += lanes)
+    for (std::size_t i = b, e = std::min(i1, b + lanes); i < e; ++i) {
+      const real* in = now + record_reals * i;
+      if (skip_[grp]) {  // nothing around it moves: its totals in p_ still hold
         hold(i, in);
-        totals();
+        continue;
       }
-      continue;
+      if (p.kind[i] == fixed) continue;
+      const real m = p.mass[i], r = in[3];
+      const bool sleeper = p.rest[i] >= asleep_at;
+      if (!sleeper) {  // awake: at rest only if the step left it slow (checked first: cheap)
+        const real* o = next + record_reals * i;
+        const real v2 = into_next ? o[4] * o[4] + o[5] * o[5] + o[6] * o[6]
+                                  : p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+        const real w2 = into_next ? o[8] * o[8] + o[9] * o[9] + o[10] * o[10]
+                                  : p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
+        const real vs2 = sl.speed * sl.speed * g * 2 * r;  // (speed sqrt(g d))^2
+        if (!(v2 < vs2 && r * r * w2 < vs2)) {
+          p.rest[i] = 0;
+          continue;
+        }
+      }
+      // The net force and torque of the step, as close and advance_records sum them.
+      const real F[3] = {a[0][i] + m * gv.x + p.fex[i], a[1][i] + m * gv.y + p.fey[i],
+                         a[2][i] + m * gv.z + p.fez[i]};
+      real T[3] = {-r * a[3][i] + p.tex[i], -r * a[4][i] + p.tey[i], -r * a[5][i] + p.tez[i]};
+      if constexpr (Rolling) { T[0] += a[6][i]; T[1] += a[7][i]; T[2] += a[8][i]; }
+      const real F2 = F[0] * F[0] + F[1] * F[1] + F[2] * F[2], W2 = m * m * g * g;
+      const auto totals = [&] {
+        p.fx[i] = F[0], p.fy[i] = F[1], p.fz[i] = F[2];
+        p.tx[i] = T[0], p.ty[i] = T[1], p.tz[i] = T[2];
+      };
+      if (sleeper) {
+        if (F2 > sl.wake_force * sl.wake_force * W2 || moving_partner(i, in)) {
+          p.rest[i] = 0;  // woken: the step just taken from rest stands
+        } else {
+          hold(i, in);
+          totals();
+        }
+        continue;
+      }
+      p.rest[i] = F2 < sl.force * sl.force * W2 ? static_cast<std::uint16_t>(p.rest[i] + 1) : 0;
+      if (p.rest[i] < asleep_at) continue;
+      // Falls asleep where the step's forces found it (before the next drift: as step() does).
+      if (into_next) {
+        real* out = next + record_reals * i;
+        std::copy_n(in, record_reals, out);
+        out[4] = out[5] = out[6] = out[8] = out[9] = out[10] = 0;
+      } else {
+        p.vx[i] = p.vy[i] = p.vz[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0;
+      }
+      totals();
     }
-    // Awake: the motion the step left it with.
-    const real* o = next + record_reals * i;
-    const real v2 = into_next ? o[4] * o[4] + o[5] * o[5] + o[6] * o[6]
-                              : p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
-    const real w2 = into_next ? o[8] * o[8] + o[9] * o[9] + o[10] * o[10]
-                              : p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
-    const real vs2 = sl.speed * sl.speed * g * 2 * r;  // (speed sqrt(g d))^2
-    const bool still = v2 < vs2 && r * r * w2 < vs2 && F2 < sl.force * sl.force * W2;
-    p.rest[i] = still ? static_cast<std::uint16_t>(p.rest[i] + 1) : 0;
-    if (!asleep(i)) continue;
-    // Falls asleep where the step's forces found it (before the next drift: as step() does).
-    if (into_next) {
-      real* out = next + record_reals * i;
-      std::copy_n(in, record_reals, out);
-      out[4] = out[5] = out[6] = out[8] = out[9] = out[10] = 0;
-    } else {
-      p.vx[i] = p.vy[i] = p.vz[i] = p.wx[i] = p.wy[i] = p.wz[i] = 0;
-    }
-    totals();
-  }
 }
 
 void System::update_skip() {

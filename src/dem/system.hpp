@@ -226,8 +226,8 @@ class System {
   /// grains and every partner of theirs are still, so that nothing of the group changes.
   void update_skip();
   /// After the closing of grains [i0, i1): sleepers stay frozen (next record, or p_, from now),
-  /// a sleeper whose net force exceeds wake_force wakes (its step stands), an awake grain at
-  /// rest counts the step and falls asleep after sleep_steps of them.
+  /// a sleeper whose net force exceeds wake_force, or that a moving grain touches, wakes (its
+  /// step stands), an awake grain at rest counts the step and falls asleep after sleep_steps.
   template <bool Rolling>
   void sleep_pass(std::size_t i0, std::size_t i1, const real* sums, std::size_t span,
                   bool into_next, const real* now, real* next);

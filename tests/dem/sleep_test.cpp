@@ -196,6 +196,33 @@ TEST(DemSleep, ExternalForceWakesASleeperAboveTheThreshold) {
   }
 }
 
+TEST(DemSleep, AMovingGrainWakesWhatItTouchesHoweverGently) {
+  // A grain laid on top of a sleeping top grain, overlapping by 5e-11 m (a force of 0.006 m g,
+  // far below wake_force): sliding across it at 2 mm/s (above sleep_speed sqrt(g d) = 0.7 mm/s)
+  // it wakes the sleeper at its first step, where the net force is still 0.02 m g; laid at
+  // rest, it leaves the sleeper asleep over those steps. (Sliding slower, at 0.1 mm/s, its
+  // tangential dashpot alone pushes with 0.16 m g, and that wakes the sleeper by force.)
+  System settled;
+  pocket_bed(settled, true);
+  settled.init();
+  settled.run(settle_steps);
+  ASSERT_EQ(settled.diagnostics().sleeping, settled.diagnostics().mobile);
+  const long top_id = (side * side) * layers + 3 * side + 3;
+  for (const real speed : {0.002, 0.0}) {
+    SCOPED_TRACE(::testing::Message() << "speed " << speed << " m/s");
+    System s;
+    continue_bed(settled, s, true);
+    const std::size_t i = index_of(s.particles(), top_id);
+    const Vec3 at{s.particles().x[i], s.particles().y[i] + d_p * (1 - 1e-7), s.particles().z[i]};
+    s.particles().add(9999, Kind::mobile, 0, r_p, 2500, at, {speed, 0, 0});
+    s.init();
+    s.run(2);
+    const std::size_t k = index_of(s.particles(), top_id);
+    if (speed > 0.001) EXPECT_LT(s.particles().rest[k], 200);  // awake (counting again)
+    else EXPECT_GE(s.particles().rest[k], 200);
+  }
+}
+
 TEST(DemSleep, RunOfNStepsIsNCallsOfStepWithSleeping) {
   // Through the settling, while grains fall asleep and wake: the fused steps of run(N) and N
   // calls of step() (closing into the structure of arrays) agree to the bit.
