@@ -29,9 +29,13 @@ real eig_walls(int m, int n, real h) {
 }  // namespace
 
 SpectralSolver::SpectralSolver(const grid::Grid& g, HelmholtzCoeffs c,
-                               field::DecompositionPtr decomposition, XZBoundary xz)
-    : g_(g), c_(c), walls_xz_(xz == XZBoundary::walls), nh_(g.nx / 2 + 1),
+                               field::DecompositionPtr decomposition, XZBoundary xz,
+                               TopBoundary top)
+    : g_(g), c_(c), walls_xz_(xz == XZBoundary::walls),
+      top_value_(top == TopBoundary::zero_value), nh_(g.nx / 2 + 1),
       dec_(std::move(decomposition)) {
+  if (top_value_ && g.periodic_y)
+    throw RunError("spectral solver: a zero value at the top needs walls in y");
   if (walls_xz_) {
     if (distributed() || g.periodic_y)
       throw RunError("spectral solver: walls in x and z need one rank and walls in y");
@@ -105,9 +109,11 @@ SpectralSolver::SpectralSolver(const grid::Grid& g, HelmholtzCoeffs c,
 
 template <class Lambda>
 void SpectralSolver::factorise(std::size_t nm, Lambda lam_of) {
-  // Rows a_j x_{j-1} + b_j x_j + c_j x_{j+1}; no flux through the wall faces.
+  // Rows a_j x_{j-1} + b_j x_j + c_j x_{j+1}; no flux through the wall faces, or at a
+  // zero-value top the flux (0 - x_{ny-1}) / (dy_{ny-1} / 2).
   const int ny = g_.ny;
   const real sy = c_.cy;
+  const real top = top_value_ ? 2 * sy * g_.dyfi(ny - 1) * g_.dyfi(ny - 1) : 0.0;
   a_.assign(ny, 0.0);
   std::vector<real> cu(ny, 0.0);
   for (int j = 0; j < ny; ++j) {
@@ -119,9 +125,10 @@ void SpectralSolver::factorise(std::size_t nm, Lambda lam_of) {
   for (std::size_t q = 0; q < nm; ++q) {
     bool pin = false;
     const real lam = lam_of(q, pin);
+    pin = pin && !top_value_;  // the top's value fixes the mean
     real cprev = 0;
     for (int j = 0; j < ny; ++j) {
-      real b = lam - a_[j] - cu[j];
+      real b = lam - a_[j] - cu[j] - (j == ny - 1 ? top : 0.0);
       real cj = cu[j];
       if (pin && j == 0) {
         b = 1;
@@ -311,7 +318,7 @@ void SpectralSolver::solve(field::Field& f, int repeats) {
     fftw_execute_dft_r2c(pf, b, sp + j * nm);
     scale_plane(spec_ + j * nm, nm, 1);
   }
-  if (c_.c0 == 0) spec_[0] = 0;  // pinned row of the mean mode
+  if (c_.c0 == 0 && !top_value_) spec_[0] = 0;  // pinned row of the mean mode
   thomas(spec_, nm, repeats);
 #pragma omp parallel for schedule(static)
   for (int j = 0; j < ny; ++j) {
@@ -339,7 +346,7 @@ void SpectralSolver::solve_walls_xz(field::Field& f, int repeats) {
     fftw_execute_r2r(pf, b, b);
     scale_plane(b, plane, norm);
   }
-  if (c_.c0 == 0) buf_[0] = 0;  // pinned row of the mean mode
+  if (c_.c0 == 0 && !top_value_) buf_[0] = 0;  // pinned row of the mean mode
   thomas(buf_, plane, repeats);
 #pragma omp parallel for schedule(static)
   for (int j = 0; j < ny; ++j) {
@@ -478,7 +485,7 @@ void SpectralSolver::solve_distributed(field::Field& f, int repeats) {
         fftw_execute_dft(zf, tp + j * nq, tp + j * nq);
         scale_plane(tr_ + j * nq, nq, 1);
       }
-      if (c_.c0 == 0 && m0_ == 0) tr_[0] = 0;  // pinned row of the mean mode
+      if (c_.c0 == 0 && !top_value_ && m0_ == 0) tr_[0] = 0;  // pinned row of the mean mode
       thomas(tr_, nq, repeats);
 #pragma omp parallel for schedule(static)
       for (int j = 0; j < ny; ++j) fftw_execute_dft(zb, tp + j * nq, tp + j * nq);
@@ -509,11 +516,13 @@ void SpectralSolver::apply(const field::Field& x, field::Field& out) const {
       const real fs = (walls && j == 0) ? 0.0 : g_.dyci(j - 1);
       const real fn = (walls && j == ny - 1) ? 0.0 : g_.dyci(j);
       const real dyfi = g_.dyfi(j);
+      const bool at_value = top_value_ && j == ny - 1;
       for (int i = 0; i < nx; ++i) {
         const real xc = x(i, j, k);
         const real lx = (x(i + 1, j, k) - 2 * xc + x(i - 1, j, k)) * dxi2;
         const real lz = (x(i, j, k + 1) - 2 * xc + x(i, j, k - 1)) * dzi2;
-        const real ly = ((x(i, j + 1, k) - xc) * fn - (xc - x(i, j - 1, k)) * fs) * dyfi;
+        const real north = at_value ? -xc * 2 * dyfi : (x(i, j + 1, k) - xc) * fn;
+        const real ly = (north - (xc - x(i, j - 1, k)) * fs) * dyfi;
         out(i, j, k) = c_.c0 * xc + c_.cx * lx + c_.cy * ly + c_.cz * lz;
       }
     }

@@ -39,24 +39,30 @@ struct HelmholtzCoeffs {
 /// cell-centred Neumann operator). Walls: one rank and walls in y for now.
 enum class XZBoundary { periodic, walls };
 
+/// The top face yf(ny) (walls in y): zero normal flux like the bottom, or a zero value there
+/// (the fixed pressure of an outflow; the cell-centred closure (0 - x_{ny-1}) / (dy/2) for the
+/// flux through it). With a zero value the operator is regular: no mean mode to fix.
+enum class TopBoundary { zero_flux, zero_value };
+
 class SpectralSolver {
  public:
   /// `g` is this rank's slab of `decomposition` (the whole grid when it is null or one rank).
   SpectralSolver(const grid::Grid& g, HelmholtzCoeffs c,
                  field::DecompositionPtr decomposition = nullptr,
-                 XZBoundary xz = XZBoundary::periodic);
+                 XZBoundary xz = XZBoundary::periodic, TopBoundary top = TopBoundary::zero_flux);
   ~SpectralSolver();
   SpectralSolver(const SpectralSolver&) = delete;
   SpectralSolver& operator=(const SpectralSolver&) = delete;
 
-  /// Interior of `f`: right-hand side in, solution out (ghosts untouched). For c0 = 0 the
-  /// singular mean mode is fixed by x = 0 in the first cell row of the mean profile; the
-  /// right-hand side must then have zero volume integral (it does for a divergence).
+  /// Interior of `f`: right-hand side in, solution out (ghosts untouched). For c0 = 0 and a
+  /// zero-flux top the singular mean mode is fixed by x = 0 in the first cell row of the mean
+  /// profile; the right-hand side must then have zero volume integral (it does for a
+  /// divergence).
   /// `repeats` > 1 applies the inverse that many times between one pair of FFTs (the implicit
   /// diffusion steps of the averaging: the modes are independent, so this is n solves in one).
   void solve(field::Field& f, int repeats = 1);
   /// out = operator applied to x (x's ghosts filled: zero-gradient or periodic in y; with walls
-  /// in x and z, zero-gradient there too).
+  /// in x and z, zero-gradient there too; a zero-value top reads no ghost).
   void apply(const field::Field& x, field::Field& out) const;
   /// From now on solve() also multiplies each x-z mode, between the FFTs, by
   /// exp(tx lam_x + tz lam_z), lam the second difference's eigenvalue (<= 0): the exact heat
@@ -69,6 +75,7 @@ class SpectralSolver {
   const grid::Grid& g_;
   HelmholtzCoeffs c_;
   bool walls_xz_ = false;  // XZBoundary::walls: real cosine spectra, buf_ transformed in place
+  bool top_value_ = false;  // TopBoundary::zero_value
   int nh_;                // nx/2 + 1 complex modes in x
   real* buf_ = nullptr;   // real values, walls: [j][k][i]; periodic: [k][j][i]
   std::complex<real>* spec_ = nullptr;

@@ -34,7 +34,8 @@ void mirror_xz(const grid::Grid& g, Field& x) {
 
 // Random x -> apply operator -> solve -> compare with x (up to a constant for Poisson).
 real roundtrip_error(const grid::Grid& g, fluid::HelmholtzCoeffs c,
-                     fluid::XZBoundary xz = fluid::XZBoundary::periodic) {
+                     fluid::XZBoundary xz = fluid::XZBoundary::periodic,
+                     fluid::TopBoundary top = fluid::TopBoundary::zero_flux) {
   fluid::Walls walls{g.periodic_y ? fluid::Wall::periodic : fluid::Wall::no_slip,
                      g.periodic_y ? fluid::Wall::periodic : fluid::Wall::no_slip};
   Field x(g.nx, g.ny, g.nz, Loc::cell), b(g.nx, g.ny, g.nz, Loc::cell);
@@ -45,10 +46,11 @@ real roundtrip_error(const grid::Grid& g, fluid::HelmholtzCoeffs c,
       for (int i = 0; i < g.nx; ++i) x(i, j, k) = U(rng);
   fluid::fill_scalar_halo(x, walls, false);
   if (xz == fluid::XZBoundary::walls) mirror_xz(g, x);
-  fluid::SpectralSolver s(g, c, nullptr, xz);
+  fluid::SpectralSolver s(g, c, nullptr, xz, top);
   s.apply(x, b);
   s.solve(b);
-  const real shift = (c.c0 == 0) ? test::volume_mean(b, g) - test::volume_mean(x, g) : 0.0;
+  const bool free_mean = c.c0 == 0 && top == fluid::TopBoundary::zero_flux;
+  const real shift = free_mean ? test::volume_mean(b, g) - test::volume_mean(x, g) : 0.0;
   real err = 0;
   for (int k = 0; k < g.nz; ++k)
     for (int j = 0; j < g.ny; ++j)
@@ -223,4 +225,74 @@ TEST(SpectralSolver, ClosedBoxSmoothingConservesNextToTheWalls) {
   EXPECT_GT(lo, -1e-12);
   EXPECT_LT(f(0, 0, 0), 0.5);  // it did spread
   EXPECT_GT(f(1, 0, 0), 1e-3);
+}
+
+namespace {
+
+// Max-norm errors of the Poisson solve of p = cos(ax x) cos(ay y) cos(2 pi z/lz) + cos(3 ay y),
+// ay = pi / (2 ly): zero gradient at the bottom, zero value at the top (the outflow's fixed
+// pressure), on tanh-stretched grids of n = 16, 32, 64. No free constant: the top fixes it.
+std::vector<real> fixed_top_mms_errors(fluid::XZBoundary xz) {
+  const real lx = 2, ly = 1, lz = 1;
+  const real ax = (xz == fluid::XZBoundary::walls ? 1 : 2) * pi / lx, ay = 0.5 * pi / ly, az = 2 * pi / lz;
+  std::vector<real> errs;
+  for (int n : {16, 32, 64}) {
+    grid::Grid g(n, n, n / 2, lx, ly, lz, grid::Stretch::tanh_bottom, 1.5);
+    Field f(g.nx, g.ny, g.nz, Loc::cell), ex(g.nx, g.ny, g.nz, Loc::cell);
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          const real x = g.xc(i), y = g.yc(j), z = g.zc(k);
+          const real c3 = std::cos(ax * x) * std::cos(ay * y) * std::cos(az * z);
+          ex(i, j, k) = c3 + std::cos(3 * ay * y);
+          f(i, j, k) = -(ax * ax + ay * ay + az * az) * c3 - 9 * ay * ay * std::cos(3 * ay * y);
+        }
+    fluid::SpectralSolver s(g, {0, 1, 1, 1}, nullptr, xz, fluid::TopBoundary::zero_value);
+    s.solve(f);
+    real err = 0;
+    for (int k = 0; k < g.nz; ++k)
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) err = std::max(err, std::abs(f(i, j, k) - ex(i, j, k)));
+    errs.push_back(err);
+  }
+  return errs;
+}
+
+}  // namespace
+
+// A zero value at the top (the outflow's fixed pressure): the solver inverts its operator to
+// round-off (Poisson and Helmholtz, periodic and walled x-z), with no constant left free;
+// the zero-flux solver on that operator is not its inverse (the test can fail).
+TEST(SpectralSolver, InvertsFixedTopOperatorToRoundOff) {
+  grid::Grid g(20, 18, 12, 2.0, 1.0, 1.5, grid::Stretch::tanh_bottom, 2.0);
+  for (const auto xz : {fluid::XZBoundary::periodic, fluid::XZBoundary::walls}) {
+    EXPECT_LT(roundtrip_error(g, {0, 1, 1, 1}, xz, fluid::TopBoundary::zero_value), 1e-10);
+    EXPECT_LT(roundtrip_error(g, {1.0, -0.01, -0.002, -0.01}, xz, fluid::TopBoundary::zero_value),
+              1e-12);
+  }
+  Field x(g.nx, g.ny, g.nz, Loc::cell), b(g.nx, g.ny, g.nz, Loc::cell);
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) x(i, j, k) = std::cos(0.3 * i + 0.2 * k) + 0.1 * j;
+  fluid::fill_scalar_halo(x, {fluid::Wall::no_slip, fluid::Wall::no_slip}, false);
+  const fluid::HelmholtzCoeffs c{1.0, -0.01, -0.002, -0.01};
+  fluid::SpectralSolver(g, c, nullptr, fluid::XZBoundary::periodic, fluid::TopBoundary::zero_value)
+      .apply(x, b);
+  fluid::SpectralSolver(g, c).solve(b);
+  real err = 0;
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) err = std::max(err, std::abs(b(i, j, k) - x(i, j, k)));
+  EXPECT_GT(err, 1e-4);
+  EXPECT_THROW(fluid::SpectralSolver(grid::Grid(8, 8, 8, 1.0, 1.0, 1.0, grid::Stretch::uniform, 0.0, true),
+                                     {0, 1, 1, 1}, nullptr, fluid::XZBoundary::periodic,
+                                     fluid::TopBoundary::zero_value),
+               sandflow::RunError);
+}
+
+// The manufactured solution with the fixed top: second order (observed order in [1.9, 2.1]
+// over two refinements), periodic and walled in x and z.
+TEST(SpectralSolver, FixedTopPoissonSecondOrder) {
+  test::expect_order(fixed_top_mms_errors(fluid::XZBoundary::periodic), 1.9, 2.1);
+  test::expect_order(fixed_top_mms_errors(fluid::XZBoundary::walls), 1.9, 2.1);
 }
