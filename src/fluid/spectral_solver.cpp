@@ -32,8 +32,10 @@ SpectralSolver::SpectralSolver(const grid::Grid& g, HelmholtzCoeffs c,
                                field::DecompositionPtr decomposition, XZBoundary xz,
                                TopBoundary top)
     : g_(g), c_(c), walls_xz_(xz == XZBoundary::walls),
-      top_value_(top == TopBoundary::zero_value), nh_(g.nx / 2 + 1),
-      dec_(std::move(decomposition)) {
+      top_value_(top == TopBoundary::zero_value), walls_z_(xz == XZBoundary::walls_z),
+      nh_(g.nx / 2 + 1), dec_(std::move(decomposition)) {
+  if (walls_z_ && (distributed() || g.periodic_y))
+    throw RunError("spectral solver: walls in z need one rank and walls in y");
   if (top_value_ && g.periodic_y)
     throw RunError("spectral solver: a zero value at the top needs walls in y");
   if (walls_xz_) {
@@ -77,6 +79,18 @@ SpectralSolver::SpectralSolver(const grid::Grid& g, HelmholtzCoeffs c,
     if (g.periodic_y) {
       plan_f_ = fftw_plan_dft_r2c_3d(nz, ny, nx, buf_, sp, flags);
       plan_b_ = fftw_plan_dft_c2r_3d(nz, ny, nx, sp, buf_, flags);
+    } else if (walls_z_) {
+      // x rows of one plane, then cosine transforms along z of each mode's real and imaginary
+      // parts in place (2 nh interleaved sequences of stride 2 nh).
+      plan_f_ = fftw_plan_many_dft_r2c(1, &nx, nz, buf_, nullptr, 1, nx, sp, nullptr, 1, nh_, flags);
+      plan_b_ = fftw_plan_many_dft_c2r(1, &nx, nz, sp, nullptr, 1, nh_, buf_, nullptr, 1, nx, flags);
+      auto* re = reinterpret_cast<real*>(spec_);
+      const fftw_r2r_kind dct2 = FFTW_REDFT10, dct3 = FFTW_REDFT01;
+      plan_zf_ = fftw_plan_many_r2r(1, &nz, 2 * nh_, re, nullptr, 2 * nh_, 1, re, nullptr, 2 * nh_, 1,
+                                    &dct2, flags);
+      plan_zb_ = fftw_plan_many_r2r(1, &nz, 2 * nh_, re, nullptr, 2 * nh_, 1, re, nullptr, 2 * nh_, 1,
+                                    &dct3, flags);
+      if (!plan_zf_ || !plan_zb_) throw RunError("FFTW could not plan the cosine transforms in z");
     } else {  // one x-z plane; executed plane by plane (new-array execute is thread-safe)
       plan_f_ = fftw_plan_dft_r2c_2d(nz, nx, buf_, sp, flags);
       plan_b_ = fftw_plan_dft_c2r_2d(nz, nx, sp, buf_, flags);
@@ -103,7 +117,7 @@ SpectralSolver::SpectralSolver(const grid::Grid& g, HelmholtzCoeffs c,
   factorise(uniform_ ? 1 : static_cast<std::size_t>(nh_) * nz, [&](std::size_t q, bool& pin) {
     const int k = static_cast<int>(q / nh_), m = static_cast<int>(q % nh_);
     pin = (m == 0 && k == 0 && c.c0 == 0);  // singular mean mode
-    return c.c0 + sx * eig(m, nx, g.dx) + sz * eig(k, nz, g.dz);
+    return c.c0 + sx * eig(m, nx, g.dx) + sz * (walls_z_ ? eig_walls(k, nz, g.dz) : eig(k, nz, g.dz));
   });
 }
 
@@ -257,7 +271,8 @@ void SpectralSolver::set_xz_heat(real tx, real tz) {
     // The modes' order: serial q = k nh + m, decomposed q = local m * nzg + k.
     const int m = slab ? m0_ + static_cast<int>(q / nzg) : static_cast<int>(q % nh_);
     const int k = slab ? static_cast<int>(q % nzg) : static_cast<int>(q / nh_);
-    xz_factor_[q] = std::exp(tx * eig(m, g_.nx, g_.dx) + tz * eig(k, nzg, g_.dz));
+    xz_factor_[q] = std::exp(tx * eig(m, g_.nx, g_.dx) +
+                             tz * (walls_z_ ? eig_walls(k, nzg, g_.dz) : eig(k, nzg, g_.dz)));
   }
 }
 
@@ -310,12 +325,17 @@ void SpectralSolver::solve(field::Field& f, int repeats) {
   }
   const std::size_t plane = static_cast<std::size_t>(nx) * nz;
   const std::size_t nm = static_cast<std::size_t>(nh) * nz;
-  const real norm = 1.0 / (static_cast<real>(nx) * nz);
+  const real norm = 1.0 / (static_cast<real>(nx) * nz * (walls_z_ ? 2 : 1));
+  auto zf = static_cast<fftw_plan>(plan_zf_), zb = static_cast<fftw_plan>(plan_zb_);
 #pragma omp parallel for schedule(static)
   for (int j = 0; j < ny; ++j) {
     real* b = buf_ + j * plane;
     for (int k = 0; k < nz; ++k) std::copy_n(&f(0, j, k), nx, b + static_cast<std::size_t>(k) * nx);
     fftw_execute_dft_r2c(pf, b, sp + j * nm);
+    if (walls_z_) {
+      real* re = reinterpret_cast<real*>(spec_ + j * nm);
+      fftw_execute_r2r(zf, re, re);
+    }
     scale_plane(spec_ + j * nm, nm, 1);
   }
   if (c_.c0 == 0 && !top_value_) spec_[0] = 0;  // pinned row of the mean mode
@@ -323,6 +343,10 @@ void SpectralSolver::solve(field::Field& f, int repeats) {
 #pragma omp parallel for schedule(static)
   for (int j = 0; j < ny; ++j) {
     real* b = buf_ + j * plane;
+    if (walls_z_) {
+      real* re = reinterpret_cast<real*>(spec_ + j * nm);
+      fftw_execute_r2r(zb, re, re);
+    }
     fftw_execute_dft_c2r(pb, sp + j * nm, b);
     for (int k = 0; k < nz; ++k) {
       real* out = &f(0, j, k);

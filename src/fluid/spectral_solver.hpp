@@ -34,10 +34,12 @@ struct HelmholtzCoeffs {
   real c0 = 0, cx = 1, cy = 1, cz = 1;
 };
 
-/// The x and z boundaries: periodic, or zero normal flux through walls at both ends of both
+/// The x and z boundaries: periodic, zero normal flux through walls at both ends of both
 /// directions (a closed box; cosine transforms, DCT-II forward and DCT-III back, diagonalise the
-/// cell-centred Neumann operator). Walls: one rank and walls in y for now.
-enum class XZBoundary { periodic, walls };
+/// cell-centred Neumann operator), or periodic in x with walls in z (a duct along x: real FFTs
+/// in x, then cosine transforms in z of their real and imaginary parts). Walls: one rank and
+/// walls in y for now.
+enum class XZBoundary { periodic, walls, walls_z };
 
 /// The top face yf(ny) (walls in y): zero normal flux like the bottom, or a zero value there
 /// (the fixed pressure of an outflow; the cell-centred closure (0 - x_{ny-1}) / (dy/2) for the
@@ -76,6 +78,7 @@ class SpectralSolver {
   HelmholtzCoeffs c_;
   bool walls_xz_ = false;  // XZBoundary::walls: real cosine spectra, buf_ transformed in place
   bool top_value_ = false;  // TopBoundary::zero_value
+  bool walls_z_ = false;    // XZBoundary::walls_z: the periodic path's spectra, cosine in z
   int nh_;                // nx/2 + 1 complex modes in x
   real* buf_ = nullptr;   // real values, walls: [j][k][i]; periodic: [k][j][i]
   std::complex<real>* spec_ = nullptr;

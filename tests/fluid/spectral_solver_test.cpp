@@ -32,6 +32,15 @@ void mirror_xz(const grid::Grid& g, Field& x) {
     }
 }
 
+// Zero-gradient ghosts in z alone: the walls of a duct along x (XZBoundary::walls_z).
+void mirror_z(const grid::Grid& g, Field& x) {
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = -1; i <= g.nx; ++i) {
+      x(i, j, -1) = x(i, j, 0);
+      x(i, j, g.nz) = x(i, j, g.nz - 1);
+    }
+}
+
 // Random x -> apply operator -> solve -> compare with x (up to a constant for Poisson).
 real roundtrip_error(const grid::Grid& g, fluid::HelmholtzCoeffs c,
                      fluid::XZBoundary xz = fluid::XZBoundary::periodic,
@@ -46,6 +55,7 @@ real roundtrip_error(const grid::Grid& g, fluid::HelmholtzCoeffs c,
       for (int i = 0; i < g.nx; ++i) x(i, j, k) = U(rng);
   fluid::fill_scalar_halo(x, walls, false);
   if (xz == fluid::XZBoundary::walls) mirror_xz(g, x);
+  if (xz == fluid::XZBoundary::walls_z) mirror_z(g, x);
   fluid::SpectralSolver s(g, c, nullptr, xz, top);
   s.apply(x, b);
   s.solve(b);
@@ -86,7 +96,8 @@ namespace {
 // periodic x and z, pi/lx for the closed box (zero gradient on all six faces).
 std::vector<real> poisson_mms_errors(fluid::XZBoundary xz) {
   const real lx = 2, ly = 1, lz = 1;
-  const real ax = (xz == fluid::XZBoundary::walls ? 1 : 2) * pi / lx, ay = pi / ly, az = 2 * pi / lz;
+  const real ax = (xz == fluid::XZBoundary::walls ? 1 : 2) * pi / lx, ay = pi / ly;
+  const real az = (xz == fluid::XZBoundary::walls_z ? 1 : 2) * pi / lz;  // a duct: no z period
   std::vector<real> errs;
   for (int n : {16, 32, 64}) {
     grid::Grid g(n, n, n / 2, lx, ly, lz, grid::Stretch::tanh_bottom, 1.5);
@@ -295,4 +306,49 @@ TEST(SpectralSolver, InvertsFixedTopOperatorToRoundOff) {
 TEST(SpectralSolver, FixedTopPoissonSecondOrder) {
   test::expect_order(fixed_top_mms_errors(fluid::XZBoundary::periodic), 1.9, 2.1);
   test::expect_order(fixed_top_mms_errors(fluid::XZBoundary::walls), 1.9, 2.1);
+}
+
+// Periodic in x, walls in z (a duct along x): the inverse to round-off (Poisson, Helmholtz,
+// and with a fixed top), second order on the manufactured solution with cos(pi z / lz), which
+// no periodic z holds; the periodic solver on the duct's operator is not its inverse.
+TEST(SpectralSolver, InvertsDuctOperatorToRoundOff) {
+  grid::Grid g(20, 18, 12, 2.0, 1.0, 1.5, grid::Stretch::tanh_bottom, 2.0);
+  EXPECT_LT(roundtrip_error(g, {0, 1, 1, 1}, fluid::XZBoundary::walls_z), 1e-10);
+  EXPECT_LT(roundtrip_error(g, {1.0, -0.01, -0.002, -0.01}, fluid::XZBoundary::walls_z), 1e-12);
+  EXPECT_LT(roundtrip_error(g, {0, 1, 1, 1}, fluid::XZBoundary::walls_z, fluid::TopBoundary::zero_value),
+            1e-10);
+  Field x(g.nx, g.ny, g.nz, Loc::cell), b(g.nx, g.ny, g.nz, Loc::cell);
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) x(i, j, k) = std::cos(2 * pi * i / g.nx + 0.2 * k) + 0.1 * j;
+  fluid::fill_scalar_halo(x, {fluid::Wall::no_slip, fluid::Wall::no_slip}, false);
+  mirror_z(g, x);
+  const fluid::HelmholtzCoeffs c{1.0, -0.01, -0.002, -0.01};
+  fluid::SpectralSolver(g, c, nullptr, fluid::XZBoundary::walls_z).apply(x, b);
+  fluid::SpectralSolver(g, c).solve(b);
+  real err = 0;
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) err = std::max(err, std::abs(b(i, j, k) - x(i, j, k)));
+  EXPECT_GT(err, 1e-4);
+}
+
+TEST(SpectralSolver, DuctPoissonSecondOrder) {
+  test::expect_order(poisson_mms_errors(fluid::XZBoundary::walls_z), 1.9, 2.1);
+}
+
+// The averaging's smoothing in a duct: the integral kept to round-off next to the z walls.
+TEST(SpectralSolver, DuctSmoothingConservesNextToTheWalls) {
+  grid::Grid g(12, 16, 10, 1.0, 0.5, 0.8, grid::Stretch::tanh_bottom, 2.0);
+  Field f(g.nx, g.ny, g.nz, Loc::cell);
+  f(0, 0, 0) = 1, f(5, 3, g.nz - 1) = 2;
+  const real before = test::volume_mean(f, g);
+  fluid::SpectralSolver s(g, {1.0, 0, -0.01, 0}, nullptr, fluid::XZBoundary::walls_z);
+  s.set_xz_heat(0.01, 0.01);
+  s.solve(f, 4);
+  EXPECT_NEAR(test::volume_mean(f, g), before, 1e-13 * before);
+  // From the corner cell: across the periodic x end as to its x neighbour, but not across the
+  // z wall (the far z row gets a small fraction of what the near one does; periodic: alike).
+  EXPECT_NEAR(f(g.nx - 1, 0, 0), f(1, 0, 0), 1e-3 * f(1, 0, 0));  // (the other deposit: 1e-5)
+  EXPECT_LT(f(0, 0, g.nz - 1), 0.1 * f(0, 0, 1));
 }
