@@ -64,7 +64,7 @@ class SpectralSolver {
   /// diffusion steps of the averaging: the modes are independent, so this is n solves in one).
   void solve(field::Field& f, int repeats = 1);
   /// out = operator applied to x (x's ghosts filled: zero-gradient or periodic in y; with walls
-  /// in x and z, zero-gradient there too; a zero-value top reads no ghost).
+  /// in x and z, or in z for the duct, zero-gradient there too; a zero-value top reads no ghost).
   void apply(const field::Field& x, field::Field& out) const;
   /// From now on solve() also multiplies each x-z mode, between the FFTs, by
   /// exp(tx lam_x + tz lam_z), lam the second difference's eigenvalue (<= 0): the exact heat

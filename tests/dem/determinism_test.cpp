@@ -58,17 +58,6 @@ void falling_bed(System& s) {
   falling_bed(s, cfg);
 }
 
-// Every array of the grains, compared exactly.
-void expect_identical(const Particles& a, const Particles& b) {
-  ASSERT_EQ(a.size(), b.size());
-  EXPECT_EQ(a.id, b.id);
-  EXPECT_EQ(a.x, b.x); EXPECT_EQ(a.y, b.y); EXPECT_EQ(a.z, b.z);
-  EXPECT_EQ(a.vx, b.vx); EXPECT_EQ(a.vy, b.vy); EXPECT_EQ(a.vz, b.vz);
-  EXPECT_EQ(a.wx, b.wx); EXPECT_EQ(a.wy, b.wy); EXPECT_EQ(a.wz, b.wz);
-  EXPECT_EQ(a.fx, b.fx); EXPECT_EQ(a.fy, b.fy); EXPECT_EQ(a.fz, b.fz);
-  EXPECT_EQ(a.tx, b.tx); EXPECT_EQ(a.ty, b.ty); EXPECT_EQ(a.tz, b.tz);
-}
-
 }  // namespace
 
 TEST(DemDeterminism, OneAndTwoThreadsGiveIdenticalResults) {

@@ -59,16 +59,6 @@ real max_distance(const Particles& a, const Particles& b) {
   return worst;
 }
 
-void expect_identical(const Particles& a, const Particles& b) {
-  ASSERT_EQ(a.size(), b.size());
-  EXPECT_EQ(a.id, b.id);
-  EXPECT_EQ(a.x, b.x); EXPECT_EQ(a.y, b.y); EXPECT_EQ(a.z, b.z);
-  EXPECT_EQ(a.vx, b.vx); EXPECT_EQ(a.vy, b.vy); EXPECT_EQ(a.vz, b.vz);
-  EXPECT_EQ(a.wx, b.wx); EXPECT_EQ(a.wy, b.wy); EXPECT_EQ(a.wz, b.wz);
-  EXPECT_EQ(a.fx, b.fx); EXPECT_EQ(a.fy, b.fy); EXPECT_EQ(a.fz, b.fz);
-  EXPECT_EQ(a.rest, b.rest);
-}
-
 std::filesystem::path temp_checkpoint(const char* tag) {
   return std::filesystem::temp_directory_path() /
          (std::string("sandflow_sleep_") + tag + std::to_string(::getpid()) + ".chk");

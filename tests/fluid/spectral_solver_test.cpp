@@ -68,6 +68,27 @@ real roundtrip_error(const grid::Grid& g, fluid::HelmholtzCoeffs c,
   return err;
 }
 
+// The operator of (xz, top) applied to a smooth field, then solved by the periodic zero-flux
+// solver: the largest difference from the field. Large when the boundaries differ, which shows
+// that the round-off tests of the walled solvers can fail.
+real periodic_solve_of(const grid::Grid& g, fluid::XZBoundary xz, fluid::TopBoundary top) {
+  Field x(g.nx, g.ny, g.nz, Loc::cell), b(g.nx, g.ny, g.nz, Loc::cell);
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) x(i, j, k) = std::cos(0.3 * i + 0.2 * k) + 0.1 * j;
+  fluid::fill_scalar_halo(x, {fluid::Wall::no_slip, fluid::Wall::no_slip}, false);
+  if (xz == fluid::XZBoundary::walls) mirror_xz(g, x);
+  if (xz == fluid::XZBoundary::walls_z) mirror_z(g, x);
+  const fluid::HelmholtzCoeffs c{1.0, -0.01, -0.002, -0.01};
+  fluid::SpectralSolver(g, c, nullptr, xz, top).apply(x, b);
+  fluid::SpectralSolver(g, c).solve(b);
+  real err = 0;
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) err = std::max(err, std::abs(b(i, j, k) - x(i, j, k)));
+  return err;
+}
+
 }  // namespace
 
 // A direct solver inverts its operator to round-off: with O(1) data and condition numbers of
@@ -195,20 +216,7 @@ TEST(SpectralSolver, InvertsClosedBoxOperatorToRoundOff) {
   EXPECT_LT(roundtrip_error(g, {0, 1, 1, 1}, fluid::XZBoundary::walls), 1e-10);
   EXPECT_LT(roundtrip_error(g, {1.0, -0.01, -0.002, -0.01}, fluid::XZBoundary::walls), 1e-12);
   // The periodic solver on the same operator is not its inverse: the test can fail.
-  Field x(g.nx, g.ny, g.nz, Loc::cell), b(g.nx, g.ny, g.nz, Loc::cell);
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) x(i, j, k) = std::cos(0.3 * i + 0.2 * k) + 0.1 * j;
-  fluid::fill_scalar_halo(x, {fluid::Wall::no_slip, fluid::Wall::no_slip}, false);
-  mirror_xz(g, x);
-  fluid::SpectralSolver walled(g, {1.0, -0.01, -0.002, -0.01}, nullptr, fluid::XZBoundary::walls);
-  walled.apply(x, b);
-  fluid::SpectralSolver(g, {1.0, -0.01, -0.002, -0.01}).solve(b);
-  real err = 0;
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) err = std::max(err, std::abs(b(i, j, k) - x(i, j, k)));
-  EXPECT_GT(err, 1e-4);
+  EXPECT_GT(periodic_solve_of(g, fluid::XZBoundary::walls, fluid::TopBoundary::zero_flux), 1e-4);
 }
 
 // The same manufactured solution in a closed box (zero normal gradient on all six faces):
@@ -281,20 +289,7 @@ TEST(SpectralSolver, InvertsFixedTopOperatorToRoundOff) {
     EXPECT_LT(roundtrip_error(g, {1.0, -0.01, -0.002, -0.01}, xz, fluid::TopBoundary::zero_value),
               1e-12);
   }
-  Field x(g.nx, g.ny, g.nz, Loc::cell), b(g.nx, g.ny, g.nz, Loc::cell);
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) x(i, j, k) = std::cos(0.3 * i + 0.2 * k) + 0.1 * j;
-  fluid::fill_scalar_halo(x, {fluid::Wall::no_slip, fluid::Wall::no_slip}, false);
-  const fluid::HelmholtzCoeffs c{1.0, -0.01, -0.002, -0.01};
-  fluid::SpectralSolver(g, c, nullptr, fluid::XZBoundary::periodic, fluid::TopBoundary::zero_value)
-      .apply(x, b);
-  fluid::SpectralSolver(g, c).solve(b);
-  real err = 0;
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) err = std::max(err, std::abs(b(i, j, k) - x(i, j, k)));
-  EXPECT_GT(err, 1e-4);
+  EXPECT_GT(periodic_solve_of(g, fluid::XZBoundary::periodic, fluid::TopBoundary::zero_value), 1e-4);
   EXPECT_THROW(fluid::SpectralSolver(grid::Grid(8, 8, 8, 1.0, 1.0, 1.0, grid::Stretch::uniform, 0.0, true),
                                      {0, 1, 1, 1}, nullptr, fluid::XZBoundary::periodic,
                                      fluid::TopBoundary::zero_value),
@@ -317,20 +312,7 @@ TEST(SpectralSolver, InvertsDuctOperatorToRoundOff) {
   EXPECT_LT(roundtrip_error(g, {1.0, -0.01, -0.002, -0.01}, fluid::XZBoundary::walls_z), 1e-12);
   EXPECT_LT(roundtrip_error(g, {0, 1, 1, 1}, fluid::XZBoundary::walls_z, fluid::TopBoundary::zero_value),
             1e-10);
-  Field x(g.nx, g.ny, g.nz, Loc::cell), b(g.nx, g.ny, g.nz, Loc::cell);
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) x(i, j, k) = std::cos(2 * pi * i / g.nx + 0.2 * k) + 0.1 * j;
-  fluid::fill_scalar_halo(x, {fluid::Wall::no_slip, fluid::Wall::no_slip}, false);
-  mirror_z(g, x);
-  const fluid::HelmholtzCoeffs c{1.0, -0.01, -0.002, -0.01};
-  fluid::SpectralSolver(g, c, nullptr, fluid::XZBoundary::walls_z).apply(x, b);
-  fluid::SpectralSolver(g, c).solve(b);
-  real err = 0;
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) err = std::max(err, std::abs(b(i, j, k) - x(i, j, k)));
-  EXPECT_GT(err, 1e-4);
+  EXPECT_GT(periodic_solve_of(g, fluid::XZBoundary::walls_z, fluid::TopBoundary::zero_flux), 1e-4);
 }
 
 TEST(SpectralSolver, DuctPoissonSecondOrder) {
